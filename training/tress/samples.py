@@ -1,0 +1,63 @@
+"""Parametric sample hairstyles for tests and benchmarks.
+
+Not a groomer (tress.synth is): strands grow from a spherical cap standing in for the scalp, fall
+under a gravity-like bend and optionally wind around their own path in a helix. Enough structure
+for the representation to be measured on (smooth bends, curls of a chosen radius, clusters of
+similar strands), deterministic per seed, and cheap: 10,000 strands in well under a second.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from tress.hairstyle import Hairstyle
+
+_CENTRE = np.array([-0.001, 1.72, 0.0])  # cranium centre of the canonical frame (metres)
+_RADIUS = 0.105
+
+
+def sample_hairstyle(n_strands: int = 10_000, seed: int = 0, *, n_points: int = 100,
+                     length: float = 0.25, curl_radius: float = 0.0, curl_turns: float = 6.0,
+                     clumps: int = 64) -> Hairstyle:
+    """A (n_strands, n_points) Hairstyle.
+
+    length: mean strand length in metres (each strand varies by +-20 %).
+    curl_radius: helix radius in metres (0 for straight hair); curl_turns: turns along a strand.
+    clumps: strands share the bend of one of this many clump centres, which makes the set
+      clustered the way real hair is (and k-medoids has structure to find).
+    """
+    if n_strands < 1 or n_points < 2:
+        raise ValueError(f"Expected n_strands >= 1 and n_points >= 2, got {n_strands}, {n_points}")
+    rng = np.random.default_rng(seed)
+    # Roots: uniform on the cap above 40 degrees below the equator, face side excluded.
+    z = rng.uniform(-0.55, 1.0, n_strands)
+    phi = rng.uniform(0.0, 2 * np.pi, n_strands)
+    ring = np.sqrt(1 - z**2)
+    normal = np.stack([ring * np.cos(phi), z, ring * np.sin(phi)], axis=1)  # (N, 3), +Y up
+    face = (normal[:, 2] > 0.55) & (normal[:, 1] < 0.55)
+    normal[face, 1] = 0.55 + 0.45 * rng.random(face.sum())
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    root = _CENTRE + _RADIUS * normal
+
+    clump = rng.integers(0, clumps, n_strands)
+    clump_bend = rng.uniform(0.6, 1.4, clumps)[clump]  # how early a clump turns downward
+    strand_len = length * rng.uniform(0.8, 1.2, n_strands) * rng.uniform(0.9, 1.1, clumps)[clump]
+
+    s = np.linspace(0.0, 1.0, n_points)[None, :, None]  # (1, P, 1)
+    down = np.array([0.0, -1.0, 0.0])
+    # Out along the normal, then falling: the direction blends from normal to down.
+    blend = 1 - np.exp(-4.0 * clump_bend[:, None, None] * s)
+    tangent = (1 - blend) * normal[:, None] + blend * (down + 0.3 * normal[:, None])
+    tangent /= np.linalg.norm(tangent, axis=2, keepdims=True)
+    step = strand_len[:, None, None] / (n_points - 1)
+    path = root[:, None] + np.concatenate(
+        [np.zeros((n_strands, 1, 3)), np.cumsum(tangent[:, :-1] * step, axis=1)], axis=1
+    )  # (N, P, 3)
+
+    if curl_radius > 0:
+        side = np.cross(tangent, np.array([0.0, 0.0, 1.0]) + 1e-3)
+        side /= np.linalg.norm(side, axis=2, keepdims=True)
+        up = np.cross(tangent, side)
+        angle = 2 * np.pi * curl_turns * s + rng.uniform(0, 2 * np.pi, (n_strands, 1, 1))
+        grow = np.minimum(1.0, 10 * s)  # curls start a little away from the root
+        path = path + grow * curl_radius * (np.cos(angle) * side + np.sin(angle) * up)
+    return Hairstyle.from_dense(path.astype(np.float32))
