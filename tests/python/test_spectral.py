@@ -88,3 +88,15 @@ def test_derivative_filters_keep_the_root(curly):
 def test_bad_input_is_named(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_fig6_ordering_on_real_curly_hair():
+    """The CT2Hair curly fixture: DCT beats DFT in both domains, derivatives beat positions."""
+    from conftest import FIXTURES
+    from tress import formats
+
+    strands = formats.read(FIXTURES / "hairutil" / "Curly_100.ply").resample(100).dense()
+    for cut in (6, 8, 12):
+        err = {(t, d): lowpass_error(strands, cut, t, d) for t in ("dct", "dft") for d in ("position", "derivative")}
+        assert err["dct", "derivative"] < err["dct", "position"] < err["dft", "position"], cut
+        assert err["dct", "derivative"] < err["dft", "derivative"] < err["dft", "position"], cut

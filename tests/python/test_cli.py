@@ -1,0 +1,71 @@
+import json
+
+import numpy as np
+import pytest
+
+from conftest import FIXTURES
+from tress import formats
+from tress.cli import main
+from tress.samples import sample_hairstyle
+
+BANGS = FIXTURES / "hairutil" / "Bangs_100.data"
+
+
+def _json(capsys, argv):
+    assert main(argv + ["--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_inspect_reports_counts_bbox_and_length(capsys):
+    report = _json(capsys, ["inspect", str(BANGS)])
+    assert report["n_strands"] == 100 and report["n_points"] == 1165
+    assert (report["min_points"], report["max_points"]) == (5, 21)
+    hair = formats.read(BANGS)
+    assert report["mean_length"] == pytest.approx(hair.lengths().mean())
+    assert report["bbox_min"] == pytest.approx(hair.points.min(axis=0).tolist())
+
+
+def test_convert_with_resampling(tmp_path, capsys):
+    out = tmp_path / "bangs.hair"
+    assert main(["convert", str(BANGS), str(out), "--resample", "32"]) == 0
+    hair = formats.read(out)
+    assert hair.n_strands == 100 and set(hair.counts) == {32}
+
+
+def test_guides_writes_k_guide_strands(tmp_path, capsys):
+    src, out = tmp_path / "hair.npz", tmp_path / "guides.npz"
+    formats.write(src, sample_hairstyle(300, seed=3))
+    report = _json(capsys, ["guides", str(src), str(out), "-k", "20", "--method", "fps"])
+    guides = formats.read(out)
+    assert guides.n_strands == 20 and guides.guide.all()
+    assert report["method"] == "fps" and report["chamfer"] > 0
+
+
+def test_bench_guides_ranks_kmedoids_first(tmp_path, capsys):
+    src, plot = tmp_path / "hair.npz", tmp_path / "guides.png"
+    formats.write(src, sample_hairstyle(800, seed=4, curl_radius=0.004))
+    report = _json(capsys, ["bench", "guides", str(src), "-k", "40", "--plot", str(plot)])
+    chamfer = {row["method"]: row["chamfer"] for row in report["methods"]}
+    assert set(chamfer) == {"kmedoids", "grid", "fps", "kmeans", "random"}
+    assert min(chamfer, key=chamfer.get) == "kmedoids"
+    assert plot.stat().st_size > 10_000
+
+
+def test_bench_spectrum_table_and_plot(tmp_path, capsys):
+    plot = tmp_path / "spectrum.png"
+    report = _json(capsys, ["bench", "spectrum", str(FIXTURES / "hairutil" / "Curly_100.ply"),
+                            "--plot", str(plot)])
+    assert report["cuts"] == [4, 6, 8, 10, 12, 16, 20, 32]
+    errors = report["mean_point_error_m"]
+    assert set(errors) == {"dct-derivative", "dct-position", "dft-derivative", "dft-position"}
+    assert np.all(np.diff(errors["dct-derivative"]) < 0)  # more coefficients, less error
+    assert plot.stat().st_size > 10_000
+
+
+def test_bad_input_fails_with_a_message_and_no_output(tmp_path, capsys):
+    bad, out = tmp_path / "bad.hair", tmp_path / "out.data"
+    bad.write_bytes(b"HAIR" + b"\xff" * 16)
+    assert main(["convert", str(bad), str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "bad.hair" in err and "tress convert" in err
+    assert not out.exists()

@@ -1,0 +1,260 @@
+"""The `tress` command line. Every report command takes --json (one JSON object on stdout)."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from tress import formats
+from tress.hairstyle import Hairstyle, HairstyleError
+from tress.spectral import DEFAULT, decompose, lowpass_error
+
+SPECTRUM_CUTS = (4, 6, 8, 10, 12, 16, 20, 32)  # Fig. 6 / Table 6 cut-offs
+_PROGRESS_STRANDS = 2000  # resampling more strands than this takes over ~0.5 s: show a bar
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "run", None) is None:
+        parser.print_help()
+        return 2
+    try:
+        report = args.run(args)
+    except (formats.FormatError, HairstyleError, ValueError, OSError) as error:
+        print(f"tress {args.command}: {error}", file=sys.stderr)
+        return 1
+    if report is not None:
+        data, text = report
+        print(json.dumps(data, indent=2) if getattr(args, "json", False) else text)
+    return 0
+
+
+# ---------------------------------------------------------------------- commands
+def _inspect(args):
+    stats = _read(args.file).stats()
+    lo, hi = stats.bbox_min, stats.bbox_max
+    text = "\n".join([
+        f"{args.file}",
+        f"  strands        {stats.n_strands}" + (f" ({stats.dropped_strands} single-point dropped)"
+                                                 if stats.dropped_strands else ""),
+        f"  points/strand  {stats.min_points}..{stats.max_points}",
+        f"  points         {stats.n_points}",
+        f"  bbox           ({lo[0]:.4g}, {lo[1]:.4g}, {lo[2]:.4g}) .. ({hi[0]:.4g}, {hi[1]:.4g}, {hi[2]:.4g})",
+        f"  mean length    {stats.mean_length:.4g}",
+    ])
+    return {"file": str(args.file), **stats.as_dict()}, text
+
+
+def _convert(args):
+    hair = _read(args.input)
+    if args.resample:
+        hair = _resampled(hair, args.resample)
+    formats.write(args.output, hair)
+    return {"input": str(args.input), "output": str(args.output), "strands": hair.n_strands,
+            "points": hair.n_points}, f"wrote {args.output}: {hair.n_strands} strands"
+
+
+def _align(args):
+    from tress.align import align
+
+    result = align(_read(args.input), yaw=args.yaw)
+    formats.write(args.output, result.hairstyle)
+    data = {"input": str(args.input), "output": str(args.output), **result.summary()}
+    text = "\n".join(f"{k:<22} {v}" for k, v in data.items())
+    return data, text
+
+
+def _guides(args):
+    from tress.guides import select_guides
+
+    hair = _read(args.input)
+    spectrum = _spectrum(hair)
+    guides = select_guides(spectrum.world_low(), args.k, args.method, seed=args.seed,
+                           root_uv=spectrum.root_uv)
+    out = hair.subset(guides.index)
+    out.guide = np.ones(out.n_strands, bool)
+    formats.write(args.output, out)
+    data = {"input": str(args.input), "output": str(args.output), **_guides_row(guides)}
+    return data, f"wrote {args.output}: {guides}"
+
+
+def _bench_guides(args):
+    from tress.guides import select_guides
+
+    spectrum = _spectrum(_read(args.input))
+    features = spectrum.world_low()
+    chosen = [select_guides(features, args.k, method, seed=args.seed, root_uv=spectrum.root_uv)
+              for method in tqdm(args.methods, desc="guide methods", unit="method", disable=None)]
+    rows = [_guides_row(g) for g in chosen]
+    if args.plot:
+        _plot_guides(args.plot, features, chosen)
+    lines = [f"guides k={args.k} from {len(features)} strands "
+             "(chamfer between guides and dense set, world-space low-pass curves, m^2)",
+             f"{'method':<10} {'chamfer x1e-4':>14} {'seconds':>9}"]
+    lines += [f"{r['method']:<10} {r['chamfer'] * 1e4:>14.4f} {r['seconds']:>9.2f}" for r in rows]
+    return {"input": str(args.input), "k": args.k, "strands": len(features), "methods": rows}, "\n".join(lines)
+
+
+def _bench_spectrum(args):
+    strands = _resampled(_read(args.input), DEFAULT.n_points).dense()
+    filters = [(t, d) for t in ("dct", "dft") for d in ("derivative", "position")]
+    errors = {f"{t}-{d}": [lowpass_error(strands, cut, t, d) for cut in args.cuts] for t, d in filters}
+    if args.plot:
+        _plot_spectrum(args.plot, args.cuts, errors)
+    lines = [f"mean point error of the low-pass strands (file units), {len(strands)} strands",
+             f"{'cut-off':<18}" + "".join(f"{c:>10}" for c in args.cuts)]
+    lines += [f"{name:<18}" + "".join(f"{e:>10.4g}" for e in errs) for name, errs in errors.items()]
+    data = {"input": str(args.input), "strands": len(strands), "cuts": list(args.cuts),
+            "mean_point_error_m": errors}
+    return data, "\n".join(lines)
+
+
+def _head(args):
+    from tress.head import CANONICAL_HEAD
+
+    mesh = CANONICAL_HEAD.mesh(args.resolution)
+    mesh.write_obj(args.output)
+    return ({"output": str(args.output), "vertices": len(mesh.vertices), "faces": len(mesh.faces)},
+            f"wrote {args.output}: {len(mesh.vertices)} vertices, {len(mesh.faces)} faces")
+
+
+# ---------------------------------------------------------------------- helpers
+def _read(path) -> Hairstyle:
+    return formats.read(path)
+
+
+def _resampled(hair: Hairstyle, n: int) -> Hairstyle:
+    if np.all(hair.counts == n):
+        return hair
+    return hair.resample(n, progress=hair.n_strands > _PROGRESS_STRANDS)
+
+
+def _spectrum(hair: Hairstyle):
+    hair = _resampled(hair, DEFAULT.n_points)
+    if hair.root_uv is None:
+        _warn_if_off_scalp(hair)
+    return decompose(hair)
+
+
+def _warn_if_off_scalp(hair: Hairstyle) -> None:
+    from tress.head import CANONICAL_HEAD
+
+    off = np.median(np.abs(CANONICAL_HEAD.sdf(hair.roots.astype(np.float64))))
+    if off > 0.01:
+        print(f"warning: roots lie a median {off * 1e3:.0f} mm from the canonical scalp; "
+              "scalp uv (and grid guides) are meaningful after `tress align`", file=sys.stderr)
+
+
+def _guides_row(guides) -> dict:
+    return {"method": guides.method, "k": len(guides), "chamfer": guides.loss,
+            "seconds": round(guides.seconds, 4), "exact": guides.exact}
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path) -> None:
+    """Save a figure atomically: a temp file beside the target, then rename."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp)
+    _pyplot().close(fig)
+    tmp.replace(path)
+
+
+def _plot_guides(path, features, chosen) -> None:
+    """One side view per method: the dense low-pass strands in grey, the guides in colour."""
+    from matplotlib.collections import LineCollection
+
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(chosen), figsize=(3.2 * len(chosen), 4.0), dpi=120, squeeze=False)
+    side = features[:, :, [2, 1]]  # (N, P, 2): z to the right (face), y up
+    for ax, guides in zip(axes[0], chosen):
+        ax.add_collection(LineCollection(side, colors="0.75", linewidths=0.3))
+        ax.add_collection(LineCollection(side[guides.index], colors="C3", linewidths=0.8))
+        ax.set_title(f"{guides.method}\nchamfer {guides.loss * 1e4:.3f}e-4", fontsize=9)
+        ax.set_aspect("equal")
+        ax.autoscale()
+        ax.axis("off")
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def _plot_spectrum(path, cuts, errors) -> None:
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5.5, 3.6), dpi=120)
+    for name, errs in errors.items():
+        transform, domain = name.split("-")
+        ax.plot(cuts, errs, marker="o", label=f"{transform.upper()} on {domain}s")
+    ax.set(xlabel="low-pass cut-off (coefficients)", ylabel="mean point error (file units)", yscale="log",
+           title="Low-pass reconstruction error (paper Fig. 6)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    _save(fig, path)
+
+
+def _parser() -> argparse.ArgumentParser:
+    from tress.guides import METHODS
+
+    parser = argparse.ArgumentParser(prog="tress", description=__doc__)
+    sub = parser.add_subparsers(dest="command")
+
+    def command(name, run, help, json_flag=True, parent=sub):
+        p = parent.add_parser(name, help=help, description=help)
+        p.set_defaults(run=run, command=name)
+        if json_flag:
+            p.add_argument("--json", action="store_true", help="print one JSON object")
+        return p
+
+    p = command("inspect", _inspect, "strand and point counts, bounding box, mean length")
+    p.add_argument("file", type=Path)
+    p = command("convert", _convert, f"convert between formats (read: {', '.join(formats.READ_FORMATS)}; "
+                f"write: {', '.join(formats.WRITE_FORMATS)})")
+    p.add_argument("input", type=Path)
+    p.add_argument("output", type=Path)
+    p.add_argument("--resample", type=int, metavar="N", help="resample every strand to N points")
+    p = command("align", _align, "fit a similarity transform putting the roots on the canonical scalp")
+    p.add_argument("input", type=Path)
+    p.add_argument("output", type=Path)
+    p.add_argument("--yaw", action="store_true", help="also fit a rotation about +Y")
+    p = command("guides", _guides, "write k guide strands chosen by a guide method")
+    p.add_argument("input", type=Path)
+    p.add_argument("output", type=Path)
+    p.add_argument("-k", type=int, default=512)
+    p.add_argument("--method", choices=METHODS, default="kmedoids")
+    p.add_argument("--seed", type=int, default=0)
+    p = command("head", _head, "write the canonical head mesh (OBJ)")
+    p.add_argument("output", type=Path)
+    p.add_argument("--resolution", type=int, default=128, help="marching-cubes grid per axis")
+
+    bench = command("bench", None, "measurements on a hairstyle", json_flag=False)
+    bench_sub = bench.add_subparsers(dest="bench")
+    p = command("guides", _bench_guides, "chamfer and time of every guide method (paper Table 1)",
+                parent=bench_sub)
+    p.add_argument("input", type=Path)
+    p.add_argument("-k", type=int, default=512)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
+    p.add_argument("--plot", type=Path, help="draw each method's guides over the dense set (PNG)")
+    p = command("spectrum", _bench_spectrum, "low-pass error per cut-off, DCT/DFT x position/derivative "
+                "(paper Fig. 6)", parent=bench_sub)
+    p.add_argument("input", type=Path)
+    p.add_argument("--plot", type=Path, help="write the curves as a PNG")
+    p.add_argument("--cuts", type=int, nargs="+", default=list(SPECTRUM_CUTS))
+    return parser
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,82 @@
+"""Hairstyle files: read and write by extension.
+
+    hairstyle = formats.read("Bangs_100.hair")
+    formats.write("bangs.ply", hairstyle, ascii=True)
+
+Readers keep a file's own units and frame. Malformed input raises FormatError naming the file,
+the byte offset (binary) or line (text) and the reason; declared counts are checked against the
+file size before anything is allocated. Writes go to a temporary file beside the target, then
+os.replace, so a failed write never leaves a half-written file. docs/formats.md describes each
+format.
+
+Every format module has read(data: bytes, path, **options) -> Hairstyle and/or
+write(f: BinaryIO, hairstyle, path, **options); `path` only names the file in errors.
+"""
+from __future__ import annotations
+
+import os
+import secrets
+from pathlib import Path
+
+from tress.formats import ct2hair, cyhair, npz, obj, ply, tressfx, usc, usda
+from tress.formats.errors import FormatError
+from tress.hairstyle import Hairstyle
+
+_READERS = {
+    ".data": usc.read,
+    ".hair": cyhair.read,
+    ".obj": obj.read,
+    ".ply": ply.read,
+    ".bin": ct2hair.read,
+    ".tfx": tressfx.read,
+    ".npz": npz.read,
+}
+_WRITERS = {
+    ".data": usc.write,
+    ".hair": cyhair.write,
+    ".obj": obj.write,
+    ".ply": ply.write,
+    ".usda": usda.write,
+    ".npz": npz.write,
+}
+READ_FORMATS = tuple(_READERS)
+WRITE_FORMATS = tuple(_WRITERS)
+
+__all__ = ["FormatError", "READ_FORMATS", "WRITE_FORMATS", "read", "write"]
+
+
+def read(path, **options) -> Hairstyle:
+    """The validated hairstyle in `path`, its reader chosen by extension.
+
+    options go to the reader (only .ply takes one: points_per_strand). OSError (a missing file)
+    passes through; everything wrong with the content is a FormatError.
+    """
+    reader = _READERS.get(Path(path).suffix.lower())
+    if reader is None:
+        raise FormatError(path, None, f"cannot read {Path(path).suffix!r} files; readable: "
+                          f"{', '.join(READ_FORMATS)}")
+    return reader(Path(path).read_bytes(), path, **options)
+
+
+def write(path, hairstyle: Hairstyle, **options) -> None:
+    """Write a valid hairstyle to `path`, the writer chosen by extension.
+
+    options go to the writer (.ply: ascii; .usda: default_width). Raises HairstyleError for an
+    invalid hairstyle, FormatError for one the format cannot hold.
+    """
+    path = Path(path)
+    writer = _WRITERS.get(path.suffix.lower())
+    if writer is None:
+        raise FormatError(path, None, f"cannot write {path.suffix!r} files; writable: "
+                          f"{', '.join(WRITE_FORMATS)}")
+    hairstyle.validate()
+    temp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+    # O_EXCL: never clobber another writer's temp file; 0o666 lets the umask set the mode.
+    fd = os.open(temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            writer(f, hairstyle, path, **options)
+        os.replace(temp, path)
+    except BaseException:
+        temp.unlink(missing_ok=True)
+        raise
