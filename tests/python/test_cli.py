@@ -69,3 +69,23 @@ def test_bad_input_fails_with_a_message_and_no_output(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "bad.hair" in err and "tress convert" in err
     assert not out.exists()
+
+
+def test_align_puts_the_millimetre_fixture_on_the_scalp(tmp_path, capsys):
+    from tress.head import CANONICAL_HEAD
+
+    out = tmp_path / "bangs.npz"
+    report = _json(capsys, ["align", str(BANGS), str(out), "--yaw"])
+    assert (report["up"], report["front"]) == ("+x", "-y")  # guessed from the hair
+    hair = formats.read(out)
+    assert np.abs(CANONICAL_HEAD.sdf(hair.roots.astype(np.float64))).max() < 2e-3
+    assert report["inside_after_resolve"] < 0.005
+    assert hair.root_uv is not None and hair.n_strands == 100
+
+
+def test_head_writes_an_obj_mesh(tmp_path, capsys):
+    out = tmp_path / "head.obj"
+    report = _json(capsys, ["head", str(out), "--resolution", "48"])
+    text = out.read_text()
+    assert text.count("\nv ") + text.startswith("v ") >= report["vertices"] > 1000
+    assert report["faces"] > 1000

@@ -61,10 +61,18 @@ def _convert(args):
 
 def _align(args):
     from tress.align import align
+    from tress.collision import resolve_collisions
 
-    result = align(_read(args.input), yaw=args.yaw)
-    formats.write(args.output, result.hairstyle)
+    result = align(_read(args.input), up=args.up, front=args.front, yaw=args.yaw,
+                   snap_roots=not args.no_snap)
+    hair = result.hairstyle
     data = {"input": str(args.input), "output": str(args.output), **result.summary()}
+    if not args.no_snap:
+        resolved = resolve_collisions(hair)
+        hair = resolved.hairstyle
+        data.update(roots_snapped=True, inside_after_resolve=round(resolved.inside_after, 5),
+                    max_depth_after_resolve_mm=round(resolved.max_depth_mm, 3))
+    formats.write(args.output, hair)
     text = "\n".join(f"{k:<22} {v}" for k, v in data.items())
     return data, text
 
@@ -225,10 +233,19 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("input", type=Path)
     p.add_argument("output", type=Path)
     p.add_argument("--resample", type=int, metavar="N", help="resample every strand to N points")
-    p = command("align", _align, "fit a similarity transform putting the roots on the canonical scalp")
+    p = command("align", _align, "fit a similarity transform putting the roots on the canonical "
+                "scalp, then snap roots onto it and push hair out of the head")
     p.add_argument("input", type=Path)
     p.add_argument("output", type=Path)
+    axes = ["auto", "+x", "-x", "+y", "-y", "+z", "-z"]
+    p.add_argument("--up", choices=axes, default="auto",
+                   help="the input axis pointing up (auto: against the way the hair hangs)")
+    p.add_argument("--front", choices=axes, default="auto",
+                   help="the input axis the face looks along (auto: away from the nape)")
     p.add_argument("--yaw", action="store_true", help="also fit a rotation about +Y")
+    p.add_argument("--no-snap", action="store_true",
+                   help="keep the pure similarity: do not move roots onto the scalp nor push "
+                        "hair out of the head")
     p = command("guides", _guides, "write k guide strands chosen by a guide method")
     p.add_argument("input", type=Path)
     p.add_argument("output", type=Path)
