@@ -46,3 +46,21 @@ def test_bad_sets_are_refused():
         chamfer(np.zeros((3, 16, 3)), np.zeros((3, 12, 3)))
     with pytest.raises(ValueError, match="non-empty"):
         chamfer(np.zeros((0, 16, 3)), np.zeros((3, 16, 3)))
+
+
+def test_chamfer_memory_stays_within_the_block_budget(monkeypatch):
+    import tracemalloc
+
+    import tress.metrics as metrics
+
+    monkeypatch.setattr(metrics, "BLOCK_ELEMENTS", 2**18)  # 2 MB of distances per block
+    rng = np.random.default_rng(1)
+    a, b = rng.normal(size=(4000, 4, 3)), rng.normal(size=(3000, 4, 3))  # full matrix: 96 MB
+    expected = metrics.pairwise_distance(a[:500], b).min(axis=1).mean()
+    tracemalloc.start()
+    value = metrics.chamfer(a, b)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 12 * 2**20
+    assert metrics.chamfer_one_way(a[:500], b) == pytest.approx(expected, rel=1e-12)
+    assert value > 0

@@ -1,8 +1,10 @@
 """`make bench`: speed and memory of the representation on a 10,000-strand, 100-point hairstyle.
 
-Every stage runs in a fresh spawned interpreter so its peak resident memory (ru_maxrss) is its
-own; that figure includes the ~100 MB of the interpreter with numpy and scipy loaded (reported as
-"baseline"). Times are the best of a few runs where a stage is cheap.
+Every stage runs in a fresh spawned interpreter. Two memory figures: "work MB", the peak of
+numpy allocations during the measured call alone (tracemalloc; numpy reports to it, the kmedoids
+core's own buffers are not seen), and "peak MB", the process's peak resident memory (ru_maxrss),
+which also holds the interpreter (~80 MB, "baseline") and making the input hairstyle.
+Times are the best of a few runs where a stage is cheap.
 """
 from __future__ import annotations
 
@@ -12,6 +14,8 @@ import platform
 import resource
 import sys
 import time
+import tracemalloc
+from contextlib import contextmanager
 
 import numpy as np
 
@@ -36,9 +40,21 @@ def _peak_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
+@contextmanager
+def _measured(result: dict):
+    """Time the block and record its peak numpy allocation into `result`."""
+    tracemalloc.start()
+    start = time.perf_counter()
+    yield
+    result["seconds"] = time.perf_counter() - start
+    result["work_mb"] = tracemalloc.get_traced_memory()[1] / 2**20
+    tracemalloc.stop()
+    result["peak_mb"] = _peak_mb()
+
+
 def stage_baseline():
     _hair(10)
-    return {"peak_mb": _peak_mb()}
+    return {"peak_mb": _peak_mb(), "work_mb": None}
 
 
 def stage_spectral():
@@ -47,19 +63,21 @@ def stage_spectral():
     strands = _hair().dense()
     uv = np.zeros((len(strands), 2))
     compose_spectrum(decompose(strands[:8], root_uv=uv[:8]))  # builds the cached operators
-    best = np.inf
+    runs = []
     for _ in range(5):
-        start = time.perf_counter()
-        compose_spectrum(decompose(strands, root_uv=uv))
-        best = min(best, time.perf_counter() - start)
-    return {"seconds": best, "peak_mb": _peak_mb()}
+        runs.append({})
+        with _measured(runs[-1]):
+            compose_spectrum(decompose(strands, root_uv=uv))
+    return min(runs, key=lambda run: run["seconds"])
 
 
 def stage_kmedoids(max_iter):
     from tress.guides import select_guides
 
-    guides = select_guides(_features(), K, "kmedoids", max_iter=max_iter)
-    return {"seconds": guides.seconds, "chamfer": guides.loss, "peak_mb": _peak_mb()}
+    features, result = _features(), {}
+    with _measured(result):
+        result["chamfer"] = select_guides(features, K, "kmedoids", max_iter=max_iter).loss
+    return result
 
 
 def stage_kmedoids_package_default():
@@ -68,29 +86,30 @@ def stage_kmedoids_package_default():
 
     from tress.metrics import nearest, pairwise_distance
 
-    features = _features()
-    start = time.perf_counter()
-    dist = pairwise_distance(features, features, np.float32)
-    medoids = kmedoids.fasterpam(dist, K, init="random", random_state=0, n_cpu=1).medoids
-    seconds = time.perf_counter() - start
-    loss = float(nearest(features, features[medoids]).distance.mean())
-    return {"seconds": seconds, "chamfer": loss, "peak_mb": _peak_mb()}
+    features, result = _features(), {}
+    with _measured(result):
+        dist = pairwise_distance(features, features, np.float32)
+        medoids = kmedoids.fasterpam(dist, K, init="random", random_state=0, n_cpu=1).medoids
+    result["chamfer"] = float(nearest(features, features[medoids]).distance.mean())
+    return result
 
 
 def stage_kmedoids_sampled(n, max_exact):
     from tress.guides import select_guides
 
-    guides = select_guides(_features(n), K, "kmedoids", max_exact=max_exact)
-    return {"seconds": guides.seconds, "chamfer": guides.loss, "exact": guides.exact, "peak_mb": _peak_mb()}
+    features, result = _features(n), {}
+    with _measured(result):
+        result["chamfer"] = select_guides(features, K, "kmedoids", max_exact=max_exact).loss
+    return result
 
 
 def stage_chamfer_100k():
     from tress.metrics import chamfer
 
-    dense, guides = _features(100_000), _features(N_STRANDS)
-    start = time.perf_counter()
-    chamfer(dense, guides)
-    return {"seconds": time.perf_counter() - start, "peak_mb": _peak_mb()}
+    dense, guides, result = _features(100_000), _features(N_STRANDS), {}
+    with _measured(result):
+        chamfer(dense, guides)
+    return result
 
 
 def _run(ctx, fn, *args):
@@ -114,25 +133,27 @@ def main() -> int:
     }
     full = r["kmedoids_converged"]["chamfer"]
     rows = [
-        ("interpreter + numpy/scipy (baseline)", None, None, r["baseline"]["peak_mb"]),
-        ("decompose + compose, 10k strands", r["spectral"]["seconds"], None, r["spectral"]["peak_mb"]),
-        ("k-medoids k=512 (default: 3 passes)", r["kmedoids"]["seconds"], r["kmedoids"]["chamfer"], r["kmedoids"]["peak_mb"]),
-        ("k-medoids to convergence", r["kmedoids_converged"]["seconds"], full, r["kmedoids_converged"]["peak_mb"]),
-        ("kmedoids package default (random init)", r["kmedoids_package_default"]["seconds"],
-         r["kmedoids_package_default"]["chamfer"], r["kmedoids_package_default"]["peak_mb"]),
-        ("k-medoids sampled 5k of 10k + refine", r["kmedoids_sampled_10k"]["seconds"],
-         r["kmedoids_sampled_10k"]["chamfer"], r["kmedoids_sampled_10k"]["peak_mb"]),
-        ("k-medoids 100k strands (sampled 12k)", r["kmedoids_sampled_100k"]["seconds"],
-         r["kmedoids_sampled_100k"]["chamfer"], r["kmedoids_sampled_100k"]["peak_mb"]),
-        ("chamfer 100k x 10k strands", r["chamfer_100k_x_10k"]["seconds"], None, r["chamfer_100k_x_10k"]["peak_mb"]),
+        ("interpreter + numpy/scipy (baseline)", "baseline"),
+        ("decompose + compose, 10k strands", "spectral"),
+        ("k-medoids k=512 (default: 3 passes)", "kmedoids"),
+        ("k-medoids to convergence", "kmedoids_converged"),
+        ("kmedoids package default (random init)", "kmedoids_package_default"),
+        ("k-medoids sampled 5k of 10k + refine", "kmedoids_sampled_10k"),
+        ("k-medoids 100k strands (sampled 12k)", "kmedoids_sampled_100k"),
+        ("chamfer 100k x 10k strands", "chamfer_100k_x_10k"),
     ]
-    print(f"{'stage':<42} {'seconds':>8} {'chamfer x1e-4':>14} {'vs converged':>13} {'peak MB':>8}")
-    for name, seconds, loss, peak in rows:
-        s = f"{seconds:8.3f}" if seconds is not None else f"{'':>8}"
-        c = f"{loss * 1e4:14.4f}" if loss is not None else f"{'':>14}"
-        same_set = loss is not None and "100k" not in name  # the 100k row is another hairstyle
-        v = f"{(loss / full - 1) * 100:+12.2f}%" if same_set else f"{'':>13}"
-        print(f"{name:<42} {s} {c} {v} {peak:8.0f}")
+    print(f"{'stage':<42} {'seconds':>8} {'chamfer x1e-4':>14} {'vs converged':>13} "
+          f"{'work MB':>8} {'peak MB':>8}")
+    for name, key in rows:
+        row = r[key]
+        seconds, loss, work = row.get("seconds"), row.get("chamfer"), row.get("work_mb")
+        same_set = loss is not None and "100k" not in key  # the 100k row is another hairstyle
+        print(f"{name:<42} "
+              + (f"{seconds:8.3f} " if seconds is not None else " " * 9)
+              + (f"{loss * 1e4:14.4f} " if loss is not None else " " * 15)
+              + (f"{(loss / full - 1) * 100:+12.2f}% " if same_set else " " * 14)
+              + (f"{work:8.0f} " if work is not None else " " * 9)
+              + f"{row['peak_mb']:8.0f}")
     if "--json" in sys.argv:
         print(json.dumps(r, indent=2))
     return 0

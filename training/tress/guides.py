@@ -21,7 +21,7 @@ import kmedoids
 import numpy as np
 from scipy.cluster.vq import kmeans2
 
-from tress.metrics import nearest, pairwise_distance
+from tress.metrics import BLOCK_ELEMENTS, nearest, pairwise_distance
 
 Method = Literal["kmedoids", "grid", "fps", "kmeans", "random"]
 METHODS: tuple[str, ...] = ("kmedoids", "grid", "fps", "kmeans", "random")
@@ -167,8 +167,9 @@ def _refine(features: np.ndarray, medoids: np.ndarray) -> np.ndarray:
     return medoids
 
 
-def _member_cost(cluster: np.ndarray, block: int = 2048) -> np.ndarray:
+def _member_cost(cluster: np.ndarray) -> np.ndarray:
     """(M,) sum of distances from each member to all members, in row blocks."""
+    block = max(1, BLOCK_ELEMENTS // len(cluster))
     cost = np.empty(len(cluster))
     for start in range(0, len(cluster), block):
         cost[start : start + block] = pairwise_distance(cluster[start : start + block], cluster).sum(axis=1)

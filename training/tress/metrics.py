@@ -4,8 +4,8 @@ strand distance   d(l, l') = 1/P sum_t |l(t) - l'(t)|^2          (squared metres
 one-way chamfer   C(A -> B) = 1/|A| sum_{a in A} min_{b in B} d(a, b)
 chamfer           C(A, B) = C(A -> B) + C(B -> A)
 
-Nearest-strand queries run in row blocks so memory stays at block x |B| floats whatever |A| is:
-100,000 x 10,000 strands need 8 * 2048 * 10,000 bytes (164 MB) at a time, not 8 GB.
+Nearest-strand queries run in row blocks of at most BLOCK_ELEMENTS distances (2^24 float64,
+134 MB) whatever the set sizes: 100,000 x 10,000 strands would be 8 GB at once.
 """
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-DEFAULT_BLOCK = 2048  # rows per block: 2048 x |B| float64 distances live at once
+BLOCK_ELEMENTS = 2**24  # float64 distances alive at once (134 MB); rows per block = this / |B|
 
 
 @dataclass(frozen=True)
@@ -33,23 +33,28 @@ def strand_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def pairwise_distance(a: np.ndarray, b: np.ndarray, dtype=np.float64,
-                      block: int = DEFAULT_BLOCK) -> np.ndarray:
+                      block: int | None = None) -> np.ndarray:
     """(M, P, 3) x (K, P, 3) -> (M, K) matrix of d in `dtype`, computed in float64 row blocks.
 
     The result is dense: M x K x 4 bytes in float32 (400 MB for 10,000 x 10,000 strands).
     """
     fa, fb, scale = _flatten_pair(a, b)
     fb_sq = (fb * fb).sum(axis=1)
+    block = block or _rows_per_block(len(fb))
     out = np.empty((len(fa), len(fb)), dtype=dtype)
     for start in range(0, len(fa), block):
         out[start : start + block] = _block_distance(fa[start : start + block], fb, fb_sq) * scale
     return out
 
 
-def nearest(query: np.ndarray, reference: np.ndarray, block: int = DEFAULT_BLOCK) -> Nearest:
-    """Nearest reference strand of every query strand under d; (M, P, 3), (K, P, 3)."""
+def nearest(query: np.ndarray, reference: np.ndarray, block: int | None = None) -> Nearest:
+    """Nearest reference strand of every query strand under d; (M, P, 3), (K, P, 3).
+
+    block: query rows per block (default: BLOCK_ELEMENTS / K).
+    """
     fq, fr, scale = _flatten_pair(query, reference)
     ref_sq = (fr * fr).sum(axis=1)
+    block = block or _rows_per_block(len(fr))
     index = np.empty(len(fq), np.int64)
     distance = np.empty(len(fq), np.float64)
     for start in range(0, len(fq), block):
@@ -60,14 +65,18 @@ def nearest(query: np.ndarray, reference: np.ndarray, block: int = DEFAULT_BLOCK
     return Nearest(index=index, distance=distance)
 
 
-def chamfer_one_way(a: np.ndarray, b: np.ndarray, block: int = DEFAULT_BLOCK) -> float:
+def chamfer_one_way(a: np.ndarray, b: np.ndarray, block: int | None = None) -> float:
     """C(A -> B): mean over strands of A of the distance to the nearest strand of B."""
     return float(nearest(a, b, block).distance.mean())
 
 
-def chamfer(a: np.ndarray, b: np.ndarray, block: int = DEFAULT_BLOCK) -> float:
+def chamfer(a: np.ndarray, b: np.ndarray, block: int | None = None) -> float:
     """Bidirectional chamfer C(A -> B) + C(B -> A) between strand sets (M, P, 3) and (K, P, 3)."""
     return chamfer_one_way(a, b, block) + chamfer_one_way(b, a, block)
+
+
+def _rows_per_block(columns: int) -> int:
+    return max(1, BLOCK_ELEMENTS // max(columns, 1))
 
 
 def _flatten_pair(a, b):

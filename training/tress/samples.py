@@ -1,7 +1,7 @@
 """Parametric sample hairstyles for tests and benchmarks.
 
-Not a groomer (tress.synth is): strands grow from a spherical cap standing in for the scalp, fall
-under a gravity-like bend and optionally wind around their own path in a helix. Enough structure
+Not a groomer (tress.synth is): strands grow from uniform roots on the canonical scalp, fall
+under a gravity-like bend (they may cross the head: no collision handling) and optionally wind around their own path in a helix. Enough structure
 for the representation to be measured on (smooth bends, curls of a chosen radius, clusters of
 similar strands), deterministic per seed, and cheap: 10,000 strands in well under a second.
 """
@@ -10,9 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from tress.hairstyle import Hairstyle
-
-_CENTRE = np.array([-0.001, 1.72, 0.0])  # cranium centre of the canonical frame (metres)
-_RADIUS = 0.105
+from tress.head import canonical_scalp
 
 
 def sample_hairstyle(n_strands: int = 10_000, seed: int = 0, *, n_points: int = 100,
@@ -28,15 +26,13 @@ def sample_hairstyle(n_strands: int = 10_000, seed: int = 0, *, n_points: int = 
     if n_strands < 1 or n_points < 2:
         raise ValueError(f"Expected n_strands >= 1 and n_points >= 2, got {n_strands}, {n_points}")
     rng = np.random.default_rng(seed)
-    # Roots: uniform on the cap above 40 degrees below the equator, face side excluded.
-    z = rng.uniform(-0.55, 1.0, n_strands)
-    phi = rng.uniform(0.0, 2 * np.pi, n_strands)
-    ring = np.sqrt(1 - z**2)
-    normal = np.stack([ring * np.cos(phi), z, ring * np.sin(phi)], axis=1)  # (N, 3), +Y up
-    face = (normal[:, 2] > 0.55) & (normal[:, 1] < 0.55)
-    normal[face, 1] = 0.55 + 0.45 * rng.random(face.sum())
-    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-    root = _CENTRE + _RADIUS * normal
+    scalp = canonical_scalp()
+    uv = np.empty((0, 2))
+    while len(uv) < n_strands:  # uniform on the scalp: the uv map is equal-area
+        draw = rng.uniform(0.0, 1.0, (2 * n_strands, 2))
+        uv = np.concatenate([uv, draw[scalp.is_scalp(draw)]])
+    surface = scalp.from_uv(uv[:n_strands])
+    root, normal = surface.points, surface.normals
 
     clump = rng.integers(0, clumps, n_strands)
     clump_bend = rng.uniform(0.6, 1.4, clumps)[clump]  # how early a clump turns downward
