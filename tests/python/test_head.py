@@ -201,18 +201,25 @@ def test_point_uv_point_round_trip(scalp):
         assert np.linalg.norm(back - points, axis=1).max() < 1e-4
 
 
-def test_uv_inside_unit_square(scalp):
-    d = np.random.default_rng(6).normal(size=(5000, 3))
-    d /= np.linalg.norm(d, axis=1, keepdims=True)
-    uv = scalp.to_uv(scalp.head.crown_centre + 0.1 * d)
-    assert uv.min() >= 0.0 and uv.max() <= 1.0
+def test_scalp_fills_the_unit_square(scalp):
+    from tress.head import UV_MARGIN
 
+    axis = (np.arange(400) + 0.5) / 400
+    uv = np.stack(np.meshgrid(axis, axis, indexing="ij"), axis=-1).reshape(-1, 2)
+    inside = uv[scalp.is_scalp(uv)]
+    lo, hi = inside.min(axis=0), inside.max(axis=0)
+    # the scalp's bounding box is the square less the margin: the wider side touches it
+    assert lo.min() >= UV_MARGIN - 2e-3 and hi.max() <= 1 - UV_MARGIN + 2e-3
+    assert min(lo.min(), 1 - hi.max()) < UV_MARGIN + 2e-3
+    assert len(inside) / len(uv) > 0.65  # most uv cells hold scalp
+    line = scalp.hairline_uv()
+    assert line.min() >= UV_MARGIN - 1e-9 and line.max() <= 1 - UV_MARGIN + 1e-9
 
 def test_equal_area(scalp):
     d = scalp.area_distortion(64)
     assert d.n_cells > 1000
-    assert np.abs(d.ratio[np.isfinite(d.ratio)] - 1).max() < 2e-3  # measured 6.9e-4
-    assert d.std < 5e-4  # measured 7e-5
+    assert np.abs(d.ratio[np.isfinite(d.ratio)] - 1).max() < 4e-3  # measured 2.6e-3 (crown cell)
+    assert d.std < 5e-4  # measured 1.1e-4
 
 
 def test_plain_lambert_distorts_more(scalp):
@@ -235,10 +242,12 @@ def test_mirror_maps_u_to_one_minus_u(scalp):
 
 def test_uv_orientation(scalp):
     c = scalp.head.crown_centre
+    u0, v0 = scalp.origin  # the crown
     u_plus, v_plus = scalp.to_uv(np.array([c + [0.2, -0.05, 0.0], c + [0.0, -0.05, 0.2]]))
-    assert u_plus[0] > 0.5 and abs(u_plus[1] - 0.5) < 1e-9  # +x -> larger u
-    assert v_plus[1] > 0.5 and abs(v_plus[0] - 0.5) < 1e-9  # face (+z) -> larger v
-    np.testing.assert_allclose(scalp.to_uv(np.array([c + [0, 0.1, 0]])), [[0.5, 0.5]])
+    assert u_plus[0] > u0 and abs(u_plus[1] - v0) < 1e-9  # +x -> larger u
+    assert v_plus[1] > v0 and abs(v_plus[0] - u0) < 1e-9  # face (+z) -> larger v
+    assert u0 == 0.5  # the symmetry plane
+    np.testing.assert_allclose(scalp.to_uv(np.array([c + [0, 0.1, 0]])), [[u0, v0]])
 
 
 def test_scalp_region(scalp):
@@ -249,7 +258,8 @@ def test_scalp_region(scalp):
     # Roots can lie anywhere USC-HairSalon's do: y 1.689..1.887.
     assert points[:, 1].min() == pytest.approx(1.690, abs=0.003)
     assert points[:, 1].max() == pytest.approx(1.887, abs=0.001)
-    assert head.ear_distance(points).min() > EAR_CLEARANCE - 0.001
+    # the mask interpolates the hairline between table columns: ~1 mm of slack at the ears
+    assert head.ear_distance(points).min() > EAR_CLEARANCE - 0.002
     # The hairline crosses the forehead's centre line at about y 1.80.
     front = points[(np.abs(points[:, 0] - head.x_c) < 0.004) & (points[:, 2] > 0)]
     assert front[:, 1].min() == pytest.approx(1.800, abs=0.003)
@@ -260,6 +270,6 @@ def test_scalp_region(scalp):
     # The hairline polyline closes and bounds the mask.
     line = scalp.hairline_uv()
     np.testing.assert_allclose(line[0], line[-1])
-    inner = 0.5 + 0.99 * (line - 0.5)
-    outer = 0.5 + 1.01 * (line - 0.5)
+    inner = scalp.origin + 0.99 * (line - scalp.origin)
+    outer = scalp.origin + 1.01 * (line - scalp.origin)
     assert scalp.is_scalp(inner).all() and not scalp.is_scalp(outer).any()

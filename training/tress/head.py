@@ -337,6 +337,7 @@ HAIRLINE: tuple[tuple[float, float], ...] = (
     (180.0, 1.690),  # nape
 )
 EAR_CLEARANCE = 0.012  # metres of bare skin kept around each ear
+UV_MARGIN = 0.01  # uv kept free around the scalp's bounding box
 
 
 @dataclass(frozen=True)
@@ -393,9 +394,11 @@ class ScalpMap:
     With q(theta, phi) = rho^2 = 2 int_0^theta r^2 / cos(alpha) sin(theta') dtheta' (fixed phi),
     the plane map (theta, phi) -> rho (cos phi, sin phi) has Jacobian rho drho/dtheta =
     dq/dtheta / 2 = dA / (dtheta dphi): it is equal-area, whatever phi does (for a sphere of
-    radius R, rho = 2 R sin(theta / 2), Lambert's map). Finally uv = 0.5 + s rho (cos phi, sin
-    phi), one global s fitting the cap theta <= theta_max into [0, 1]^2; so u grows toward +x,
-    v toward the face, and 1 uv unit of area is 1 / s^2 square metres everywhere.
+    radius R, rho = 2 R sin(theta / 2), Lambert's map). Finally uv = origin + s rho (cos phi,
+    sin phi), with one global s and origin (0.5, o_v) fitting the scalp's bounding box into
+    [UV_MARGIN, 1 - UV_MARGIN]^2 (the scalp fills ~3/4 of the square; the face maps outside it);
+    so u grows toward +x, v toward the face, and 1 uv unit of area is 1 / s^2 square metres
+    everywhere.
 
     Discretely, r is tabulated on n_phi x n_theta rays and q integrated by the trapezoid rule;
     q (not rho) is interpolated bilinearly, so each table cell's uv area is exactly the
@@ -408,8 +411,8 @@ class ScalpMap:
     ear. It is a closed curve rho_h(phi) in uv, symmetric in u.
 
     Attributes: theta (n_theta,) and phi (n_phi,) table knots in radians; r (n_phi, n_theta)
-    ray radii and q (n_phi, n_theta) rho^2, both metres; scale s (uv per metre of rho); centre
-    (3,) the cranium centre c.
+    ray radii and q (n_phi, n_theta) rho^2, both metres; scale s (uv per metre of rho); origin
+    (2,) the crown's uv; centre (3,) the cranium centre c.
     """
 
     def __init__(self, head: Head = CANONICAL_HEAD, *, n_theta: int = 512, n_phi: int = 256,
@@ -439,8 +442,14 @@ class ScalpMap:
         density = self.r ** 2 * np.sin(self.theta) / np.maximum(cos_alpha, 0.1)
         steps = 0.5 * (density[:, 1:] + density[:, :-1]) * np.diff(self.theta)
         self.q = 2.0 * np.concatenate([np.zeros((n_phi, 1)), np.cumsum(steps, axis=1)], axis=1)
-        self.scale = 0.5 / float(np.sqrt(self.q[:, -1].max()))  # s: uv per metre of rho
         self._hairline_q = self._tabulate_hairline(points, hairline, ear_clearance)  # (n_phi,)
+        # Fit the scalp (not the whole cap) into the unit square: the model's uv grids then
+        # spend 3/4 of their cells on skin that grows hair instead of under a third.
+        rho = np.sqrt(self._hairline_q)
+        x, y = rho * np.cos(self.phi), rho * np.sin(self.phi)
+        self.scale = (1 - 2 * UV_MARGIN) / max(np.ptp(x), np.ptp(y))  # s: uv per metre of rho
+        # u = 0.5 on the symmetry plane exactly (mirroring maps u to 1 - u); v centres the scalp.
+        self.origin = np.array([0.5, 0.5 - self.scale * (y.max() + y.min()) / 2])
 
     # ------------------------------------------------------------------ forward and inverse
     @property
@@ -458,7 +467,7 @@ class ScalpMap:
         theta = np.arccos(np.clip(d[:, 1] / np.maximum(np.linalg.norm(d, axis=1), 1e-300), -1, 1))
         phi = np.arctan2(d[:, 2], d[:, 0])
         rho = np.sqrt(self._lookup(self.q, theta, phi))
-        return 0.5 + self.scale * rho[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
+        return self._uv(rho, phi)
 
     def from_uv(self, uv) -> ScalpPoints:
         """Surface points and normals of (M, 2) uv; the exact inverse of `to_uv`.
@@ -496,7 +505,7 @@ class ScalpMap:
         """(n_phi + 1, 2) float64 closed polyline of the hairline in uv."""
         rho = np.sqrt(np.append(self._hairline_q, self._hairline_q[0]))
         phi = np.append(self.phi, self.phi[0] + 2 * np.pi)
-        return 0.5 + self.scale * rho[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
+        return self._uv(rho, phi)
 
     # ------------------------------------------------------------------ distortion
     def area_distortion(self, grid: int = 64, *, sub: int = 4,
@@ -631,9 +640,13 @@ class ScalpMap:
         f_lo, f_hi = f(lo, everyone), f(hi, everyone)
         return _illinois(f, lo, hi, f_lo, f_hi)
 
+    def _uv(self, rho: np.ndarray, phi: np.ndarray) -> np.ndarray:
+        """(M, 2) uv of polar coordinates rho (metres) and phi."""
+        return self.origin + self.scale * rho[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
+
     def _polar(self, uv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(M,) phi and q = rho^2 of uv."""
-        d = (uv - 0.5) / self.scale
+        d = (uv - self.origin) / self.scale
         return np.arctan2(d[:, 1], d[:, 0]), d[:, 0] ** 2 + d[:, 1] ** 2
 
     def _phi_weights(self, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
