@@ -1,0 +1,284 @@
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from tress.models import CONFIGS, HairModel, ModelConfig, count_parameters, get_config
+from tress.models.curl_vae import CurlVAE
+from tress.models.densify import Densifier, nearest_guide_copy
+from tress.models.guide_vae import GuideVAE
+from tress.models.layers import DepthToSpace, cell_index, sample_grid, scatter_mean
+from tress.models.losses import density_loss, kl_divergence, root_histogram
+from tress.models.sample import generate, sample_roots
+from tress.models.strand import StrandDecoder, StrandEncoder
+from tress.samples import sample_hairstyle
+from tress.spectral import decompose
+
+SMALL = CONFIGS["small"]
+G, D = 64, 64
+
+
+def make_batch(b: int = 2, g: int = G, d: int = D, seed: int = 0) -> dict[str, torch.Tensor]:
+    """A loader-shaped batch from sample hairstyles (odd rows curly); guides drawn at random."""
+    items = []
+    for i in range(b):
+        spectrum = decompose(sample_hairstyle(g + d, seed=seed + i, curl_radius=0.008 * (i % 2)))
+        guides, dense = np.arange(g), np.arange(g, g + d)
+        items.append({
+            "guide_uv": spectrum.root_uv[guides], "guide_root": spectrum.root[guides],
+            "guide_low": spectrum.low[guides],
+            "dense_uv": spectrum.root_uv[dense], "dense_root": spectrum.root[dense],
+            "dense_low": spectrum.low[dense], "dense_high": spectrum.high[dense],
+        })
+    return {k: torch.from_numpy(np.stack([item[k] for item in items])) for k in items[0]}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def one_thread():
+    """These tensors are small: one thread is as fast, and two threads on a shared 2-core
+    machine slow down many times over when another process holds a core."""
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)
+
+
+@pytest.fixture(scope="module")
+def batch():
+    return make_batch()
+
+
+@pytest.fixture(scope="module")
+def model():
+    torch.manual_seed(0)
+    return HairModel("small").eval()
+
+
+def test_batch_is_float32_in_loader_shapes(batch):
+    assert batch["guide_low"].shape == (2, G, 16, 3) and batch["dense_high"].shape == (2, D, 32, 3)
+    assert all(v.dtype == torch.float32 for v in batch.values())
+    assert batch["guide_uv"].min() >= 0 and batch["guide_uv"].max() <= 1
+
+
+# -- shapes of every module
+
+
+@pytest.mark.parametrize("length", [16, 32])
+def test_strand_codec_shapes(length):
+    torch.manual_seed(0)
+    encoder, decoder = StrandEncoder(length, 16, 32), StrandDecoder(length, 16, 32, 48)
+    assert encoder(torch.randn(2, 5, length, 3)).shape == (2, 5, 32)
+    assert decoder(torch.randn(2, 5, 48)).shape == (2, 5, length, 3)
+
+
+def test_depth_to_space_1d_uses_pixel_shuffle_order():
+    x = torch.arange(2 * 6 * 3, dtype=torch.float32).view(2, 6, 3)  # (N, C r, L), r = 2
+    y = DepthToSpace(2)(x)
+    assert y.shape == (2, 3, 6)
+    assert torch.equal(y[:, 1, 2 * 1 + 1], x[:, 1 * 2 + 1, 1])  # channel c r + i -> l r + i
+
+
+def test_guide_vae_shapes(batch, model):
+    cfg = SMALL
+    vae: GuideVAE = model.guides
+    guide_roots = model.roots(batch["guide_uv"], batch["guide_root"])
+    mu, logvar = vae.encode(guide_roots, batch["guide_low"], batch["dense_uv"], batch["dense_low"])
+    assert mu.shape == logvar.shape == (2, cfg.latent)
+    field, density = vae.decode(mu)
+    assert field.grid.shape == (2, cfg.conv_widths[0], cfg.grid, cfg.grid)
+    assert field.context.shape == (2, cfg.point_widths[-1])
+    assert density.shape == (2, 2, cfg.grid, cfg.grid)
+    features = vae.local_features(field, guide_roots)
+    assert features.shape == (2, G, cfg.local_features)
+    curves = vae.curves(features)
+    assert curves.shape == (2, G, 16, 3)
+    assert torch.all(curves[:, :, 0] == 0)  # root-centred exactly
+
+
+def test_densifier_and_curl_vae_shapes(batch, model):
+    cfg = SMALL
+    points = torch.randn(2, G, cfg.point_widths[0])
+    dense = Densifier(cfg.point_widths[0], cfg.message_width, cfg.neighbours, cfg.distance_eps)
+    assert dense(batch["dense_uv"], batch["guide_uv"], points).shape == (2, D, cfg.point_widths[0])
+    few = dense(batch["dense_uv"], batch["guide_uv"][:, :3], points[:, :3])  # fewer guides than 8
+    assert few.shape == (2, D, cfg.point_widths[0]) and torch.isfinite(few).all()
+
+    curls: CurlVAE = model.curls
+    roots = model.roots(batch["dense_uv"], batch["dense_root"])
+    local, z = torch.randn(2, D, cfg.local_features), torch.randn(2, cfg.latent)
+    mu, logvar = curls.encode(batch["dense_high"], roots, local, z)
+    assert mu.shape == logvar.shape == (2, cfg.curl_latent)
+    assert curls.decode(mu, z, roots, local).shape == (2, D, 32, 3)
+
+
+def test_hair_model_forward_shapes_and_losses(batch, model):
+    out = model(batch)
+    recon, losses = out.recon, out.losses
+    assert recon.guide_low.shape == (2, G, 16, 3) and recon.dense_low.shape == (2, D, 16, 3)
+    assert recon.dense_high.shape == (2, D, 32, 3)
+    assert recon.density.shape == (2, 2, SMALL.grid, SMALL.grid)
+    assert recon.mu.shape == (2, SMALL.latent) and recon.curl_mu.shape == (2, SMALL.curl_latent)
+    terms = losses.floats()
+    assert set(terms) == {"guide_curve", "guide_derivative", "guide_density", "guide_kl",
+                          "dense_curve", "dense_derivative", "dense_density", "curl_l1", "curl_kl",
+                          "total"}
+    assert all(math.isfinite(v) for v in terms.values())
+    assert all(p.dtype == torch.float32 for p in model.parameters())
+
+
+def test_generate_shapes_and_determinism(model):
+    z = torch.randn(2, SMALL.latent, generator=torch.Generator().manual_seed(3))
+    a = generate(model, z, 40, 100, torch.Generator().manual_seed(7))
+    b = generate(model, z, 40, 100, torch.Generator().manual_seed(7))
+    assert a.guide_uv.shape == (2, 40, 2) and a.guide_root.shape == (2, 40, 3)
+    assert a.guide_low.shape == (2, 40, 16, 3)
+    assert a.dense_root.shape == (2, 100, 3) and a.dense_low.shape == (2, 100, 16, 3)
+    assert a.dense_high.shape == (2, 100, 32, 3)
+    for name in ("guide_uv", "guide_low", "dense_uv", "dense_low", "dense_high"):
+        assert torch.equal(getattr(a, name), getattr(b, name))
+    assert a.dense_uv.min() >= 0 and a.dense_uv.max() <= 1
+    assert (a.guide_root[..., 1] > 1.5).all()  # on the scalp, not at the origin
+
+
+# -- structure
+
+
+def test_guide_branch_is_permutation_equivariant(batch, model):
+    perm = torch.randperm(G, generator=torch.Generator().manual_seed(1))
+    shuffled = dict(batch)
+    for key in ("guide_uv", "guide_root", "guide_low"):
+        shuffled[key] = batch[key][:, perm]
+    with torch.no_grad():
+        a, b = model(batch).recon, model(shuffled).recon
+    torch.testing.assert_close(b.mu, a.mu, atol=1e-5, rtol=0)
+    torch.testing.assert_close(b.logvar, a.logvar, atol=1e-5, rtol=0)
+    torch.testing.assert_close(b.guide_low, a.guide_low[:, perm], atol=1e-5, rtol=0)
+    torch.testing.assert_close(b.dense_low, a.dense_low, atol=1e-5, rtol=0)
+
+
+def test_a_root_decodes_the_same_alone_or_among_a_thousand(batch, model):
+    gen = torch.Generator().manual_seed(2)
+    with torch.no_grad():
+        z = model.encode(batch)[0]
+        field, _ = model.decode(z)
+        guide_roots = model.roots(batch["guide_uv"], batch["guide_root"])
+        guide_features = model.guide_features(field, guide_roots)
+        crowd = torch.cat([guide_roots[:, :1], guide_roots[:, :1] + 0.05 * torch.randn(2, 1000, 5, generator=gen)], 1)
+        alone = model.curves(model.guide_features(field, crowd[:, :1]))
+        among = model.curves(model.guide_features(field, crowd))[:, :1]
+        torch.testing.assert_close(alone, among, atol=1e-5, rtol=0)
+
+        dense = lambda roots: model.curves(  # noqa: E731
+            model.dense_features(field, roots, batch["guide_uv"], guide_features))
+        torch.testing.assert_close(dense(crowd[:, :1]), dense(crowd)[:, :1], atol=1e-5, rtol=0)
+
+
+def test_nearest_guide_copy_copies_the_nearest_curve(batch):
+    query = batch["guide_uv"][:, [5, 9]] + 1e-4
+    copied = nearest_guide_copy(query, batch["guide_uv"], batch["guide_low"])
+    assert copied.shape == (2, 2, 16, 3)
+    assert torch.equal(copied, batch["guide_low"][:, [5, 9]])
+
+
+def test_scatter_mean_averages_per_cell_and_marks_occupancy():
+    uv = torch.tensor([[[0.1, 0.1], [0.12, 0.11], [0.9, 0.6]]])  # two in cell (0, 0) of a 4x4
+    values = torch.tensor([[[1.0], [3.0], [5.0]]])
+    grid = scatter_mean(values, uv, 4)  # (1, 2, 4, 4)
+    assert grid[0, 0, 0, 0] == 2.0 and grid[0, 0, 2, 3] == 5.0  # row v = 2, column u = 3
+    assert grid[0, 1].sum() == 2 and grid[0, 0].sum() == 7.0
+    assert cell_index(uv, 4).tolist() == [[0, 0, 11]]
+    # bilinear sampling at a cell centre returns that cell's value
+    assert sample_grid(grid, torch.tensor([[[0.875, 0.625]]]))[0, 0, 0] == 5.0
+
+
+# -- losses
+
+
+def test_kl_is_zero_at_the_prior_and_positive_elsewhere():
+    zeros = torch.zeros(3, 16)
+    assert kl_divergence(zeros, zeros) == 0
+    assert kl_divergence(zeros + 0.5, zeros) > 0 and kl_divergence(zeros, zeros - 1) > 0
+
+
+def test_density_loss_is_zero_for_the_true_histogram(batch):
+    p = root_histogram(batch["guide_uv"], 16)
+    assert torch.allclose(p.sum(-1), torch.ones(2))
+    perfect = torch.log(p + 1e-12).view(2, 16, 16)
+    assert density_loss(perfect, batch["guide_uv"]) < 1e-6
+    assert density_loss(torch.zeros(2, 16, 16), batch["guide_uv"]) > 0.5
+
+
+def test_thirty_adam_steps_halve_the_loss(batch):
+    torch.manual_seed(0)
+    model = HairModel("small").train()
+    optimiser = torch.optim.Adam(model.parameters(), lr=1e-3)
+    losses = []
+    for _ in range(30):
+        total = model(batch).losses.total
+        assert torch.isfinite(total)
+        optimiser.zero_grad()
+        total.backward()
+        optimiser.step()
+        losses.append(total.item())
+    assert losses[-1] < 0.5 * losses[0], losses
+
+
+# -- root sampling
+
+
+def test_root_sampling_only_uses_cells_with_probability():
+    probs = torch.zeros(1, 8, 8)
+    probs[0, 2, 5], probs[0, 6, 1], probs[0, 7, 7] = 0.7, 0.2, 0.1  # (row v, column u)
+    uv = sample_roots(probs, 20_000, generator=torch.Generator().manual_seed(0))
+    assert uv.shape == (1, 20_000, 2) and uv.dtype == torch.float32
+    cells = cell_index(uv, 8)[0]
+    counts = torch.bincount(cells, minlength=64).double() / cells.numel()
+    torch.testing.assert_close(counts, probs.flatten().double(), atol=0.015, rtol=0)
+    assert set(cells.unique().tolist()) == {2 * 8 + 5, 6 * 8 + 1, 7 * 8 + 7}
+
+
+def test_root_sampling_from_a_peaked_map_and_explicit_uniforms():
+    logits = torch.full((2, 16, 16), -30.0)
+    logits[0, 3, 4] = logits[1, 10, 12] = 10.0
+    uv = sample_roots(torch.softmax(logits.flatten(1), -1).view(2, 16, 16), 500,
+                      generator=torch.Generator().manual_seed(1))
+    assert (cell_index(uv, 16)[0] == 3 * 16 + 4).all() and (cell_index(uv, 16)[1] == 10 * 16 + 12).all()
+    # uniform within the cell: u, v cover the cell's width
+    u = uv[0, :, 0] * 16 - 4
+    assert u.min() < 0.05 and u.max() > 0.95
+    # explicit uniforms: cell by inverse cdf, then the position inside it; even a first
+    # uniform of 1 (outside [0, 1)) stays in the last cell that has probability
+    probs = torch.tensor([[[0.0, 1.0], [0.0, 1.0]]])  # cells 1 and 3 each 1/2
+    uniform = torch.tensor([[[0.0, 0.5, 0.5], [0.49, 0.0, 0.0], [0.5, 0.25, 0.75], [1.0, 0.5, 0.5]]],
+                           dtype=torch.float64)
+    uv = sample_roots(probs, uniform=uniform)
+    expected = torch.tensor([[[0.75, 0.25], [0.5, 0.0], [0.625, 0.875], [0.75, 0.75]]])
+    torch.testing.assert_close(uv, expected)
+
+
+# -- configurations
+
+
+def test_configs_and_parameter_counts():
+    assert CONFIGS["paper"].grid == 64 and CONFIGS["paper"].latent == 1024
+    assert CONFIGS["paper"].conv_widths == (32, 64, 128, 256, 256)
+    assert CONFIGS["paper"].point_widths == (32, 32, 64, 128)
+    assert get_config("small") is SMALL
+    with pytest.raises(NotImplementedError, match="reserved"):
+        get_config("grid-baseline")
+    with pytest.raises(ValueError, match="2 x 2"):
+        ModelConfig(grid=48)
+    with pytest.raises(ValueError, match="multiple of 8"):
+        ModelConfig(strand_code=20)
+    torch.manual_seed(0)
+    small, paper = count_parameters(HairModel("small")), count_parameters(HairModel("paper"))
+    assert 1e6 < small < paper
+
+
+def test_seeded_models_are_identical():
+    torch.manual_seed(5)
+    a = HairModel("small")
+    torch.manual_seed(5)
+    b = HairModel("small")
+    assert all(torch.equal(p, q) for p, q in zip(a.parameters(), b.parameters()))

@@ -1,0 +1,99 @@
+"""Model configurations: every size the networks use, and why.
+
+`paper` has the sizes of the paper's appendix D. `small` keeps the architecture and shrinks the
+grids and the conv widths so a training step (batch 4, 512 guides + 512 dense strands) runs well
+under a second on a 2-core CPU (docs/model.md has the measured figures).
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+from tress.models.layers import GROUPS
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    # -- representation (docs/representation.md): what the codecs read
+    low_points: int = 16  # points of the low-pass curve l^L (2 x 8 DCT coefficients)
+    high_coeffs: int = 32  # curl DCT coefficients l~^H, [8, 40)
+
+    # -- 1D strand codecs (appendix D): 16 -> 8 -> 4 (curl: 32 -> 16 -> 8 -> 4), then two linears
+    strand_channels: int = 16  # "the dimension of the latent feature is 16"
+    strand_code: int = 32  # "two fully connected layers ... to 32"
+    curl_channels: int = 16  # the curl codec is the same module with one more block
+    curl_code: int = 32
+
+    # -- guide VAE (appendix D)
+    grid: int = 64  # W = H = 64 uv grid; must be 2 * 2^len(conv_widths)
+    conv_widths: tuple[int, ...] = (32, 64, 128, 256, 256)  # five blocks, 64 -> 2; 2x2x256 = 1024
+    point_widths: tuple[int, ...] = (32, 32, 64, 128)  # PointNet blocks; decoder reverses them
+    latent: int = 1024  # z, the guide latent
+
+    # -- densification (section 3.2, appendix D)
+    neighbours: int = 8  # nearest guides in uv a query gathers
+    message_width: int = 32  # hidden width of the two-layer message MLP
+    distance_eps: float = 1e-6  # uv distance added before 1/d: a query on a guide gets ~all weight
+
+    # -- curl VAE (section 3.3): the guide VAE's architecture on l~^H, conditioned
+    curl_grid: int = 64
+    curl_conv_widths: tuple[int, ...] = (32, 64, 128, 256, 256)
+    curl_point_widths: tuple[int, ...] = (32, 32, 64, 128)
+    curl_latent: int = 256  # the paper gives no size; curl detail is mostly local (carried by the
+    #   dense strands' features), so a latent a quarter of the guide latent's is ample
+
+    # -- units: the networks see numbers of order 1, inputs and outputs stay in metres
+    low_scale: float = 10.0  # low curves in decimetres (std ~0.07 m in the synthetic set -> ~0.7)
+    high_scale: float = 100.0  # curl coefficients x 100 (std ~0.003 on curly styles -> ~0.3)
+    root_centre: tuple[float, float, float] = (0.0, 1.8, -0.025)  # mean root, metres
+    root_scale: float = 10.0  # (root - centre) x 10: roots span about +-1.2
+
+    # -- loss weights (appendix D; KL weights are ours, see docs/model.md)
+    kl_weight: float = 1e-4  # on the guide KL, summed over the latent, mean over the batch
+    curl_kl_weight: float = 1e-4  # the same for the curl latent
+    dense_weight: float = 0.1  # "a discounting weight of 0.1" on the densification terms
+    density_weight: float = 1.0  # on both root-density terms (the dense one also x dense_weight)
+
+    def __post_init__(self) -> None:
+        for name, grid, widths in (("grid", self.grid, self.conv_widths),
+                                   ("curl_grid", self.curl_grid, self.curl_conv_widths)):
+            if grid != 2 * 2 ** len(widths):
+                raise ValueError(f"{name}={grid} must be 2 * 2^(number of conv blocks) = "
+                                 f"{2 * 2 ** len(widths)}: the conv branch ends at 2 x 2")
+        widths = (self.strand_channels, self.strand_code, self.curl_channels, self.curl_code,
+                  self.message_width, *self.conv_widths, *self.point_widths,
+                  *self.curl_conv_widths, *self.curl_point_widths)
+        if any(w % GROUPS for w in widths):
+            raise ValueError(f"Every width must be a multiple of {GROUPS} (GroupNorm groups)")
+
+    @property
+    def local_features(self) -> int:
+        """Width of a strand's local feature: grid feature + point feature."""
+        return self.conv_widths[0] + self.point_widths[0]
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+PAPER = ModelConfig()
+
+# Conv branches at 32 x 32 with a quarter of the widths (the 2D convs are most of the paper
+# model's compute and parameters); 2 x 2 x 64 = 256 latent. Codecs, point branches and the
+# message MLP keep the paper's widths: they are cheap, and point-wise GroupNorm needs at least
+# 4 channels a group to keep the features' shape.
+SMALL = ModelConfig(
+    grid=32, conv_widths=(16, 32, 64, 64), latent=256,
+    curl_grid=32, curl_conv_widths=(16, 32, 64, 64), curl_latent=64,
+)
+
+CONFIGS: dict[str, ModelConfig] = {"paper": PAPER, "small": SMALL}
+
+# Names taken for configurations a later issue builds.
+RESERVED = {"grid-baseline": "the UV-grid guide baseline (paper Table 3), a later issue"}
+
+
+def get_config(name: str) -> ModelConfig:
+    if name in RESERVED:
+        raise NotImplementedError(f"config {name!r} is reserved: {RESERVED[name]}")
+    if name not in CONFIGS:
+        raise KeyError(f"Unknown model config {name!r}; known: {sorted(CONFIGS)}")
+    return CONFIGS[name]

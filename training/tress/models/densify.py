@@ -1,0 +1,63 @@
+"""Densification (paper section 3.2): strands at any query roots from the guides.
+
+A query root r_i gathers the point features h_j of its K nearest guides in uv by one
+message-passing step,
+
+    h_i = 1/|N| sum_j w_j (MLP(r_i, r_j - r_i, h_j) + h_j),
+    w_j = (1 / (|r_j - r_i| + eps)) / sum_j' (1 / (|r_j' - r_i| + eps)),
+
+with a two-layer MLP. Next to the bilinear grid feature at r_i this is the query's local feature,
+which the guide VAE's strand decoder turns into a curve. Each query is computed on its own, so
+any number of strands at any density. Also here: the nearest-guide copy baseline (Table 3).
+"""
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from tress.models.layers import MLP
+
+
+def nearest_guides(query_uv: torch.Tensor, guide_uv: torch.Tensor, k: int
+                   ) -> tuple[torch.Tensor, torch.Tensor]:
+    """(B, Q, 2) queries, (B, G, 2) guides -> uv distances and indices (B, Q, min(k, G)),
+    nearest first. Distances are computed directly (not by the |a|^2 + |b|^2 - 2ab expansion,
+    which rounds differently with the number of queries)."""
+    dist = torch.cdist(query_uv, guide_uv, compute_mode="donot_use_mm_for_euclid_dist")  # (B, Q, G)
+    return dist.topk(min(k, guide_uv.shape[1]), dim=-1, largest=False)
+
+
+def _gather(values: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
+    """(B, G, C) values at (B, Q, K) indices -> (B, Q, K, C)."""
+    b, g, _ = values.shape
+    flat = index + g * torch.arange(b, device=index.device)[:, None, None]
+    return values.flatten(0, 1)[flat]
+
+
+class Densifier(nn.Module):
+    """(query uv, guide uv, guide point features) -> query point features (B, Q, C_p)."""
+
+    def __init__(self, point_features: int, width: int, neighbours: int, eps: float) -> None:
+        super().__init__()
+        self.neighbours, self.eps = neighbours, eps
+        self.message = MLP([2 + 2 + point_features, width, point_features])
+
+    def forward(self, query_uv: torch.Tensor, guide_uv: torch.Tensor,
+                guide_points: torch.Tensor) -> torch.Tensor:
+        dist, near = nearest_guides(query_uv, guide_uv, self.neighbours)  # (B, Q, K)
+        h = _gather(guide_points, near)  # (B, Q, K, C_p)
+        offset = _gather(guide_uv, near) - query_uv[:, :, None]  # (B, Q, K, 2), r_j - r_i
+        inverse = 1.0 / (dist + self.eps)
+        w = inverse / inverse.sum(-1, keepdim=True)  # (B, Q, K)
+        r_i = query_uv[:, :, None].expand_as(offset)
+        messages = self.message(torch.cat([r_i, offset, h], -1)) + h  # (B, Q, K, C_p)
+        return (w[..., None] * messages).sum(2) / near.shape[-1]
+
+
+def nearest_guide_copy(query_uv: torch.Tensor, guide_uv: torch.Tensor,
+                       guide_low: torch.Tensor) -> torch.Tensor:
+    """The baseline: each query gets its nearest guide's root-centred low curve (translated to
+    the query's root when composed). (B, Q, 2), (B, G, 2), (B, G, P, 3) -> (B, Q, P, 3)."""
+    _, near = nearest_guides(query_uv, guide_uv, 1)  # (B, Q, 1)
+    b, g = guide_low.shape[:2]
+    return _gather(guide_low.reshape(b, g, -1), near)[:, :, 0].view(*near.shape[:2], *guide_low.shape[2:])

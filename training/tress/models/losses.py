@@ -1,0 +1,76 @@
+"""Training losses (appendix D, "Loss functions"), in model units.
+
+Guides: MSE on the low-pass curve and on its derivative along the P points, the root-density term
+and the KL of the guide latent. Densification, weighted 0.1: the same curve, derivative and density
+terms for the dense strands. Curls: L1 on the DCT coefficients and the KL of the curl latent.
+
+The density term compares the softmax over the H x W cells of a density map with the normalised
+histogram p of the true roots: the cross-entropy -sum p log q minus the histogram's own entropy,
+i.e. KL(p || q). It has the cross-entropy's gradient, and is 0 for a perfect map, so the figure
+reads as an error (the plain cross-entropy of a 512-root histogram never drops below ~6 nats).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import torch
+import torch.nn.functional as F
+
+from tress.models.layers import cell_index
+
+
+def curve_losses(pred: torch.Tensor, true: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """(..., P, 3) curves -> (MSE, MSE of the derivative l(t + 1) - l(t)), means over elements."""
+    derivative = lambda c: c[..., 1:, :] - c[..., :-1, :]  # noqa: E731
+    return F.mse_loss(pred, true), F.mse_loss(derivative(pred), derivative(true))
+
+
+def root_histogram(uv: torch.Tensor, size: int) -> torch.Tensor:
+    """(B, N, 2) roots -> (B, size * size) fraction of the roots in each cell (flat v * size + u)."""
+    b, n, _ = uv.shape
+    counts = uv.new_zeros(b, size * size).scatter_add_(1, cell_index(uv, size), uv.new_ones(b, n))
+    return counts / n
+
+
+def density_loss(logits: torch.Tensor, uv: torch.Tensor) -> torch.Tensor:
+    """(B, H, W) density logits against the (B, N, 2) true roots: KL(histogram || softmax),
+    mean over the batch."""
+    log_q = F.log_softmax(logits.flatten(1), -1)  # (B, H W)
+    p = root_histogram(uv, logits.shape[-1])
+    return (torch.special.xlogy(p, p) - p * log_q).sum(-1).mean()
+
+
+def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
+    """KL(N(mu, exp(logvar)) || N(0, I)) of (B, Z) posteriors: summed over Z, mean over B."""
+    return (-0.5 * (1 + logvar - mu ** 2 - logvar.exp()).sum(-1)).mean()
+
+
+@dataclass
+class Losses:
+    """Every term, unweighted, and the weighted total (all 0-d tensors)."""
+
+    guide_curve: torch.Tensor
+    guide_derivative: torch.Tensor
+    guide_density: torch.Tensor
+    guide_kl: torch.Tensor
+    dense_curve: torch.Tensor
+    dense_derivative: torch.Tensor
+    dense_density: torch.Tensor
+    curl_l1: torch.Tensor
+    curl_kl: torch.Tensor
+    total: torch.Tensor
+
+    def floats(self) -> dict[str, float]:
+        """The terms as Python floats, for logs."""
+        return {f.name: float(getattr(self, f.name).detach()) for f in fields(self)}
+
+
+def weighted_total(terms: dict[str, torch.Tensor], *, kl_weight: float, curl_kl_weight: float,
+                   dense_weight: float, density_weight: float) -> Losses:
+    """The terms above (all but `total`) -> Losses with the appendix-D weighting."""
+    total = (terms["guide_curve"] + terms["guide_derivative"]
+             + density_weight * terms["guide_density"] + kl_weight * terms["guide_kl"]
+             + dense_weight * (terms["dense_curve"] + terms["dense_derivative"]
+                               + density_weight * terms["dense_density"])
+             + terms["curl_l1"] + curl_kl_weight * terms["curl_kl"])
+    return Losses(**terms, total=total)

@@ -1,0 +1,98 @@
+"""Inference: roots from density maps, and the whole generation path (design map, "Generation").
+
+    z -> decode -> density maps + feature field
+      -> n_guides roots from the guide map -> guide curves
+      -> n_dense roots from the dense map  -> densified curves
+      -> z_curl -> curl coefficients l~^H
+
+Randomness comes only from the arguments: a torch.Generator, or explicit uniforms for the roots
+and an explicit curl latent, so a specified PRNG (the one the browser shares) can drive it later.
+With a generator, draws happen in this order: guide-root uniforms (B, n_guides, 3), dense-root
+uniforms (B, n_dense, 3), then the curl latent (B, Z_c) if none is given.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from tress.models.hair import HairModel
+
+
+def sample_roots(probs: torch.Tensor, n: int | None = None, *,
+                 generator: torch.Generator | None = None,
+                 uniform: torch.Tensor | None = None) -> torch.Tensor:
+    """Roots from (B, H, W) cell weights (non-negative, any total): (B, n, 2) float32 uv.
+
+    Each root takes three uniforms in [0, 1): the first picks a cell by the inverse of the
+    cumulative distribution over the flat cells (row-major, v * W + u, in float64), the other two
+    place the root uniformly inside the cell (u, then v). Cells of weight 0 are never picked.
+    uniform: (B, n, 3) to use instead of drawing from `generator`.
+    """
+    b, h, w = probs.shape
+    if uniform is None:
+        if n is None:
+            raise ValueError("Give n (with an optional generator) or the uniforms")
+        uniform = torch.rand(b, n, 3, generator=generator, dtype=torch.float64, device=probs.device)
+    weights = probs.detach().reshape(b, h * w).to(torch.float64)
+    if (weights < 0).any() or not (weights.sum(-1) > 0).all():
+        raise ValueError("Density weights must be non-negative with a positive total per map")
+    cdf = weights.cumsum(-1)  # (B, H W)
+    target = uniform[..., 0].to(torch.float64) * cdf[:, -1:]  # (B, n)
+    cell = torch.searchsorted(cdf, target, right=True)  # first cell whose cdf exceeds the target
+    last = torch.where(weights > 0, torch.arange(h * w, device=probs.device), 0).amax(-1)  # (B,)
+    cell = torch.minimum(cell, last[:, None])  # only a target rounded up to the total lands past it
+    col, row = cell % w, cell // w
+    uv = torch.stack([(col + uniform[..., 1]) / w, (row + uniform[..., 2]) / h], -1)
+    return uv.to(torch.float32)
+
+
+def scalp_points(uv: torch.Tensor, scalp=None) -> torch.Tensor:
+    """(B, N, 2) uv -> (B, N, 3) float32 points on the scalp (tress.head.ScalpMap.from_uv; uv
+    outside the cap maps onto its rim)."""
+    if scalp is None:
+        from tress.head import canonical_scalp
+
+        scalp = canonical_scalp()
+    points = scalp.from_uv(uv.reshape(-1, 2).detach().cpu().double().numpy()).points
+    return torch.from_numpy(points.astype(np.float32)).to(uv.device).view(*uv.shape[:-1], 3)
+
+
+@dataclass
+class Generated:
+    """A generated hairstyle per batch row, in dataset units."""
+
+    guide_uv: torch.Tensor  # (B, n_guides, 2)
+    guide_root: torch.Tensor  # (B, n_guides, 3) metres
+    guide_low: torch.Tensor  # (B, n_guides, 16, 3) metres, root-centred
+    dense_uv: torch.Tensor  # (B, n_dense, 2)
+    dense_root: torch.Tensor  # (B, n_dense, 3)
+    dense_low: torch.Tensor  # (B, n_dense, 16, 3)
+    dense_high: torch.Tensor  # (B, n_dense, 32, 3) curl DCT coefficients
+
+
+@torch.no_grad()
+def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
+             generator: torch.Generator | None = None, *, z_curl: torch.Tensor | None = None,
+             guide_uniform: torch.Tensor | None = None, dense_uniform: torch.Tensor | None = None,
+             scalp=None) -> Generated:
+    """Hairstyles from (B, Z) guide latents (z ~ N(0, I) for new ones).
+
+    guide_uniform (B, n_guides, 3), dense_uniform (B, n_dense, 3) and z_curl (B, Z_c) replace
+    the generator's draws where given.
+    """
+    field, density = model.decode(z)
+    probs = torch.softmax(density.flatten(2), -1).view_as(density)  # (B, 2, H, W)
+    guide_uv = sample_roots(probs[:, 0], n_guides, generator=generator, uniform=guide_uniform)
+    dense_uv = sample_roots(probs[:, 1], n_dense, generator=generator, uniform=dense_uniform)
+    guide_root, dense_root = scalp_points(guide_uv, scalp), scalp_points(dense_uv, scalp)
+
+    guide_roots, dense_roots = model.roots(guide_uv, guide_root), model.roots(dense_uv, dense_root)
+    guide_features = model.guide_features(field, guide_roots)
+    dense_features = model.dense_features(field, dense_roots, guide_uv, guide_features)
+    if z_curl is None:
+        z_curl = torch.randn(z.shape[0], model.cfg.curl_latent, generator=generator, device=z.device)
+    dense_high = model.curl_decode(z_curl, z, dense_roots, dense_features)
+    return Generated(guide_uv, guide_root, model.curves(guide_features), dense_uv, dense_root,
+                     model.curves(dense_features), dense_high)
