@@ -89,3 +89,29 @@ def test_head_writes_an_obj_mesh(tmp_path, capsys):
     text = out.read_text()
     assert text.count("\nv ") + text.startswith("v ") >= report["vertices"] > 1000
     assert report["faces"] > 1000
+
+
+def test_synth_lists_styles_and_writes_any_format(tmp_path, capsys):
+    styles = _json(capsys, ["synth", "--list-styles"])["styles"]
+    assert {"buzz", "bob", "ponytail", "curly", "coily"} <= set(styles)
+    out = tmp_path / "wavy.hair"
+    report = _json(capsys, ["synth", "--style", "wavy", "--seed", "3", "--strands", "500",
+                            "--out", str(out)])
+    hair = formats.read(out)
+    assert hair.n_strands == report["strands"] == 500 and set(hair.counts) == {100}
+    assert main(["synth", "--style", "mohawk", "--out", str(out)]) == 1
+    assert "mohawk" in capsys.readouterr().err
+
+
+def test_render_and_dataset_gallery(tmp_path, capsys):
+    from matplotlib.image import imread
+
+    src, png = tmp_path / "bob.npz", tmp_path / "bob.png"
+    assert main(["synth", "--style", "bob", "--strands", "400", "--out", str(src)]) == 0
+    assert main(["render", str(src), "--out", str(png), "--views", "front", "side"]) == 0
+    assert imread(png).shape[:2] == (600, 1200)
+    data, sheet = tmp_path / "ds", tmp_path / "sheet.png"
+    assert main(["dataset", "build", str(data), "--count", "3", "--strands", "200", "--guides", "16",
+                 "--workers", "1"]) == 0
+    assert main(["dataset", "gallery", str(data), "--count", "3", "--columns", "3", "--out", str(sheet)]) == 0
+    assert imread(sheet).shape[1] == 3 * 300

@@ -112,6 +112,25 @@ def stage_chamfer_100k():
     return result
 
 
+def stage_synth():
+    from tress.synth import bench_styles
+
+    return bench_styles(N_STRANDS)
+
+
+def stage_dataset_item():
+    """One dataset shard: groom, decompose, 1024 k-medoids guides, save."""
+    import tempfile
+    from pathlib import Path
+
+    from tress.data.build import BuildConfig, Item, make_shard
+
+    item, result = Item(0, "medium_straight", 1, "synth"), {}
+    with tempfile.TemporaryDirectory() as tmp, _measured(result):
+        make_shard(item, BuildConfig(), Path(tmp))
+    return result
+
+
 def _run(ctx, fn, *args):
     with ctx.Pool(1) as pool:
         return pool.apply(fn, args)
@@ -131,6 +150,8 @@ def main() -> int:
         "kmedoids_sampled_100k": _run(ctx, stage_kmedoids_sampled, 100_000, 12_000),
         "chamfer_100k_x_10k": _run(ctx, stage_chamfer_100k),
     }
+    synth = _run(ctx, stage_synth)
+    r["dataset_item"] = _run(ctx, stage_dataset_item)
     full = r["kmedoids_converged"]["chamfer"]
     rows = [
         ("interpreter + numpy/scipy (baseline)", "baseline"),
@@ -141,6 +162,7 @@ def main() -> int:
         ("k-medoids sampled 5k of 10k + refine", "kmedoids_sampled_10k"),
         ("k-medoids 100k strands (sampled 12k)", "kmedoids_sampled_100k"),
         ("chamfer 100k x 10k strands", "chamfer_100k_x_10k"),
+        ("dataset shard (groom + decompose + k=1024)", "dataset_item"),
     ]
     print(f"{'stage':<42} {'seconds':>8} {'chamfer x1e-4':>14} {'vs converged':>13} "
           f"{'work MB':>8} {'peak MB':>8}")
@@ -154,6 +176,10 @@ def main() -> int:
               + (f"{(loss / full - 1) * 100:+12.2f}% " if same_set else " " * 14)
               + (f"{work:8.0f} " if work is not None else " " * 9)
               + f"{row['peak_mb']:8.0f}")
+    print(f"\ngroom one {N_STRANDS}-strand hairstyle (seconds, one process):")
+    for style, seconds in synth.items():
+        print(f"  {style:<18} {seconds:6.3f}")
+    r["synth"] = synth
     if "--json" in sys.argv:
         print(json.dumps(r, indent=2))
     return 0

@@ -28,6 +28,11 @@ def main(argv: list[str] | None = None) -> int:
     except (formats.FormatError, HairstyleError, ValueError, OSError) as error:
         print(f"tress {args.command}: {error}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        # Every long job writes whole files only (temp file, then rename): rerunning resumes.
+        print(f"tress {args.command}: interrupted; finished outputs are kept, rerun to resume",
+              file=sys.stderr)
+        return 130
     if report is not None:
         data, text = report
         print(json.dumps(data, indent=2) if getattr(args, "json", False) else text)
@@ -129,6 +134,63 @@ def _head(args):
     mesh.write_obj(args.output)
     return ({"output": str(args.output), "vertices": len(mesh.vertices), "faces": len(mesh.faces)},
             f"wrote {args.output}: {len(mesh.vertices)} vertices, {len(mesh.faces)} faces")
+
+
+def _synth(args):
+    from tress import synth
+
+    if args.list_styles:
+        styles = {name: spec.describe() for name, spec in synth.STYLES.items()}
+        text = "\n".join(f"{name:<16} {spec.get('description', '')}" for name, spec in styles.items())
+        return {"styles": styles}, text
+    if args.style is None or args.out is None:
+        raise ValueError("give --style and --out (or --list-styles)")
+    hair = synth.groom(args.style, args.seed, n_strands=args.strands)
+    formats.write(args.out, hair)
+    return ({"style": args.style, "seed": args.seed, "output": str(args.out), "strands": hair.n_strands,
+             "points": hair.n_points, "mean_length": float(hair.lengths().mean())},
+            f"wrote {args.out}: {args.style} seed {args.seed}, {hair.n_strands} strands")
+
+
+def _render(args):
+    from tress.render import render_hairstyle
+
+    hair = _read(args.file)
+    render_hairstyle(hair, args.out, views=tuple(args.views), color=args.color,
+                     max_strands=args.max_strands, title=args.file.name)
+    return {"file": str(args.file), "output": str(args.out)}, f"wrote {args.out}"
+
+
+def _dataset_build(args):
+    from tress.data.build import BuildConfig, build
+
+    config = BuildConfig(count=args.count, seed=args.seed, strands=args.strands, guides=args.guides,
+                         include=None if args.include is None else str(args.include))
+    card = build(args.out, config, workers=args.workers)
+    summary = {k: card[k] for k in ("hairstyles", "styles", "size_bytes", "float16")}
+    summary["splits"] = {s: v["count"] for s, v in card["splits"].items()}
+    text = (f"{args.out}: {card['hairstyles']} hairstyles "
+            f"({', '.join(f'{s} {n}' for s, n in summary['splits'].items())}), "
+            f"{card['size_bytes'] / 2**20:.0f} MB")
+    return summary, text
+
+
+def _dataset_gallery(args):
+    from tress.data.build import load_card
+    from tress.data.shard import Shard
+    from tress.render import contact_sheet
+    from tress.spectral import compose
+
+    card = load_card(args.dataset)
+    names = sorted(card["seeds"])
+    pick = [names[i] for i in np.linspace(0, len(names) - 1, min(args.count, len(names))).round().astype(int)]
+    items = []
+    for name in tqdm(pick, desc="gallery", unit="hairstyle", disable=None):
+        shard = Shard.load(Path(args.dataset) / "shards" / f"{name}.npz")
+        strands = compose(shard.root, shard.low.astype(np.float32), shard.high.astype(np.float32))
+        items.append((name, Hairstyle.from_dense(strands, root_uv=shard.root_uv)))
+    contact_sheet(items, args.out, columns=args.columns)
+    return {"dataset": str(args.dataset), "output": str(args.out), "hairstyles": pick}, f"wrote {args.out}"
 
 
 # ---------------------------------------------------------------------- helpers
@@ -255,6 +317,38 @@ def _parser() -> argparse.ArgumentParser:
     p = command("head", _head, "write the canonical head mesh (OBJ)")
     p.add_argument("output", type=Path)
     p.add_argument("--resolution", type=int, default=128, help="marching-cubes grid per axis")
+
+    p = command("synth", _synth, "groom a synthetic hairstyle (tress.synth)")
+    p.add_argument("--style", help="one of --list-styles")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--strands", type=int, default=10_000)
+    p.add_argument("--out", type=Path, help="output file; any writable format")
+    p.add_argument("--list-styles", action="store_true", help="list the styles and their parameters")
+    p = command("render", _render, "render a hairstyle to PNG (with the canonical head)")
+    p.add_argument("file", type=Path)
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--views", nargs="+", default=["three_quarter", "side"],
+                   choices=["front", "three_quarter", "side", "back"])
+    p.add_argument("--color", choices=["tangent", "root"], default="tangent")
+    p.add_argument("--max-strands", type=int, help="draw a seeded subset of this many strands")
+
+    dataset = command("dataset", None, "build and look at the training dataset", json_flag=False)
+    dataset_sub = dataset.add_subparsers(dest="dataset_command")
+    p = command("build", _dataset_build, "groom, decompose, choose guides, store shards (resumable)",
+                parent=dataset_sub)
+    p.add_argument("out", type=Path)
+    p.add_argument("--count", type=int, default=600, help="synthetic hairstyles")
+    p.add_argument("--workers", type=int, default=2, help="processes")
+    p.add_argument("--include", type=Path, help="a folder of hairstyle files to mix in")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--strands", type=int, default=10_000, help="strands per synthetic hairstyle")
+    p.add_argument("--guides", type=int, default=1024, help="k-medoids guides stored per hairstyle")
+    p = command("gallery", _dataset_gallery, "a contact sheet of the dataset's hairstyles",
+                parent=dataset_sub)
+    p.add_argument("dataset", type=Path)
+    p.add_argument("--count", type=int, default=24)
+    p.add_argument("--columns", type=int, default=6)
+    p.add_argument("--out", type=Path, required=True)
 
     bench = command("bench", None, "measurements on a hairstyle", json_flag=False)
     bench_sub = bench.add_subparsers(dest="bench")

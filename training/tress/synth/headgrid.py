@@ -1,0 +1,106 @@
+"""A voxel signed-distance grid of the canonical head: the collision queries of grooming.
+
+`Head.sdf` costs ~2 us a point and even `Head.field` ~0.6 us, so a 10,000 x 100 hairstyle would
+spend seconds on collision alone. The grid samples the head once per process (field at every
+node, the exact sdf on nodes near the skin) and answers by trilinear interpolation: eight
+gathers a point, with the interpolant's analytic gradient as the push-out direction.
+
+Accuracy (within 3 mm of the skin, against Head.sdf): p99 0.36 mm, max ~1 mm at the neck's
+flat bottom rim, far from any hair root. Grooming keeps hair MARGIN above the skin in the grid's
+distance, which covers that error (docs/synth.md has the measured penetration).
+"""
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+from tress.head import CANONICAL_HEAD, Head
+
+STEP = 0.004  # metres between nodes: a 0.25 s build; 3 mm nodes halve the error for a 0.75 s one
+BAND = 3 * STEP  # nodes with |field| under this get the exact sdf: every node of every cell
+# that a point within one step of the skin interpolates from (|field| <= |sdf| near the head)
+
+
+@dataclass(frozen=True)
+class HeadGrid:
+    """Signed distance sampled on a regular grid.
+
+    lo: (3,) float64 position of node (0, 0, 0); step: node spacing in metres;
+    values: (nx, ny, nz) float32 signed distance, negative inside.
+    A point outside the grid reads the value at the nearest grid point q plus |p - q|: the grid
+    pads the head by 1.5 cm, so q is outside the head and p lies beyond q, nearly along the
+    head's normal there.
+    """
+
+    lo: np.ndarray
+    step: float
+    values: np.ndarray
+
+    def distance(self, points: np.ndarray) -> np.ndarray:
+        """(M,) float32 signed distance of (M, 3) points."""
+        return self._interpolate(points, gradient=False)[0]
+
+    def distance_and_normal(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(M,) float32 signed distance and (M, 3) float32 unit outward normal."""
+        d, g = self._interpolate(points, gradient=True)
+        return d, g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12)
+
+    def nearest(self, points: np.ndarray) -> np.ndarray:
+        """(M,) float32 value of the nearest node: one gather, for culling far points.
+
+        Off the true distance by at most step * sqrt(3) / 2 (the sdf is 1-Lipschitz) plus the
+        node error.
+        """
+        shape = np.array(self.values.shape)
+        idx = np.rint((np.asarray(points, np.float32) - self.lo.astype(np.float32))
+                      / np.float32(self.step)).astype(np.int64)
+        idx = np.clip(idx, 0, shape - 1)
+        return self.values.ravel()[(idx[:, 0] * shape[1] + idx[:, 1]) * shape[2] + idx[:, 2]]
+
+    def _interpolate(self, points, gradient: bool):
+        shape = np.array(self.values.shape)
+        g = (np.asarray(points, np.float32) - self.lo.astype(np.float32)) / np.float32(self.step)
+        inside = np.clip(g, 0, shape - 1)
+        beyond = np.float32(self.step) * np.linalg.norm(g - inside, axis=1)  # (M,) past the grid
+        i = np.minimum(np.floor(inside), shape - 2).astype(np.int64)  # (M, 3) cell corner
+        fx, fy, fz = (inside - i).T  # (M,) each: position inside the cell
+        sy, sx = shape[2], shape[1] * shape[2]
+        base = (i[:, 0] * shape[1] + i[:, 1]) * shape[2] + i[:, 2]
+        v = self.values.ravel()
+        c = {(a, b, e): v[base + a * sx + b * sy + e]
+             for a in (0, 1) for b in (0, 1) for e in (0, 1)}  # the cell's 8 corner values
+        # Along z, then y, then x; the gradient differentiates the same trilinear form.
+        z00 = c[0, 0, 0] + fz * (c[0, 0, 1] - c[0, 0, 0])
+        z01 = c[0, 1, 0] + fz * (c[0, 1, 1] - c[0, 1, 0])
+        z10 = c[1, 0, 0] + fz * (c[1, 0, 1] - c[1, 0, 0])
+        z11 = c[1, 1, 0] + fz * (c[1, 1, 1] - c[1, 1, 0])
+        y0, y1 = z00 + fy * (z01 - z00), z10 + fy * (z11 - z10)
+        d = y0 + fx * (y1 - y0) + beyond
+        if not gradient:
+            return d, None
+        dz = lambda a, b: c[a, b, 1] - c[a, b, 0]  # noqa: E731
+        gz0 = dz(0, 0) + fy * (dz(0, 1) - dz(0, 0))
+        gz1 = dz(1, 0) + fy * (dz(1, 1) - dz(1, 0))
+        grad = np.column_stack([y1 - y0, (z01 - z00) + fx * ((z11 - z10) - (z01 - z00)),
+                                gz0 + fx * (gz1 - gz0)])
+        return d, grad / np.float32(self.step)
+
+
+def build_grid(head: Head = CANONICAL_HEAD, step: float = STEP) -> HeadGrid:
+    """Sample `head` over its bounds: field everywhere, exact sdf within BAND of the skin."""
+    lo, hi = head.bounds
+    counts = np.ceil((hi - lo) / step).astype(int) + 1
+    axes = [lo[i] + step * np.arange(counts[i]) for i in range(3)]
+    nodes = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    values = head.field(nodes)
+    near = np.abs(values) < BAND
+    values[near] = head.sdf(nodes[near])
+    return HeadGrid(lo, step, values.reshape(*counts).astype(np.float32))
+
+
+@functools.lru_cache(maxsize=1)
+def head_grid() -> HeadGrid:
+    """The HeadGrid of CANONICAL_HEAD, built once per process (~0.25 s)."""
+    return build_grid()

@@ -1,0 +1,82 @@
+"""Length-preserving relaxation of strands against the head: push-out and follow-the-leader.
+
+follow-the-leader (Mueller et al. 2012, "Fast simulation of inextensible hair and fur"): from
+the root outward, each point is put back at its rest distance from its (already placed)
+predecessor, in the direction it now has. One pass restores every segment length exactly and
+never moves the root, so every relaxation here ends with one.
+
+Strands are (N, P, 3) arrays; the loops run over the P points, vectorised across strands.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from tress.synth.curves import unit
+from tress.synth.headgrid import HeadGrid
+
+MARGIN = 0.001  # metres of clearance hair keeps above the skin (grid distance): lies on it,
+# not in it, and covers the grid's interpolation error (headgrid.py)
+
+
+def follow_the_leader(x: np.ndarray, rest: np.ndarray) -> None:
+    """Restore segment lengths in place. x: (N, P, 3); rest: (N,) one length per strand or
+    (N, P - 1) per segment."""
+    rest = np.asarray(rest, x.dtype)
+    rest = rest[:, None] if rest.ndim == 1 else rest  # (N, 1) or (N, P - 1)
+    for i in range(1, x.shape[1]):
+        step = x[:, i] - x[:, i - 1]  # (N, 3)
+        norm = np.sqrt(np.einsum("nc,nc->n", step, step))[:, None]
+        r = rest[:, min(i - 1, rest.shape[1] - 1), None]
+        # A zero step (coincident points) has no direction: it keeps the predecessor's offset.
+        x[:, i] = x[:, i - 1] + step * (r / np.maximum(norm, 1e-12))
+
+
+def push_out(points: np.ndarray, grid: HeadGrid, clearance, trigger=None) -> np.ndarray:
+    """(M,) bool: which of the (M, 3) points were moved (in place) out along the head normal to
+    `clearance` (scalar or (M,)) metres above the skin: those closer than `trigger` (default:
+    the clearance itself)."""
+    d, n = grid.distance_and_normal(points)
+    clearance = np.broadcast_to(np.asarray(clearance, d.dtype), d.shape)
+    inside = d < (clearance if trigger is None else trigger)
+    points[inside] += ((clearance - d)[inside])[:, None] * n[inside]
+    return inside
+
+
+def place(prev: np.ndarray, q: np.ndarray, rest: np.ndarray, grid: HeadGrid, clearance,
+          trigger=None) -> np.ndarray:
+    """(M, 3) next points of M strands: the proposals q pushed out of the head (push_out) and
+    put back at `rest` (M, 1) from their predecessors prev, twice (the length restore can dip a
+    point back in a little). Done point after point from the root, this is follow-the-leader
+    with collision: a strand that meets the head slides along it."""
+    for _ in range(2):
+        push_out(q, grid, clearance, trigger)
+        q = prev + rest * unit(q - prev)
+    return q
+
+
+def settle(x: np.ndarray, grid: HeadGrid, rest: np.ndarray, *, margin: float = MARGIN,
+           rounds: int = 2) -> np.ndarray:
+    """Take (N, P, 3) strands out of the head, keeping their segment lengths rest (N,);
+    returns x (modified in place).
+
+    Strands with a point inside the head are re-placed point after point from the root
+    (`place`): a point that lands inside goes out to `margin` above the skin and the rest of
+    the strand follows it. Points between the skin and the margin are left alone (every strand
+    starts on the skin; hair lying on it is fine). Cheap for dense hair: the nearest-node
+    distance culls every point farther than one grid cell, and only strands with a point
+    inside are walked.
+    """
+    for _ in range(rounds):
+        near = grid.nearest(x[:, 1:].reshape(-1, 3)).reshape(len(x), -1) < grid.step
+        inside = np.zeros(near.shape, bool)
+        inside[near] = grid.distance(x[:, 1:][near]) < 0
+        rows = np.flatnonzero(inside.any(axis=1))
+        if not len(rows):
+            break
+        sub = x[rows]  # (R, P, 3): the strands with a point inside the head
+        r = rest[rows, None].astype(sub.dtype)
+        for i in range(1, sub.shape[1]):
+            prev = sub[:, i - 1]
+            sub[:, i] = place(prev, prev + r * unit(sub[:, i] - prev), r, grid, margin, 0.0)
+        x[rows] = sub
+    return x
