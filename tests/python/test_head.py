@@ -1,5 +1,4 @@
 """The canonical head (signed distance, mesh) and the area-preserving scalp map."""
-import time
 
 import numpy as np
 import pytest

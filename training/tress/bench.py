@@ -84,13 +84,13 @@ def stage_kmedoids_package_default():
     """FasterPAM as the kmedoids package runs it by default: random start, to convergence."""
     import kmedoids
 
-    from tress.metrics import nearest, pairwise_distance
+    from tress.metrics import chamfer_one_way, pairwise_distance
 
     features, result = _features(), {}
     with _measured(result):
         dist = pairwise_distance(features, features, np.float32)
         medoids = kmedoids.fasterpam(dist, K, init="random", random_state=0, n_cpu=1).medoids
-    result["chamfer"] = float(nearest(features, features[medoids]).distance.mean())
+    result["chamfer"] = chamfer_one_way(features, features[medoids])
     return result
 
 

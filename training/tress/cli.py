@@ -11,7 +11,6 @@ from tqdm import tqdm
 
 from tress import formats
 from tress.hairstyle import Hairstyle, HairstyleError
-from tress.spectral import DEFAULT, decompose, lowpass_error
 
 SPECTRUM_CUTS = (4, 6, 8, 10, 12, 16, 20, 32)  # Fig. 6 / Table 6 cut-offs
 _PROGRESS_STRANDS = 2000  # resampling more strands than this takes over ~0.5 s: show a bar
@@ -41,7 +40,7 @@ def main(argv: list[str] | None = None) -> int:
 
 # ---------------------------------------------------------------------- commands
 def _inspect(args):
-    stats = _read(args.file).stats()
+    stats = formats.read(args.file).stats()
     lo, hi = stats.bbox_min, stats.bbox_max
     text = "\n".join([
         f"{args.file}",
@@ -56,7 +55,7 @@ def _inspect(args):
 
 
 def _convert(args):
-    hair = _read(args.input)
+    hair = formats.read(args.input)
     if args.resample:
         hair = _resampled(hair, args.resample)
     formats.write(args.output, hair)
@@ -68,7 +67,7 @@ def _align(args):
     from tress.align import align
     from tress.collision import resolve_collisions
 
-    result = align(_read(args.input), up=args.up, front=args.front, yaw=args.yaw,
+    result = align(formats.read(args.input), up=args.up, front=args.front, yaw=args.yaw,
                    snap_roots=not args.no_snap)
     hair = result.hairstyle
     data = {"input": str(args.input), "output": str(args.output), **result.summary()}
@@ -85,7 +84,7 @@ def _align(args):
 def _guides(args):
     from tress.guides import select_guides
 
-    hair = _read(args.input)
+    hair = formats.read(args.input)
     spectrum = _spectrum(hair)
     guides = select_guides(spectrum.world_low(), args.k, args.method, seed=args.seed,
                            root_uv=spectrum.root_uv)
@@ -99,7 +98,7 @@ def _guides(args):
 def _bench_guides(args):
     from tress.guides import select_guides
 
-    spectrum = _spectrum(_read(args.input))
+    spectrum = _spectrum(formats.read(args.input))
     features = spectrum.world_low()
     chosen = [select_guides(features, args.k, method, seed=args.seed, root_uv=spectrum.root_uv)
               for method in tqdm(args.methods, desc="guide methods", unit="method", disable=None)]
@@ -114,7 +113,9 @@ def _bench_guides(args):
 
 
 def _bench_spectrum(args):
-    strands = _resampled(_read(args.input), DEFAULT.n_points).dense()
+    from tress.spectral import DEFAULT, lowpass_error
+
+    strands = _resampled(formats.read(args.input), DEFAULT.n_points).dense()
     filters = [(t, d) for t in ("dct", "dft") for d in ("derivative", "position")]
     errors = {f"{t}-{d}": [lowpass_error(strands, cut, t, d) for cut in args.cuts] for t, d in filters}
     if args.plot:
@@ -155,7 +156,7 @@ def _synth(args):
 def _render(args):
     from tress.render import render_hairstyle
 
-    hair = _read(args.file)
+    hair = formats.read(args.file)
     render_hairstyle(hair, args.out, views=tuple(args.views), color=args.color,
                      max_strands=args.max_strands, title=args.file.name)
     return {"file": str(args.file), "output": str(args.out)}, f"wrote {args.out}"
@@ -194,10 +195,6 @@ def _dataset_gallery(args):
 
 
 # ---------------------------------------------------------------------- helpers
-def _read(path) -> Hairstyle:
-    return formats.read(path)
-
-
 def _resampled(hair: Hairstyle, n: int) -> Hairstyle:
     if np.all(hair.counts == n):
         return hair
@@ -205,6 +202,8 @@ def _resampled(hair: Hairstyle, n: int) -> Hairstyle:
 
 
 def _spectrum(hair: Hairstyle):
+    from tress.spectral import DEFAULT, decompose
+
     hair = _resampled(hair, DEFAULT.n_points)
     if hair.root_uv is None:
         _warn_if_off_scalp(hair)

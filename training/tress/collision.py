@@ -49,7 +49,7 @@ def resolve_collisions(hair: Hairstyle, head: Head = CANONICAL_HEAD, *, margin: 
             break
         p[close] -= (depth[close] - margin)[:, None] * head.normal(p[close])
         padded[movable] = p
-        _follow_the_leader(padded, rest, valid)
+        follow_the_leader(padded, rest)
     remaining = -head.sdf(padded[movable])
     points = padded[valid].astype(np.float32)
     return CollisionResult(
@@ -66,20 +66,25 @@ def _pad(hair: Hairstyle) -> tuple[np.ndarray, np.ndarray]:
     valid = np.arange(width)[None, :] < counts[:, None]
     padded = np.zeros((hair.n_strands, width, 3))
     padded[valid] = hair.points
-    # Padding repeats each strand's tip, so its "segments" have zero rest length and stay put.
+    # Padding repeats each strand's tip, so its "segments" have zero rest length and stay put
+    # (follow_the_leader keeps a zero-length segment's point on its predecessor).
     tip = hair.points[hair.offsets[1:] - 1]
     padded[~valid] = np.repeat(tip, width - counts, axis=0)
     return padded, valid
 
 
-def _follow_the_leader(padded: np.ndarray, rest: np.ndarray, valid: np.ndarray) -> None:
-    for i in range(1, padded.shape[1]):
-        step = padded[:, i] - padded[:, i - 1]
-        norm = np.linalg.norm(step, axis=1, keepdims=True)
-        direction = np.divide(step, norm, out=np.zeros_like(step), where=norm > 0)
-        moved = padded[:, i - 1] + rest[:, i - 1, None] * direction
-        padded[valid[:, i], i] = moved[valid[:, i]]
-        padded[~valid[:, i], i] = padded[~valid[:, i], i - 1]
+def follow_the_leader(x: np.ndarray, rest: np.ndarray) -> None:
+    """Restore segment lengths in place (step 2 above). x: (N, P, 3); rest: (N,) one length per
+    strand or (N, P - 1) per segment. Never moves a root; a zero rest length puts a point on its
+    predecessor."""
+    rest = np.asarray(rest, x.dtype)
+    rest = rest[:, None] if rest.ndim == 1 else rest  # (N, 1) or (N, P - 1)
+    for i in range(1, x.shape[1]):
+        step = x[:, i] - x[:, i - 1]  # (N, 3)
+        norm = np.sqrt(np.einsum("nc,nc->n", step, step))[:, None]
+        r = rest[:, min(i - 1, rest.shape[1] - 1), None]
+        # A zero step (coincident points) has no direction: the point stays on its predecessor.
+        x[:, i] = x[:, i - 1] + step * (r / np.maximum(norm, 1e-12))
 
 
 def _inside(head: Head, points: np.ndarray) -> float:

@@ -19,9 +19,8 @@ from typing import Literal
 
 import kmedoids
 import numpy as np
-from scipy.cluster.vq import kmeans2
 
-from tress.metrics import BLOCK_ELEMENTS, nearest, pairwise_distance
+from tress.metrics import BLOCK_ELEMENTS, chamfer_one_way, nearest, pairwise_distance
 
 Method = Literal["kmedoids", "grid", "fps", "kmeans", "random"]
 METHODS: tuple[str, ...] = ("kmedoids", "grid", "fps", "kmeans", "random")
@@ -91,7 +90,7 @@ def select_guides(features: np.ndarray, k: int, method: Method = "kmedoids", see
         raise ValueError(f"Unknown guide method {method!r}; choose one of {', '.join(METHODS)}")
     seconds = time.perf_counter() - start
     index = np.sort(np.asarray(index, dtype=np.int64))
-    loss = float(nearest(features, features[index]).distance.mean())
+    loss = chamfer_one_way(features, features[index])
     return Guides(index=index, method=method, loss=loss, seconds=seconds, exact=exact)
 
 
@@ -210,6 +209,8 @@ def _farthest_point(features: np.ndarray, k: int, rng) -> np.ndarray:
 
 def _kmeans_projection(features: np.ndarray, k: int, rng) -> np.ndarray:
     """k-means centroids, each projected to its nearest strand not already taken."""
+    from scipy.cluster.vq import kmeans2  # ~0.15 s of import (scipy.spatial): this baseline only
+
     flat = features.reshape(len(features), -1)
     with warnings.catch_warnings():
         # An empty cluster keeps its previous centroid, which still projects to a real strand.

@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 from tqdm import tqdm
 
 
@@ -258,6 +257,8 @@ _FINE = 8  # evaluation points per output point when measuring the spline's arc 
 
 
 def _resample_strand(strand: np.ndarray, n: int) -> np.ndarray:
+    from scipy.interpolate import CubicSpline  # ~0.3 s of import: only when resampling
+
     seg = np.linalg.norm(np.diff(strand, axis=0), axis=1)
     keep = np.concatenate([[True], seg > 1e-9 * seg.sum()])
     strand = strand[keep]

@@ -191,7 +191,7 @@ class Head:
         f = _smin(f, brow, self.brow_blend)
         f = _smax(f, -eyes, self.eye_blend)
         f = _smin(f, nose, self.nose_blend)
-        f = _smin(f, self.ear_distance(points), self.ear_blend)
+        f = _smin(f, self._ears(ax, y, z), self.ear_blend)
         y_lo, y_hi = self.neck_y
         neck = _capped_cylinder(x, y - 0.5 * (y_lo + y_hi), z - self.neck_axis_z,
                                 self.neck_radius, 0.5 * (y_hi - y_lo))
@@ -200,11 +200,14 @@ class Head:
     def ear_distance(self, points) -> np.ndarray:
         """(M,) float64 exact signed distance to the nearer ear plate alone (no blend)."""
         p = _check_points(points)
-        ax = np.abs(p[:, 0] - self.x_c)
+        return self._ears(np.abs(p[:, 0] - self.x_c), p[:, 1], p[:, 2])
+
+    def _ears(self, ax: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """ear_distance of columns already in the field's frame: ax = |x - x_c|, y, z."""
         ex, ey, ez = self.ear_centre
         # Yaw about +Y turns the plate's normal (x) toward -z: the back edge stands off the head.
-        px, pz = _rotate(ax - ex, p[:, 2] - ez, -self.ear_yaw)
-        return _plate(px, p[:, 1] - ey, pz, self.ear_size, self.ear_corner, self.ear_thickness)
+        px, pz = _rotate(ax - ex, z - ez, -self.ear_yaw)
+        return _plate(px, y - ey, pz, self.ear_size, self.ear_corner, self.ear_thickness)
 
     def field_and_gradient(self, points, eps: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
         """(M,) field and (M, 3) gradient by central differences, in one batched evaluation."""

@@ -1,6 +1,9 @@
 """From parsed arrays to a checked Hairstyle, with errors that point into the file."""
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+
 import numpy as np
 
 from tress.formats.errors import FormatError
@@ -51,19 +54,18 @@ def assemble(path, points: np.ndarray, counts: np.ndarray, locations: np.ndarray
     if zero is not None:
         raise FormatError(path, locations[zero], f"strand {zero} has zero length (its "
                           f"{counts[zero]} points coincide)", unit)
-    try:
+    with format_errors(path, unit):
         hairstyle = Hairstyle.from_counts(points, counts, drop_single=True, **extras)
-    except HairstyleError as error:
-        raise FormatError(path, None, str(error), unit) from error
-    if hairstyle.n_strands == 0:
-        raise FormatError(path, None, f"no strands of 2 or more points ({len(counts)} strands in "
-                          f"the file, {hairstyle.dropped} of them single-point)", unit)
-    return validated(hairstyle, path, unit)
-
-
-def validated(hairstyle: Hairstyle, path, unit: str = "byte") -> Hairstyle:
-    """hairstyle.validate(), its HairstyleError turned into a FormatError naming the file."""
-    try:
+        if hairstyle.n_strands == 0:
+            raise FormatError(path, None, f"no strands of 2 or more points ({len(counts)} strands "
+                              f"in the file, {hairstyle.dropped} of them single-point)", unit)
         return hairstyle.validate()
+
+
+@contextmanager
+def format_errors(path, unit: str = "byte") -> Iterator[None]:
+    """Turn a HairstyleError raised in the block into a FormatError naming the file."""
+    try:
+        yield
     except HairstyleError as error:
         raise FormatError(path, None, str(error), unit) from error

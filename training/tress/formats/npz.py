@@ -16,9 +16,9 @@ from typing import BinaryIO
 
 import numpy as np
 
-from tress.formats.assemble import validated
+from tress.formats.assemble import format_errors
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle, HairstyleError
+from tress.hairstyle import Hairstyle
 
 _KINDS = {"points": "f", "offsets": "iu", "root_uv": "f", "guide": "b", "width": "f",
           "dropped": "iu"}
@@ -44,12 +44,9 @@ def read(data: bytes, path) -> Hairstyle:
     dropped = arrays.pop("dropped", np.zeros((), np.int64))
     if dropped.shape != () or dropped < 0:
         raise FormatError(path, None, f"dropped must be a count >= 0, got {dropped!r}")
-    try:
-        hairstyle = Hairstyle(arrays["points"], arrays["offsets"], dropped=int(dropped),
-                              **{k: arrays.get(k) for k in _EXTRAS})
-    except HairstyleError as error:
-        raise FormatError(path, None, str(error)) from error
-    return validated(hairstyle, path)
+    with format_errors(path):
+        return Hairstyle(arrays["points"], arrays["offsets"], dropped=int(dropped),
+                         **{k: arrays.get(k) for k in _EXTRAS}).validate()
 
 
 def _read_entry(archive: zipfile.ZipFile, info: zipfile.ZipInfo, path) -> np.ndarray:

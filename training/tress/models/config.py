@@ -6,7 +6,7 @@ under a second on a 2-core CPU (docs/model.md has the measured figures).
 """
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 from tress.models.layers import GROUPS
 
@@ -69,9 +69,6 @@ class ModelConfig:
     def local_features(self) -> int:
         """Width of a strand's local feature: grid feature + point feature."""
         return self.conv_widths[0] + self.point_widths[0]
-
-    def as_dict(self) -> dict:
-        return asdict(self)
 
 
 PAPER = ModelConfig()

@@ -24,13 +24,17 @@ def _levels(length: int) -> int:
     return levels
 
 
+def _check_widths(channels: int, code: int) -> None:
+    if channels % GROUPS or code % GROUPS:
+        raise ValueError(f"channels and code must be multiples of {GROUPS}")
+
+
 class StrandEncoder(nn.Module):
     """(..., P, 3) -> (..., code)."""
 
     def __init__(self, length: int, channels: int, code: int) -> None:
         super().__init__()
-        if channels % GROUPS or code % GROUPS:
-            raise ValueError(f"channels and code must be multiples of {GROUPS}")
+        _check_widths(channels, code)
         self.length = length
         self.convs = resolution_stack(1, 3, [channels] * _levels(length), "down")
         self.mlp = MLP([channels * BOTTOM, code, code])
@@ -51,8 +55,7 @@ class StrandDecoder(nn.Module):
 
     def __init__(self, length: int, channels: int, code: int, features: int) -> None:
         super().__init__()
-        if channels % GROUPS or code % GROUPS:
-            raise ValueError(f"channels and code must be multiples of {GROUPS}")
+        _check_widths(channels, code)
         self.length, self.channels = length, channels
         self.mlp = MLP([features, code, channels * BOTTOM], final_act=True)
         self.convs = resolution_stack(1, channels, [channels] * _levels(length), "up")

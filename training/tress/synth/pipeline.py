@@ -22,6 +22,7 @@ import zlib
 import numpy as np
 from scipy.spatial import cKDTree
 
+from tress.collision import follow_the_leader
 from tress.hairstyle import Hairstyle
 from tress.head import canonical_scalp
 from tress.synth import detail
@@ -30,7 +31,7 @@ from tress.synth.guides import cut_below, grow_guides
 from tress.synth.headgrid import head_grid
 from tress.synth.interpolate import GROUP_GAP, guide_weights, interpolate
 from tress.synth.look import Look
-from tress.synth.relax import follow_the_leader, settle
+from tress.synth.relax import settle
 from tress.synth.roots import Roots, jittered_uv, sample_roots
 from tress.synth.styles import StyleSpec
 
@@ -135,8 +136,7 @@ def _clumps(look: Look, roots: Roots, count: int,
     strand's clump: the nearest centre in its own interpolation group."""
     sites = jittered_uv(count, rng)
     key = lambda uv, pts: np.column_stack([uv, GROUP_GAP * look.group(pts)])  # noqa: E731
-    _, centre = cKDTree(key(roots.uv, roots.points)).query(
-        key(sites, canonical_scalp().from_uv(sites).points))
-    _, member = cKDTree(key(roots.uv[centre], roots.points[centre])).query(
-        key(roots.uv, roots.points))
+    strands = key(roots.uv, roots.points)  # (N, 3)
+    _, centre = cKDTree(strands).query(key(sites, canonical_scalp().from_uv(sites).points))
+    _, member = cKDTree(strands[centre]).query(strands)
     return centre, member

@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from tress.collision import follow_the_leader
 from tress.head import canonical_scalp
 from tress.synth.curves import arc_lengths, sample_arc, unit
 from tress.synth.growth import Flow, Growth, grow
 from tress.synth.headgrid import HeadGrid
-from tress.synth.relax import follow_the_leader
 
 CAPTURE = 1.2  # a guide joins the tail within this many bundle radii of the tie
 PASS_BY = 0.05  # metres: a guide this near the tie that starts to move away from it joins it

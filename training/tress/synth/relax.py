@@ -1,9 +1,10 @@
-"""Length-preserving relaxation of strands against the head: push-out and follow-the-leader.
+"""Length-preserving relaxation of strands against the head grid: push-out and follow-the-leader.
 
-follow-the-leader (Mueller et al. 2012, "Fast simulation of inextensible hair and fur"): from
-the root outward, each point is put back at its rest distance from its (already placed)
-predecessor, in the direction it now has. One pass restores every segment length exactly and
-never moves the root, so every relaxation here ends with one.
+follow-the-leader (Mueller et al. 2012, "Fast simulation of inextensible hair and fur"; the
+whole-strand pass is tress.collision.follow_the_leader): from the root outward, each point is
+put back at its rest distance from its (already placed) predecessor, in the direction it now
+has. Here it runs point by point with the push-out inside each step (`place`), so a strand
+that meets the head slides along it; every segment ends at its rest length and roots never move.
 
 Strands are (N, P, 3) arrays; the loops run over the P points, vectorised across strands.
 """
@@ -18,28 +19,14 @@ MARGIN = 0.001  # metres of clearance hair keeps above the skin (grid distance):
 # not in it, and covers the grid's interpolation error (headgrid.py)
 
 
-def follow_the_leader(x: np.ndarray, rest: np.ndarray) -> None:
-    """Restore segment lengths in place. x: (N, P, 3); rest: (N,) one length per strand or
-    (N, P - 1) per segment."""
-    rest = np.asarray(rest, x.dtype)
-    rest = rest[:, None] if rest.ndim == 1 else rest  # (N, 1) or (N, P - 1)
-    for i in range(1, x.shape[1]):
-        step = x[:, i] - x[:, i - 1]  # (N, 3)
-        norm = np.sqrt(np.einsum("nc,nc->n", step, step))[:, None]
-        r = rest[:, min(i - 1, rest.shape[1] - 1), None]
-        # A zero step (coincident points) has no direction: it keeps the predecessor's offset.
-        x[:, i] = x[:, i - 1] + step * (r / np.maximum(norm, 1e-12))
-
-
-def push_out(points: np.ndarray, grid: HeadGrid, clearance, trigger=None) -> np.ndarray:
-    """(M,) bool: which of the (M, 3) points were moved (in place) out along the head normal to
-    `clearance` (scalar or (M,)) metres above the skin: those closer than `trigger` (default:
-    the clearance itself)."""
+def push_out(points: np.ndarray, grid: HeadGrid, clearance, trigger=None) -> None:
+    """Move (in place) those of the (M, 3) points closer than `trigger` (default: the clearance
+    itself) to the skin out along the head normal to `clearance` (scalar or (M,)) metres above
+    it."""
     d, n = grid.distance_and_normal(points)
     clearance = np.broadcast_to(np.asarray(clearance, d.dtype), d.shape)
     inside = d < (clearance if trigger is None else trigger)
     points[inside] += ((clearance - d)[inside])[:, None] * n[inside]
-    return inside
 
 
 def place(prev: np.ndarray, q: np.ndarray, rest: np.ndarray, grid: HeadGrid, clearance,
