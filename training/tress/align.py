@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from tress.hairstyle import Hairstyle
-from tress.head import CANONICAL_HEAD, _check_points, canonical_scalp
+from tress.head import CANONICAL_HEAD, check_points, canonical_scalp
 
 _AXES = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0),
          "+z": (0, 0, 1), "-z": (0, 0, -1)}
@@ -83,7 +83,7 @@ class Alignment:
 
     def apply(self, points) -> np.ndarray:
         """(M, 3) float64: the similarity applied to (M, 3) points in the input frame."""
-        return self.scale * _check_points(points) @ self.rotation.T + self.translation
+        return self.scale * check_points(points) @ self.rotation.T + self.translation
 
 
 def _basis(up: str, front: str) -> np.ndarray:

@@ -83,7 +83,7 @@ def _rotate(a: np.ndarray, b: np.ndarray, degrees: float) -> tuple[np.ndarray, n
     return c * a + s * b, c * b - s * a
 
 
-def _check_points(points, name: str = "points") -> np.ndarray:
+def check_points(points, name: str = "points") -> np.ndarray:
     points = np.asarray(points, dtype=np.float64)
     if points.ndim != 2 or points.shape[1] != 3:
         raise ValueError(f"Expected {name} of shape (M, 3), got {np.shape(points)}")
@@ -173,7 +173,7 @@ class Head:
         Cheap (one pass over the primitives) but only approximately a distance: |gradient| < 1
         in the smooth-min fillets. `sdf` measures the distance properly.
         """
-        p = _check_points(points)
+        p = check_points(points)
         x = p[:, 0] - self.x_c  # local frame: the symmetry plane is x = 0
         y, z = np.ascontiguousarray(p[:, 1]), np.ascontiguousarray(p[:, 2])
         # |x| folds each mirrored pair onto one primitive, so the head is exactly symmetric.
@@ -199,7 +199,7 @@ class Head:
 
     def ear_distance(self, points) -> np.ndarray:
         """(M,) float64 exact signed distance to the nearer ear plate alone (no blend)."""
-        p = _check_points(points)
+        p = check_points(points)
         return self._ears(np.abs(p[:, 0] - self.x_c), p[:, 1], p[:, 2])
 
     def _ears(self, ax: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -211,7 +211,7 @@ class Head:
 
     def field_and_gradient(self, points, eps: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
         """(M,) field and (M, 3) gradient by central differences, in one batched evaluation."""
-        p = _check_points(points)
+        p = check_points(points)
         offsets = np.concatenate([np.zeros((1, 3)), eps * np.eye(3), -eps * np.eye(3)])
         values = self.field((p[None] + offsets[:, None]).reshape(-1, 3)).reshape(7, -1)
         return values[0], (values[1:4] - values[4:7]).T / (2 * eps)
@@ -224,7 +224,7 @@ class Head:
         estimate alone errs by up to 0.2 mm at 2 mm from the ear fillets (the blends bend the
         field); the secant steps bring that under 0.1 mm (docs/head.md).
         """
-        p = _check_points(points)
+        p = check_points(points)
         return self._line_distance(p, *self.field_and_gradient(p))[0]
 
     def _line_distance(self, p: np.ndarray, f: np.ndarray, g: np.ndarray,
@@ -261,7 +261,7 @@ class Head:
         point; far away the line can miss the head, so the step repeats on the points still
         off the surface.
         """
-        q = _check_points(points).copy()
+        q = check_points(points).copy()
         active = np.arange(len(q))
         for _ in range(max_iter):
             s, n, landed = self._line_distance(q[active], *self.field_and_gradient(q[active]),
@@ -274,7 +274,7 @@ class Head:
 
     def mirror_x(self, points) -> np.ndarray:
         """(M, 3) float64 points reflected about the symmetry plane x = x_c."""
-        p = _check_points(points).copy()
+        p = check_points(points).copy()
         p[:, 0] = 2.0 * self.x_c - p[:, 0]
         return p
 
@@ -466,7 +466,7 @@ class ScalpMap:
         Points off the surface map like the surface point on their ray; points below the cap
         (theta > theta_max) map onto its rim.
         """
-        d = _check_points(points) - self.centre
+        d = check_points(points) - self.centre
         theta = np.arccos(np.clip(d[:, 1] / np.maximum(np.linalg.norm(d, axis=1), 1e-300), -1, 1))
         phi = np.arctan2(d[:, 2], d[:, 0])
         rho = np.sqrt(self._lookup(self.q, theta, phi))

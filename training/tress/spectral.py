@@ -143,9 +143,14 @@ def compose_spectrum(spectrum: StrandSpectrum, curliness: float = 1.0) -> np.nda
 # states it. The whole split is linear in the strand, so `_operators` runs the recipe on identity
 # matrices once per configuration and decompose/compose become one matrix product each: 10,000
 # strands take milliseconds instead of the ~1 s that per-call spline fitting costs.
+def derivative_spectrum(curves: np.ndarray) -> np.ndarray:
+    """(B, T, C) curves -> (B, T-1, C) orthonormal DCT-II of their derivative along T."""
+    return dct(np.diff(curves, axis=1), type=2, norm="ortho", axis=1)
+
+
 def decompose_recipe(strands: np.ndarray, config: SpectralConfig = DEFAULT):
     """Reference decomposition of (B, n_points, C) strands -> (low (B, 16, C), high (B, 32, C))."""
-    coeffs = dct(np.diff(strands, axis=1), type=2, norm="ortho", axis=1)  # (B, P-1, C)
+    coeffs = derivative_spectrum(strands)  # (B, P-1, C)
     low_band = np.zeros_like(coeffs)
     low_band[:, : config.low_cut] = coeffs[:, : config.low_cut]
     low_full = _integrate(idct(low_band, type=2, norm="ortho", axis=1))  # (B, P, C)
@@ -156,8 +161,7 @@ def decompose_recipe(strands: np.ndarray, config: SpectralConfig = DEFAULT):
 
 def compose_recipe(low: np.ndarray, high: np.ndarray | None, config: SpectralConfig = DEFAULT):
     """Reference composition: (B, 16, C) low and (B, 32, C) high -> (B, n_points, C), root at 0."""
-    coeffs = dct(np.diff(resample_uniform(low, config.n_points), axis=1),
-                 type=2, norm="ortho", axis=1)  # (B, P-1, C)
+    coeffs = derivative_spectrum(resample_uniform(low, config.n_points))  # (B, P-1, C)
     coeffs[:, config.low_cut :] = 0.0
     if high is not None:
         coeffs[:, config.low_cut : config.high_cut] = high
@@ -181,7 +185,7 @@ def _exact_band(low: np.ndarray, band: np.ndarray, config: SpectralConfig) -> np
 @lru_cache(maxsize=8)
 def _band_operator(config: SpectralConfig) -> np.ndarray:
     eye = np.eye(config.low_points)[1:, :, None]  # (low_points - 1, low_points, 1), root fixed
-    coeffs = dct(np.diff(resample_uniform(eye, config.n_points), axis=1), type=2, norm="ortho", axis=1)
+    coeffs = derivative_spectrum(resample_uniform(eye, config.n_points))
     return coeffs[:, : config.low_cut, 0].T
 
 

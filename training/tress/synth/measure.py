@@ -2,10 +2,9 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.fft import dct
 
 from tress.hairstyle import Hairstyle
-from tress.spectral import DEFAULT
+from tress.spectral import DEFAULT, derivative_spectrum
 
 
 def curl_energy(hair: Hairstyle | np.ndarray, lo: int = DEFAULT.low_cut,
@@ -17,7 +16,7 @@ def curl_energy(hair: Hairstyle | np.ndarray, lo: int = DEFAULT.low_cut,
     near 1 for a tight coil.
     """
     x = hair.dense() if isinstance(hair, Hairstyle) else np.asarray(hair)
-    coeffs = dct(np.diff(x.astype(np.float64), axis=1), type=2, norm="ortho", axis=1)
+    coeffs = derivative_spectrum(x.astype(np.float64))
     energy = (coeffs ** 2).sum(axis=2)  # (N, P - 1)
     return energy[:, lo:hi].sum(axis=1) / np.maximum(energy.sum(axis=1), 1e-30)
 
