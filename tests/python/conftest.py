@@ -17,3 +17,26 @@ def straight():
 def curly():
     """(400, 100, 3) strands with 8 mm curls."""
     return sample_hairstyle(400, seed=2, curl_radius=0.008).dense()
+
+
+@pytest.fixture(scope="session")
+def tiny_dataset(tmp_path_factory):
+    """A 6-hairstyle dataset of 300-strand hairstyles: 4 train, 1 val, 1 test."""
+    from tress.data.build import BuildConfig, build
+
+    out = tmp_path_factory.mktemp("tiny_dataset")
+    build(out, BuildConfig(count=6, strands=300, guides=32, val_fraction=0.2, test_fraction=0.2),
+          workers=1, progress=False)
+    return out
+
+
+@pytest.fixture()
+def one_torch_thread():
+    """Small tensors: one thread is as fast, and two threads on a shared 2-core machine slow
+    down many times over when another process holds a core."""
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)

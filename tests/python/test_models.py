@@ -1,6 +1,5 @@
 import math
 
-import numpy as np
 import pytest
 import torch
 
@@ -12,26 +11,14 @@ from tress.models.layers import DepthToSpace, cell_index, sample_grid, scatter_m
 from tress.models.losses import density_loss, kl_divergence, root_histogram
 from tress.models.sample import generate, sample_roots
 from tress.models.strand import StrandDecoder, StrandEncoder
-from tress.samples import sample_hairstyle
-from tress.spectral import decompose
+from tress.samples import sample_batch
 
 SMALL = CONFIGS["small"]
 G, D = 64, 64
 
 
 def make_batch(b: int = 2, g: int = G, d: int = D, seed: int = 0) -> dict[str, torch.Tensor]:
-    """A loader-shaped batch from sample hairstyles (odd rows curly); guides drawn at random."""
-    items = []
-    for i in range(b):
-        spectrum = decompose(sample_hairstyle(g + d, seed=seed + i, curl_radius=0.008 * (i % 2)))
-        guides, dense = np.arange(g), np.arange(g, g + d)
-        items.append({
-            "guide_uv": spectrum.root_uv[guides], "guide_root": spectrum.root[guides],
-            "guide_low": spectrum.low[guides],
-            "dense_uv": spectrum.root_uv[dense], "dense_root": spectrum.root[dense],
-            "dense_low": spectrum.low[dense], "dense_high": spectrum.high[dense],
-        })
-    return {k: torch.from_numpy(np.stack([item[k] for item in items])) for k in items[0]}
+    return sample_batch(b, g, d, seed)
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -265,8 +252,8 @@ def test_configs_and_parameter_counts():
     assert CONFIGS["paper"].conv_widths == (32, 64, 128, 256, 256)
     assert CONFIGS["paper"].point_widths == (32, 32, 64, 128)
     assert get_config("small") is SMALL
-    with pytest.raises(NotImplementedError, match="reserved"):
-        get_config("grid-baseline")
+    with pytest.raises(KeyError, match="Unknown model config"):
+        get_config("huge")
     with pytest.raises(ValueError, match="2 x 2"):
         ModelConfig(grid=48)
     with pytest.raises(ValueError, match="multiple of 8"):
@@ -274,6 +261,19 @@ def test_configs_and_parameter_counts():
     torch.manual_seed(0)
     small, paper = count_parameters(HairModel("small")), count_parameters(HairModel("paper"))
     assert 1e6 < small < paper
+
+
+def test_grid_baseline_is_convolutions_only_at_a_comparable_budget(batch):
+    torch.manual_seed(0)
+    grid, small = HairModel("grid-baseline"), HairModel("small")
+    assert grid.densifier is None and grid.guides.encoder.points is None
+    assert grid.guides.decoder.points is None
+    ratio = count_parameters(grid.guides) / count_parameters(small.guides)
+    assert 0.95 < ratio < 1.05
+    out = grid(batch)
+    assert out.recon.guide_low.shape == batch["guide_low"].shape
+    assert out.recon.dense_high.shape == batch["dense_high"].shape
+    assert torch.isfinite(out.losses.total)
 
 
 def test_seeded_models_are_identical():

@@ -1,4 +1,5 @@
-"""`make bench`: speed and memory of the representation on a 10,000-strand, 100-point hairstyle.
+"""`make bench`: speed and memory of the representation on a 10,000-strand, 100-point hairstyle,
+and of a training step of each model configuration.
 
 Every stage runs in a fresh spawned interpreter. Two memory figures: "work MB", the peak of
 numpy allocations during the measured call alone (tracemalloc; numpy reports to it, the kmedoids
@@ -131,6 +132,34 @@ def stage_dataset_item():
     return result
 
 
+TRAIN_BATCH = (4, 512, 512)  # hairstyles, guides, dense strands: the training defaults
+
+
+def stage_train(config, threads):
+    """Training steps (forward, backward, AdamW) per second on a loader-shaped batch."""
+    import torch
+
+    from tress.models.hair import HairModel
+    from tress.samples import sample_batch
+
+    torch.set_num_threads(threads)
+    torch.manual_seed(0)
+    model = HairModel(config)
+    optimizer = torch.optim.AdamW(model.parameters(), lr=3e-4)
+    batch = sample_batch(*TRAIN_BATCH)
+    times = []
+    for _ in range(12):
+        start = time.perf_counter()
+        loss = model(batch).losses.total
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        times.append(time.perf_counter() - start)
+    seconds = float(np.median(times[2:]))  # two warm-up steps
+    return {"seconds": seconds, "steps_per_second": 1 / seconds, "peak_mb": _peak_mb(),
+            "work_mb": None}
+
+
 def _run(ctx, fn, *args):
     with ctx.Pool(1) as pool:
         return pool.apply(fn, args)
@@ -152,6 +181,8 @@ def main() -> int:
     }
     synth = _run(ctx, stage_synth)
     r["dataset_item"] = _run(ctx, stage_dataset_item)
+    train = {f"{config}, {threads} thread{'s' * (threads > 1)}": _run(ctx, stage_train, config, threads)
+             for config in ("small", "grid-baseline", "paper") for threads in (1, mp.cpu_count())}
     full = r["kmedoids_converged"]["chamfer"]
     rows = [
         ("interpreter + numpy/scipy (baseline)", "baseline"),
@@ -180,6 +211,12 @@ def main() -> int:
     for style, seconds in synth.items():
         print(f"  {style:<18} {seconds:6.3f}")
     r["synth"] = synth
+    b, g, d = TRAIN_BATCH
+    print(f"\ntraining step (batch {b}, {g} guides + {d} dense strands; forward, backward, AdamW):")
+    print(f"  {'config':<26} {'s/step':>7} {'steps/s':>8} {'peak MB':>8}")
+    for name, row in train.items():
+        print(f"  {name:<26} {row['seconds']:7.3f} {row['steps_per_second']:8.2f} {row['peak_mb']:8.0f}")
+    r["train"] = train
     if "--json" in sys.argv:
         print(json.dumps(r, indent=2))
     return 0

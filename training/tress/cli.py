@@ -24,7 +24,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         report = args.run(args)
-    except (formats.FormatError, HairstyleError, ValueError, OSError) as error:
+    except (formats.FormatError, HairstyleError, ValueError, OSError, RuntimeError) as error:
         print(f"tress {args.command}: {error}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
@@ -157,8 +157,12 @@ def _render(args):
     from tress.render import render_hairstyle
 
     hair = formats.read(args.file)
+    flagged = np.flatnonzero(hair.guide) if hair.guide is not None else np.zeros(0, np.int64)
+    if args.guides != "show" and len(flagged):
+        keep = flagged if args.guides == "only" else np.flatnonzero(~hair.guide)
+        hair, flagged = hair.subset(keep), np.zeros(0, np.int64)
     render_hairstyle(hair, args.out, views=tuple(args.views), color=args.color,
-                     max_strands=args.max_strands, title=args.file.name)
+                     max_strands=args.max_strands, title=args.file.name, guides=flagged)
     return {"file": str(args.file), "output": str(args.out)}, f"wrote {args.out}"
 
 
@@ -174,6 +178,73 @@ def _dataset_build(args):
             f"({', '.join(f'{s} {n}' for s, n in summary['splits'].items())}), "
             f"{card['size_bytes'] / 2**20:.0f} MB")
     return summary, text
+
+
+TRAIN_OPTIONS = ("config", "steps", "batch", "lr", "final_lr", "guides", "dense", "seed",
+                 "checkpoint_every", "log_every")
+
+
+def _train(args):
+    from dataclasses import replace
+
+    import torch
+
+    from tress.train import CHECKPOINT, Distributed, TrainConfig, Trainer, load_checkpoint
+
+    if args.threads:
+        torch.set_num_threads(args.threads)
+    given = {k: getattr(args, k) for k in TRAIN_OPTIONS if getattr(args, k) is not None}
+    if args.resume:
+        stored = TrainConfig(**load_checkpoint(args.out / CHECKPOINT)["train"])
+        cfg = replace(stored, **given)
+    else:
+        cfg = TrainConfig(**given)
+    trainer = Trainer(args.data, args.out, cfg, resume=args.resume,
+                      dist=Distributed.from_environment(args.device))
+    last = trainer.run(until=args.stop_at)
+    if not trainer.dist.main:  # one report per torchrun job
+        return None
+    data = {"out": str(args.out), "step": trainer.step, "seconds": round(trainer.seconds, 1),
+            "config": cfg.config, "losses": last}
+    return data, (f"{args.out}: step {trainer.step} of {cfg.steps}, {trainer.seconds / 60:.1f} min, "
+                  f"loss {last.get('total', float('nan')):.4f}")
+
+
+def _eval(args):
+    from tress.evaluate import EvalConfig, evaluate, markdown, write_reports
+    from tress.train import load_model
+
+    cfg = EvalConfig(guides=args.guides, dense=args.dense, sample_strands=args.sample_strands,
+                     samples=args.samples, temperature=args.temperature, seed=args.seed)
+    reports = {}
+    for path in [args.checkpoint, *([args.baseline] if args.baseline else [])]:
+        model, ckpt = load_model(path)
+        name = ckpt["train"]["config"] if ckpt["train"]["config"] not in reports else str(path)
+        reports[name] = {"checkpoint": str(path), "step": ckpt["step"],
+                         **evaluate(model, args.data, cfg)}
+    json_path, md_path = write_reports(reports, args.out or Path(args.checkpoint).parent)
+    return reports, f"{markdown(reports)}\nwrote {json_path} and {md_path}"
+
+
+def _sample(args):
+    import torch
+
+    from tress.models.sample import generate, to_hairstyle
+    from tress.train import load_model
+
+    if not 1 <= args.strands <= 1_000_000 or not 1 <= args.guides <= 100_000:
+        raise ValueError(f"--strands must be 1..1,000,000 and --guides 1..100,000, got "
+                         f"{args.strands} and {args.guides}")
+    model, ckpt = load_model(args.checkpoint)
+    g = torch.Generator().manual_seed(args.seed)
+    z = torch.randn(1, model.cfg.latent, generator=g) * args.temperature
+    hair = to_hairstyle(generate(model, z, args.guides, args.strands, g), curliness=args.curliness,
+                        with_guides=not args.no_guides)
+    formats.write(args.out, hair)
+    data = {"checkpoint": str(args.checkpoint), "step": ckpt["step"], "seed": args.seed,
+            "strands": args.strands, "guides": 0 if args.no_guides else args.guides,
+            "output": str(args.out)}
+    return data, f"wrote {args.out}: {args.strands} strands + {data['guides']} guides"
 
 
 def _dataset_gallery(args):
@@ -330,6 +401,9 @@ def _parser() -> argparse.ArgumentParser:
                    choices=["front", "three_quarter", "side", "back"])
     p.add_argument("--color", choices=["tangent", "root"], default="tangent")
     p.add_argument("--max-strands", type=int, help="draw a seeded subset of this many strands")
+    p.add_argument("--guides", choices=["show", "hide", "only"], default="show",
+                   help="strands flagged as guides: drawn thick on top (show), left out (hide), "
+                        "or drawn alone as hair (only)")
 
     dataset = command("dataset", None, "build and look at the training dataset", json_flag=False)
     dataset_sub = dataset.add_subparsers(dest="dataset_command")
@@ -348,6 +422,53 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--count", type=int, default=24)
     p.add_argument("--columns", type=int, default=6)
     p.add_argument("--out", type=Path, required=True)
+
+    p = command("train", _train, "train a model on a dataset (checkpoints, log, loss plot in --out)")
+    p.add_argument("--data", type=Path, required=True, help="a `tress dataset build` folder")
+    p.add_argument("--out", type=Path, required=True, help="the run folder")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the run in --out exactly (only --steps may change)")
+    p.add_argument("--config", help="model configuration: paper, small (default), grid-baseline")
+    p.add_argument("--steps", type=int, help="optimiser steps (default 10000)")
+    p.add_argument("--batch", type=int, help="hairstyles per step over all processes (default 4)")
+    p.add_argument("--lr", type=float, help="initial learning rate (default 3e-4)")
+    p.add_argument("--final-lr", type=float, help="learning rate at the last step (default 3e-6)")
+    p.add_argument("--guides", type=int, help="guides drawn per hairstyle (default 512)")
+    p.add_argument("--dense", type=int, help="dense strands drawn per hairstyle (default 512)")
+    p.add_argument("--seed", type=int, help="default 0")
+    p.add_argument("--checkpoint-every", type=int, help="steps (default 500)")
+    p.add_argument("--log-every", type=int, help="steps (default 10)")
+    p.add_argument("--stop-at", type=int, metavar="STEP",
+                   help="stop (with a checkpoint) at this step of the --steps schedule; "
+                        "--resume goes on from there")
+    p.add_argument("--threads", type=int, help="torch CPU threads (default: torch's)")
+    p.add_argument("--device", help="cpu, cuda, cuda:1 (default: the local GPU if any)")
+
+    p = command("sample", _sample, "generate a hairstyle from a checkpoint with PyTorch (guides "
+                "flagged as guide strands)")
+    p.add_argument("--checkpoint", type=Path, required=True)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--strands", type=int, default=10_000, help="dense strands")
+    p.add_argument("--guides", type=int, default=512)
+    p.add_argument("--curliness", type=float, default=1.0, help="scale of the curl detail")
+    p.add_argument("--temperature", type=float, default=1.0, help="z ~ N(0, T^2 I)")
+    p.add_argument("--no-guides", action="store_true", help="write the dense strands only")
+    p.add_argument("--out", type=Path, required=True, help="any writable format")
+    p = command("eval", _eval, "evaluate a checkpoint on the test split (paper Tables 2, 3, 5; "
+                "prior-sample quality); writes eval.json and eval.md")
+    p.add_argument("--checkpoint", type=Path, required=True)
+    p.add_argument("--baseline", type=Path, help="a second checkpoint (e.g. grid-baseline) to "
+                   "evaluate beside it")
+    p.add_argument("--data", type=Path, required=True)
+    p.add_argument("--out", type=Path, help="folder for eval.json / eval.md (default: the "
+                   "checkpoint's folder)")
+    p.add_argument("--guides", type=int, default=512)
+    p.add_argument("--dense", type=int, default=4096, help="held-out dense strands per hairstyle")
+    p.add_argument("--sample-strands", type=int, default=1024,
+                   help="strands per hairstyle in the between-hairstyle chamfers")
+    p.add_argument("--samples", type=int, default=0, help="prior samples (0: one per test hairstyle)")
+    p.add_argument("--temperature", type=float, default=1.0)
+    p.add_argument("--seed", type=int, default=0)
 
     bench = command("bench", None, "measurements on a hairstyle", json_flag=False)
     bench_sub = bench.add_subparsers(dest="bench")

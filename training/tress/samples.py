@@ -57,3 +57,24 @@ def sample_hairstyle(n_strands: int = 10_000, seed: int = 0, *, n_points: int = 
         grow = np.minimum(1.0, 10 * s)  # curls start a little away from the root
         path = path + grow * curl_radius * (np.cos(angle) * side + np.sin(angle) * up)
     return Hairstyle.from_dense(path.astype(np.float32))
+
+
+def sample_batch(batch: int = 2, guides: int = 64, dense: int = 64, seed: int = 0) -> dict:
+    """A training batch in the loader's layout (tress.data.loader) from sample hairstyles, odd
+    rows curly, for model tests and benchmarks: dict of float32 torch tensors (B, G | D, ...)."""
+    import torch
+
+    from tress.spectral import decompose
+
+    items = []
+    for i in range(batch):
+        spectrum = decompose(sample_hairstyle(guides + dense, seed=seed + i,
+                                              curl_radius=0.008 * (i % 2)))
+        g, d = np.arange(guides), np.arange(guides, guides + dense)
+        items.append({
+            "guide_uv": spectrum.root_uv[g], "guide_root": spectrum.root[g], "guide_low": spectrum.low[g],
+            "dense_uv": spectrum.root_uv[d], "dense_root": spectrum.root[d],
+            "dense_low": spectrum.low[d], "dense_high": spectrum.high[d],
+        })
+    return {k: torch.from_numpy(np.stack([item[k] for item in items]).astype(np.float32))
+            for k in items[0]}

@@ -4,9 +4,9 @@ HairModel joins the guide VAE (guide_vae), densification (densify) and the curl 
 built from the strand codec (strand), the dual-branch encoder/decoder (dual) and shared blocks
 (layers); losses in losses, generation in sample, sizes in config.
 """
-from tress.models.config import CONFIGS, RESERVED, ModelConfig, get_config
+from tress.models.config import CONFIGS, ModelConfig, get_config
 from tress.models.hair import HairModel, Output, Reconstruction, count_parameters
 from tress.models.losses import Losses
 
-__all__ = ["CONFIGS", "RESERVED", "HairModel", "Losses", "ModelConfig", "Output", "Reconstruction",
+__all__ = ["CONFIGS", "HairModel", "Losses", "ModelConfig", "Output", "Reconstruction",
            "count_parameters", "get_config"]

@@ -2,11 +2,12 @@
 
 `paper` has the sizes of the paper's appendix D. `small` keeps the architecture and shrinks the
 grids and the conv widths so a training step (batch 4, 512 guides + 512 dense strands) runs well
-under a second on a 2-core CPU (docs/model.md has the measured figures).
+under a second on a 2-core CPU (docs/model.md has the measured figures). `grid-baseline` is the
+paper's grid-based comparison at `small`'s budget.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from tress.models.layers import GROUPS
 
@@ -26,7 +27,8 @@ class ModelConfig:
     # -- guide VAE (appendix D)
     grid: int = 64  # W = H = 64 uv grid; must be 2 * 2^len(conv_widths)
     conv_widths: tuple[int, ...] = (32, 64, 128, 256, 256)  # five blocks, 64 -> 2; 2x2x256 = 1024
-    point_widths: tuple[int, ...] = (32, 32, 64, 128)  # PointNet blocks; decoder reverses them
+    point_widths: tuple[int, ...] = (32, 32, 64, 128)  # PointNet blocks; decoder reverses them;
+    #   () removes the point branches and densification: the grid baseline
     latent: int = 1024  # z, the guide latent
 
     # -- densification (section 3.2, appendix D)
@@ -68,7 +70,7 @@ class ModelConfig:
     @property
     def local_features(self) -> int:
         """Width of a strand's local feature: grid feature + point feature."""
-        return self.conv_widths[0] + self.point_widths[0]
+        return self.conv_widths[0] + (self.point_widths[0] if self.point_widths else 0)
 
 
 PAPER = ModelConfig()
@@ -82,15 +84,16 @@ SMALL = ModelConfig(
     curl_grid=32, curl_conv_widths=(16, 32, 64, 64), curl_latent=64,
 )
 
-CONFIGS: dict[str, ModelConfig] = {"paper": PAPER, "small": SMALL}
+# The paper's Table 2 baseline: strands on the scalp uv grid, 2D convolutions only. `small` with
+# the point branches (and so densification) removed: guides and dense strands are decoded from
+# the bilinear grid feature at their roots. The last conv width grows 64 -> 88 to give the guide
+# VAE the same parameter budget as `small`'s (1.24 M vs 1.25 M); the latent stays 256.
+GRID_BASELINE = replace(SMALL, conv_widths=(16, 32, 64, 88), point_widths=())
 
-# Names taken for configurations a later issue builds.
-RESERVED = {"grid-baseline": "the UV-grid guide baseline (paper Table 3), a later issue"}
+CONFIGS: dict[str, ModelConfig] = {"paper": PAPER, "small": SMALL, "grid-baseline": GRID_BASELINE}
 
 
 def get_config(name: str) -> ModelConfig:
-    if name in RESERVED:
-        raise NotImplementedError(f"config {name!r} is reserved: {RESERVED[name]}")
     if name not in CONFIGS:
         raise KeyError(f"Unknown model config {name!r}; known: {sorted(CONFIGS)}")
     return CONFIGS[name]

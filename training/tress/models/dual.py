@@ -59,8 +59,10 @@ class DualEncoder(nn.Module):
         super().__init__()
         self.grid = grid
         self.conv = resolution_stack(2, code + 1, conv_widths, "down")  # + occupancy channel
-        self.points = PointBranch(point_in, point_widths, pool=True)
-        self.head = nn.Linear(conv_widths[-1] * SEED ** 2 + point_widths[-1] + condition, 2 * latent)
+        # No point widths: the grid baseline, 2D convolutions only.
+        self.points = PointBranch(point_in, point_widths, pool=True) if point_widths else None
+        pooled = point_widths[-1] if point_widths else 0
+        self.head = nn.Linear(conv_widths[-1] * SEED ** 2 + pooled + condition, 2 * latent)
 
     def forward(self, grid_codes: torch.Tensor, grid_uv: torch.Tensor, point_features: torch.Tensor,
                 roots: torch.Tensor, condition: torch.Tensor | None = None
@@ -68,9 +70,11 @@ class DualEncoder(nn.Module):
         """grid_codes (B, N, code) at grid_uv (B, N, 2): the strands scattered on the grid;
         point_features (B, M, point_in) at roots (B, M, R): the PointNet's set;
         condition (B, condition) or None."""
-        conv = self.conv(scatter_mean(grid_codes, grid_uv, self.grid)).flatten(1)  # (B, 4 C)
-        point = self.points(point_features, roots).amax(1)  # (B, C_p)
-        parts = [conv, point] if condition is None else [conv, point, condition]
+        parts = [self.conv(scatter_mean(grid_codes, grid_uv, self.grid)).flatten(1)]  # (B, 4 C)
+        if self.points is not None:
+            parts.append(self.points(point_features, roots).amax(1))  # (B, C_p)
+        if condition is not None:
+            parts.append(condition)
         mu, logvar = self.head(torch.cat(parts, -1)).chunk(2, -1)
         return mu, logvar
 
@@ -86,20 +90,21 @@ class Field:
 class DualDecoder(nn.Module):
     """z -> Field; Field and roots -> local features (B, N, C + C_p).
 
-    conv_widths and point_widths are the encoder's; the decoder runs them in reverse.
+    conv_widths and point_widths are the encoder's; the decoder runs them in reverse. Without
+    point widths (the grid baseline) a local feature is the bilinear grid feature alone.
     """
 
     def __init__(self, latent: int, conv_widths: tuple[int, ...],
                  point_widths: tuple[int, ...], condition: int = 0, point_condition: int = 0) -> None:
         super().__init__()
-        self.top, self.context = conv_widths[-1], point_widths[-1]
+        self.top, self.context = conv_widths[-1], point_widths[-1] if point_widths else 0
         self.expand = MLP([latent + condition, self.top * SEED ** 2 + self.context], final_act=True)
         up_widths = [*reversed(conv_widths[:-1]), conv_widths[0]]  # 256 | 256 128 64 32 32
         self.conv = resolution_stack(2, self.top, up_widths, "up")  # 2 x 2 -> H x W
         self.points = PointBranch(conv_widths[0] + self.context + point_condition,
-                                  tuple(reversed(point_widths)), pool=False)
+                                  tuple(reversed(point_widths)), pool=False) if point_widths else None
         self.grid_features = conv_widths[0]
-        self.features = conv_widths[0] + point_widths[0]  # width of a local feature
+        self.features = conv_widths[0] + (point_widths[0] if point_widths else 0)  # local feature
 
     def forward(self, z: torch.Tensor, condition: torch.Tensor | None = None) -> Field:
         x = self.expand(z if condition is None else torch.cat([z, condition], -1))
@@ -112,6 +117,8 @@ class DualDecoder(nn.Module):
         """(B, N, R) roots (and a (B, N, point_condition) condition) -> (B, N, C + C_p) local
         features: the bilinear grid feature, then the point feature."""
         grid_features = sample_grid(field.grid, roots[..., :2])  # (B, N, C)
+        if self.points is None:
+            return grid_features
         context = field.context[:, None].expand(-1, roots.shape[1], -1)  # (B, N, C_g)
         parts = [grid_features, context] if condition is None else [grid_features, context, condition]
         return torch.cat([grid_features, self.points(torch.cat(parts, -1), roots)], -1)

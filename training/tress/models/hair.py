@@ -58,8 +58,11 @@ class HairModel(nn.Module):
         super().__init__()
         self.cfg = get_config(cfg) if isinstance(cfg, str) else cfg
         self.guides = GuideVAE(self.cfg)
+        # The grid baseline has no point features to pass along: its dense strands are decoded
+        # from the grid feature at their roots alone.
         self.densifier = Densifier(self.cfg.point_widths[0], self.cfg.message_width,
-                                   self.cfg.neighbours, self.cfg.distance_eps)
+                                   self.cfg.neighbours, self.cfg.distance_eps
+                                   ) if self.cfg.point_widths else None
         self.curls = CurlVAE(self.cfg)
         self.register_buffer("root_centre", torch.tensor(self.cfg.root_centre), persistent=False)
 
@@ -87,9 +90,12 @@ class HairModel(nn.Module):
                        guide_features: torch.Tensor) -> torch.Tensor:
         """(B, Q, R) query roots, the guides' (B, G, 2) uv and (B, G, F) local features ->
         (B, Q, F): grid feature at the query and the point feature densified from the guides."""
+        grid_features = sample_grid(field.grid, roots[..., :2])  # (B, Q, C)
+        if self.densifier is None:
+            return grid_features
         c = self.guides.decoder.grid_features
         points = self.densifier(roots[..., :2], guide_uv, guide_features[..., c:])
-        return torch.cat([sample_grid(field.grid, roots[..., :2]), points], -1)
+        return torch.cat([grid_features, points], -1)
 
     def curves(self, features: torch.Tensor) -> torch.Tensor:
         """(B, N, F) local features -> (B, N, 16, 3) low curves in metres."""

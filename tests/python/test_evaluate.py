@@ -1,0 +1,81 @@
+import json
+import math
+
+import numpy as np
+import pytest
+
+from tress.cli import main
+from tress.evaluate import EvalConfig, evaluate, generation_scores, markdown
+from tress.train import TrainConfig, Trainer
+
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
+
+
+@pytest.fixture(scope="module")
+def trained(tiny_dataset, tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    cfg = TrainConfig(steps=3, batch=2, guides=16, dense=32, log_every=1)
+    Trainer(tiny_dataset, out, cfg, progress=False).run()
+    return out
+
+
+def test_generation_scores_of_perfect_and_disjoint_samples():
+    # Two samples equal to the two references: nothing to tell apart, every reference covered.
+    same = np.array([[0, 5, 0, 5], [5, 0, 5, 0], [0, 5, 0, 5], [5, 0, 5, 0]], float) * 1e-4
+    scores = generation_scores(same, 2)
+    assert scores["mmd"] == 0 and scores["cov"] == 1 and scores["one_nna"] == 0
+    # Samples far from the references (and collapsed onto one reference): 1-NNA 1, COV 1/2.
+    far = np.array([[0, 1, 9, 8], [1, 0, 9, 8], [9, 9, 0, 5], [8, 8, 5, 0]], float) * 1e-4
+    scores = generation_scores(far, 2)
+    assert scores["one_nna"] == 1 and scores["cov"] == 0.5 and scores["mmd"] == pytest.approx(8.5)
+
+
+def test_evaluate_reports_every_table(trained, tiny_dataset):
+    from tress.train import load_model
+
+    model, _ = load_model(trained / "checkpoint.pt")
+    report = evaluate(model, tiny_dataset, EvalConfig(guides=16, dense=64, sample_strands=32))
+    rec, gen = report["reconstruction"], report["generation"]
+    assert report["test_hairstyles"] == 1 and gen["samples"] == 1
+    for key in ("guide_to_input_guides", "guide_to_dense_hair", "dense_learned",
+                "dense_nearest_guide", "dense_nearest_true_guide", "curl_mae", "curl_mae_zero"):
+        assert math.isfinite(rec[key]["mean"]) and rec[key]["mean"] >= 0, key
+    assert rec["dense_nearest_true_guide"]["mean"] > 0
+    for key in ("inside_head", "inside_head_1mm", "roots_off_scalp", "cov", "one_nna"):
+        assert 0 <= gen[key] <= 1, key
+    table = markdown({"small": report})
+    assert "Table 3: densified CD" in table and table.count("\n") == 15
+
+
+def test_eval_command_writes_json_and_markdown(trained, tiny_dataset, tmp_path, capsys):
+    args = ["eval", "--checkpoint", str(trained / "checkpoint.pt"), "--data", str(tiny_dataset),
+            "--out", str(tmp_path), "--guides", "16", "--dense", "64", "--sample-strands", "32",
+            "--json"]
+    assert main(args) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert list(report) == ["small"] and report["small"]["step"] == 3
+    assert json.loads((tmp_path / "eval.json").read_text()) == report
+    assert (tmp_path / "eval.md").read_text().startswith("| metric | small |")
+    assert main(["eval", "--checkpoint", str(tmp_path / "missing.pt"), "--data",
+                 str(tiny_dataset)]) == 1
+    assert "No checkpoint" in capsys.readouterr().err
+
+
+def test_sample_command_writes_dense_strands_and_flagged_guides(trained, tmp_path, capsys):
+    from tress import formats
+
+    out = tmp_path / "s.npz"
+    args = ["sample", "--checkpoint", str(trained / "checkpoint.pt"), "--seed", "3",
+            "--strands", "50", "--guides", "8", "--out", str(out)]
+    assert main(args) == 0
+    hair = formats.read(out)
+    assert hair.n_strands == 58 and hair.guide.sum() == 8 and not hair.guide[:50].any()
+    assert np.isfinite(hair.points).all() and hair.counts.min() == 100
+    again = tmp_path / "t.npz"
+    assert main(args[:-1] + [str(again)]) == 0
+    assert np.array_equal(formats.read(again).points, hair.points)  # seeded
+    for mode in ("show", "hide", "only"):
+        assert main(["render", str(out), "--out", str(tmp_path / f"{mode}.png"), "--guides", mode,
+                     "--views", "side"]) == 0
+    assert main(args[:-2] + ["--strands", "0", "--out", str(out)]) == 1
+    assert "--strands must be" in capsys.readouterr().err

@@ -1,0 +1,134 @@
+import json
+import math
+from dataclasses import replace
+
+import pytest
+import torch
+
+from tress.cli import main
+from tress.train import CHECKPOINT, LOG, PLOT, TrainConfig, Trainer, TrainingError, load_checkpoint, load_model
+
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
+
+# Small draws keep a step at a few tens of milliseconds.
+QUICK = TrainConfig(steps=20, batch=2, guides=32, dense=64, checkpoint_every=100, log_every=5)
+
+
+def _weights(trainer):
+    return {k: v.clone() for k, v in trainer.model.state_dict().items()}
+
+
+def test_thirty_steps_on_one_hairstyle_halve_the_loss(tiny_dataset, tmp_path):
+    cfg = replace(QUICK, steps=30, batch=1, lr=1e-3, final_lr=1e-3)
+    trainer = Trainer(tiny_dataset, tmp_path, cfg, progress=False)
+    trainer.train_set.names = trainer.train_set.names[:1]
+    first = trainer.train_step(trainer.batch(0))[0].total.item()
+    while trainer.step < 30:
+        last = trainer.train_step(trainer.batch(trainer.step))[0].total.item()
+    assert last < 0.5 * first, (first, last)
+
+
+def test_ten_steps_resume_ten_steps_equals_twenty_straight(tiny_dataset, tmp_path):
+    straight = Trainer(tiny_dataset, tmp_path / "straight", QUICK, progress=False)
+    straight.run()
+    cut = Trainer(tiny_dataset, tmp_path / "cut", QUICK, progress=False)
+    cut.run(until=10)
+    assert load_checkpoint(tmp_path / "cut" / CHECKPOINT)["step"] == 10
+    resumed = Trainer(tiny_dataset, tmp_path / "cut", QUICK, resume=True, progress=False)
+    assert resumed.step == 10
+    resumed.run()
+    a, b = _weights(straight), _weights(resumed)
+    assert max((a[k] - b[k]).abs().max().item() for k in a) <= 1e-6
+    # The training lines agree line for line (the resumed run's log has no duplicated steps;
+    # the cut run also validated when it stopped at step 10).
+    rows = lambda run: [{k: v for k, v in r.items() if k != "seconds"}  # noqa: E731
+                        for r in map(json.loads, (tmp_path / run / LOG).read_text().splitlines())
+                        if "split" not in r]
+    assert rows("straight") == rows("cut") and [r["step"] for r in rows("cut")] == [5, 10, 15, 20]
+    assert (tmp_path / "cut" / PLOT).stat().st_size > 1000
+
+
+def test_data_order_is_a_function_of_the_step(tiny_dataset, tmp_path):
+    trainer = Trainer(tiny_dataset, tmp_path, QUICK, progress=False)
+    per_epoch = len(trainer.train_set) // QUICK.batch
+    epoch = [i for s in range(per_epoch) for i in trainer.batch_indices(s)]
+    assert sorted(epoch) == list(range(len(trainer.train_set)))  # each hairstyle once an epoch
+    assert trainer.batch_indices(per_epoch) != trainer.batch_indices(0) or per_epoch == 1
+    again = Trainer(tiny_dataset, tmp_path / "b", QUICK, progress=False)
+    torch.testing.assert_close(trainer.batch(3), again.batch(3), rtol=0, atol=0)
+
+
+def test_nan_in_a_batch_stops_with_the_message_and_keeps_the_checkpoint(tiny_dataset, tmp_path):
+    cfg = replace(QUICK, checkpoint_every=3)
+    trainer = Trainer(tiny_dataset, tmp_path, cfg, progress=False)
+    clean = trainer.batch
+
+    def poisoned(step):
+        batch = clean(step)
+        if step == 5:
+            batch["guide_low"][0, 0, 3, 1] = math.nan
+        return batch
+
+    trainer.batch = poisoned
+    with pytest.raises(TrainingError, match=r"Non-finite loss at step 5 .*last good checkpoint is "
+                                            r".*checkpoint.pt \(step 3\)"):
+        trainer.run()
+    assert trainer.step == 5  # the optimiser did not move on the bad batch
+    model, ckpt = load_model(tmp_path / CHECKPOINT)
+    assert ckpt["step"] == 3
+    assert all(torch.isfinite(p).all() for p in model.parameters())
+    resumed = Trainer(tiny_dataset, tmp_path, cfg, resume=True, progress=False)
+    assert resumed.step == 3
+
+
+def test_a_stop_request_checkpoints_at_the_step_boundary(tiny_dataset, tmp_path):
+    trainer = Trainer(tiny_dataset, tmp_path, QUICK, progress=False)
+    clean = trainer.batch
+
+    def interrupted(step):
+        if step == 4:
+            trainer._request_stop(2, None)  # what SIGINT does
+        return clean(step)
+
+    trainer.batch = interrupted
+    with pytest.raises(KeyboardInterrupt):
+        trainer.run()
+    assert load_checkpoint(tmp_path / CHECKPOINT)["step"] == 5
+
+
+def test_run_folder_and_resume_guards(tiny_dataset, tmp_path):
+    Trainer(tiny_dataset, tmp_path, replace(QUICK, steps=2), progress=False).run()
+    with pytest.raises(TrainingError, match="exists: pass --resume"):
+        Trainer(tiny_dataset, tmp_path, QUICK, progress=False)
+    with pytest.raises(TrainingError, match=r"cannot change \['lr'\]"):
+        Trainer(tiny_dataset, tmp_path, replace(QUICK, steps=2, lr=1e-3), resume=True, progress=False)
+    with pytest.raises(TrainingError, match="No checkpoint"):
+        Trainer(tiny_dataset, tmp_path / "none", QUICK, resume=True, progress=False)
+    (tmp_path / "bad").mkdir()
+    (tmp_path / "bad" / CHECKPOINT).write_bytes(b"not a checkpoint")
+    with pytest.raises(TrainingError, match="not a readable checkpoint"):
+        load_checkpoint(tmp_path / "bad" / CHECKPOINT)
+    with pytest.raises(ValueError, match="final_lr"):
+        TrainConfig(lr=1e-4, final_lr=1e-3)
+
+
+def test_learning_rate_decays_exponentially_to_the_final_rate():
+    cfg = TrainConfig(steps=101)
+    assert cfg.lr_at(0) == pytest.approx(3e-4)
+    assert cfg.lr_at(50) == pytest.approx(3e-5)
+    assert cfg.lr_at(100) == pytest.approx(3e-6)
+
+
+def test_train_command_writes_the_run_folder(tiny_dataset, tmp_path, capsys):
+    args = ["train", "--data", str(tiny_dataset), "--out", str(tmp_path / "run"), "--steps", "3",
+            "--batch", "2", "--guides", "16", "--dense", "16", "--log-every", "1", "--json"]
+    assert main(args) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["step"] == 3 and math.isfinite(report["losses"]["total"])
+    lines = (tmp_path / "run" / LOG).read_text().splitlines()
+    assert [json.loads(line)["step"] for line in lines] == [1, 2, 3, 3]  # + the final validation
+    assert json.loads(lines[-1])["split"] == "val"
+    assert main(args) == 1  # the run folder exists
+    assert "exists: pass --resume" in capsys.readouterr().err
+    assert main(args[:-1] + ["--resume", "--steps", "4"]) == 0
+    assert load_checkpoint(tmp_path / "run" / CHECKPOINT)["step"] == 4

@@ -1,0 +1,208 @@
+"""Evaluation on the test split: the paper's Tables 2, 3 and 5, and the quality of prior samples.
+
+Strands are compared as world-space low-pass curves (root + l^L, 16 points) with the paper's
+d(l, l') = 1/n sum_t |l(t) - l'(t)|^2 and the bidirectional chamfer between sets (tress.metrics),
+reported x 1e-4 m^2 as in the paper.
+
+- Table 2, guide reconstruction: encode the test hairstyle's guides (and dense strands), decode
+  the posterior mean, decode guide curves at the true guide roots; chamfer to the input guides
+  and to the whole dense hairstyle (every strand).
+- Table 3, densification with oracle roots: the decoded field densified at the held-out dense
+  strands' true roots, against nearest-guide copying of the same reconstructed guides (the
+  paper's baseline; copying the true guides is listed too).
+- Table 5: mean absolute error of the curl coefficients l~^H at the dense strands (posterior
+  mean), in model units (x 100, the paper's scale is not stated); predicting zero is the floor
+  any model must beat.
+- Generation: `samples` prior draws z ~ N(0, T^2 I) against the test hairstyles, chamfer between
+  hairstyles on `sample_strands` strands each: MMD (mean over references of the distance to the
+  nearest sample), COV (fraction of references that are some sample's nearest), 1-NNA (leave-one-
+  out 1-nearest-neighbour accuracy of telling samples from references; 50 % is ideal), as in
+  point-cloud generation papers; plus the fraction of generated points inside the head (curled,
+  100-point strands, roots excluded) and of roots off the scalp (outside the hairline).
+"""
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from tress.data.loader import HairDataset
+from tress.metrics import chamfer, pairwise_distance
+from tress.models.densify import nearest_guide_copy
+from tress.models.hair import HairModel
+from tress.models.sample import generate
+
+UNIT = 1e-4  # chamfer figures are reported x 1e-4 m^2, as in the paper
+
+
+@dataclass(frozen=True)
+class EvalConfig:
+    guides: int = 512  # guides per test hairstyle, drawn from the stored 1024 as in training
+    dense: int = 4096  # held-out dense strands per test hairstyle (oracle roots for Table 3)
+    sample_strands: int = 1024  # strands per hairstyle for the between-hairstyle chamfers
+    samples: int = 0  # prior samples; 0: as many as test hairstyles
+    temperature: float = 1.0  # z ~ N(0, T^2 I)
+    seed: int = 0
+
+
+def world(root: torch.Tensor, low: torch.Tensor) -> np.ndarray:
+    """(..., N, 3) roots and (..., N, 16, 3) root-centred curves -> (N, 16, 3) float64 world."""
+    return (root[..., None, :] + low).reshape(-1, *low.shape[-2:]).double().cpu().numpy()
+
+
+@torch.no_grad()
+def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict[str, dict[str, float]]:
+    """Tables 2, 3 and 5, means over the test hairstyles (chamfers x 1e-4)."""
+    rows: dict[str, list[float]] = {}
+
+    def add(key: str, value: float) -> None:
+        rows.setdefault(key, []).append(value)
+
+    for i in range(len(data)):
+        item = {k: v[None] for k, v in data[i].items()}
+        recon = model(item).recon
+        true_guides = world(item["guide_root"], item["guide_low"])
+        guides = world(item["guide_root"], recon.guide_low)
+        add("guide_to_input_guides", chamfer(guides, true_guides) / UNIT)
+        add("guide_to_dense_hair", chamfer(guides, shards_low(i)) / UNIT)
+
+        true_dense = world(item["dense_root"], item["dense_low"])
+        add("dense_learned", chamfer(world(item["dense_root"], recon.dense_low), true_dense) / UNIT)
+        copied = nearest_guide_copy(item["dense_uv"], item["guide_uv"], recon.guide_low)
+        add("dense_nearest_guide", chamfer(world(item["dense_root"], copied), true_dense) / UNIT)
+        copied_true = nearest_guide_copy(item["dense_uv"], item["guide_uv"], item["guide_low"])
+        add("dense_nearest_true_guide", chamfer(world(item["dense_root"], copied_true), true_dense) / UNIT)
+
+        scale = model.cfg.high_scale
+        add("curl_mae", float((recon.dense_high - item["dense_high"]).abs().mean()) * scale)
+        add("curl_mae_zero", float(item["dense_high"].abs().mean()) * scale)
+    return {k: _summary(v) for k, v in rows.items()}
+
+
+def _summary(values: list[float]) -> dict[str, float]:
+    a = np.asarray(values)
+    return {"mean": float(a.mean()), "std": float(a.std()), "n": int(len(a))}
+
+
+def _dense_low(data: HairDataset, i: int) -> np.ndarray:
+    """Every strand of test hairstyle i as a world low-pass curve (N, 16, 3)."""
+    shard = data.shard(i)
+    return (shard.root[:, None, :] + shard.low.astype(np.float32)).astype(np.float64)
+
+
+@torch.no_grad()
+def prior_samples(model: HairModel, cfg: EvalConfig, count: int):
+    """`count` generated hairstyles (tress.models.sample.Generated, batch rows)."""
+    g = torch.Generator().manual_seed(cfg.seed)
+    z = torch.randn(count, model.cfg.latent, generator=g) * cfg.temperature
+    return generate(model, z, cfg.guides, cfg.sample_strands, g)
+
+
+def set_distances(sets: list[np.ndarray]) -> np.ndarray:
+    """Symmetric (S, S) matrix of the chamfer between every two strand sets."""
+    from tqdm import tqdm
+
+    n = len(sets)
+    out = np.zeros((n, n))
+    with tqdm(total=n * (n - 1) // 2, desc="hairstyle chamfers", unit="pair", disable=None) as bar:
+        for i in range(n):
+            for j in range(i + 1, n):
+                d = pairwise_distance(sets[i], sets[j])
+                out[i, j] = out[j, i] = d.min(1).mean() + d.min(0).mean()
+                bar.update(1)
+    return out
+
+
+def generation_scores(distance: np.ndarray, n_samples: int) -> dict[str, float]:
+    """MMD, COV and 1-NNA from the distances among [samples..., references...]."""
+    s = n_samples
+    cross = distance[:s, s:]  # (samples, references)
+    mmd = float(cross.min(0).mean()) / UNIT
+    cov = float(len(np.unique(cross.argmin(1)))) / cross.shape[1]
+    d = distance + np.diag(np.full(len(distance), np.inf))
+    label = np.arange(len(d)) >= s
+    one_nna = float((label[d.argmin(1)] == label).mean())
+    return {"mmd": mmd, "cov": cov, "one_nna": one_nna}
+
+
+def plausibility(gen) -> dict[str, float]:
+    """Fraction of generated points inside the head and of roots off the scalp."""
+    from tress.head import CANONICAL_HEAD, canonical_scalp
+    from tress.spectral import compose
+
+    strands = compose(gen.dense_root.reshape(-1, 3).numpy(), gen.dense_low.reshape(-1, 16, 3).numpy(),
+                      gen.dense_high.reshape(-1, 32, 3).numpy())  # (N, 100, 3)
+    field = CANONICAL_HEAD.field(strands[:, 1:].reshape(-1, 3))
+    off = ~canonical_scalp().is_scalp(gen.dense_uv.reshape(-1, 2).double().numpy())
+    return {"inside_head": float((field < 0).mean()), "inside_head_1mm": float((field < -1e-3).mean()),
+            "roots_off_scalp": float(off.mean())}
+
+
+def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig()) -> dict:
+    """Every figure of the module docstring for one model on the test split of `data`."""
+    model.eval()
+    test = HairDataset(data, "test", n_guides=cfg.guides, n_dense=cfg.dense, augment=False,
+                       seed=cfg.seed)
+    if len(test) == 0:
+        raise ValueError(f"{data} has no test split to evaluate on")
+    report = {"config": asdict(cfg), "test_hairstyles": len(test),
+              "reconstruction": reconstruction(model, test, lambda i: _dense_low(test, i))}
+
+    count = cfg.samples or len(test)
+    gen = prior_samples(model, cfg, count)
+    rng = np.random.default_rng([cfg.seed, 3])
+    references = []
+    for i in range(len(test)):
+        strands = _dense_low(test, i)
+        references.append(strands[rng.choice(len(strands), cfg.sample_strands, replace=False)])
+    samples = list(world(gen.dense_root, gen.dense_low).reshape(count, -1, 16, 3))
+    report["generation"] = {"samples": count,
+                            **generation_scores(set_distances(samples + references), count),
+                            **plausibility(gen)}
+    return report
+
+
+TABLE_ROWS = (  # (section, key, label)
+    ("reconstruction", "guide_to_input_guides", "Table 2: guide CD to input guides (x1e-4)"),
+    ("reconstruction", "guide_to_dense_hair", "Table 2: guide CD to GT dense hair (x1e-4)"),
+    ("reconstruction", "dense_learned", "Table 3: densified CD to GT dense, learned (x1e-4)"),
+    ("reconstruction", "dense_nearest_guide", "Table 3: ... nearest reconstructed guide copy"),
+    ("reconstruction", "dense_nearest_true_guide", "Table 3: ... nearest true guide copy"),
+    ("reconstruction", "curl_mae", "Table 5: curl coefficient MAE (x100 units)"),
+    ("reconstruction", "curl_mae_zero", "Table 5: ... predicting zero"),
+    ("generation", "mmd", "Generation: MMD-CD (x1e-4)"),
+    ("generation", "cov", "Generation: COV"),
+    ("generation", "one_nna", "Generation: 1-NNA (0.5 ideal)"),
+    ("generation", "inside_head", "Generation: points inside the head"),
+    ("generation", "inside_head_1mm", "Generation: points > 1 mm inside"),
+    ("generation", "roots_off_scalp", "Generation: roots off the scalp"),
+)
+
+
+def markdown(reports: dict[str, dict]) -> str:
+    """One column per evaluated model."""
+    names = list(reports)
+    lines = ["| metric | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
+    for section, key, label in TABLE_ROWS:
+        cells = []
+        for name in names:
+            value = reports[name].get(section, {}).get(key)
+            value = value["mean"] if isinstance(value, dict) else value
+            cells.append("" if value is None else f"{value:.4g}")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_reports(reports: dict[str, dict], out: Path) -> tuple[Path, Path]:
+    """eval.json and eval.md in `out`, each written whole (temp file, then rename)."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = out / "eval.json", out / "eval.md"
+    for path, text in zip(paths, (json.dumps(reports, indent=2), markdown(reports))):
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    return paths
