@@ -40,3 +40,30 @@ def one_torch_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(threads)
+
+
+@pytest.fixture(scope="session")
+def tiny_checkpoint(tiny_dataset, tmp_path_factory):
+    """A `small` model trained 2 steps on the tiny dataset (untrained weights would do as well
+    for the export tests; these have gone through the training code)."""
+    import torch
+
+    from tress.train import TrainConfig, Trainer
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    out = tmp_path_factory.mktemp("tiny_run")
+    Trainer(tiny_dataset, out, TrainConfig(steps=2, batch=2, guides=16, dense=16),
+            progress=False).run()
+    torch.set_num_threads(threads)
+    return out / "checkpoint.pt"
+
+
+@pytest.fixture(scope="session")
+def tiny_package(tiny_checkpoint, tmp_path_factory):
+    """The tiny checkpoint exported as a model package."""
+    from tress_export.export import export_package
+
+    out = tmp_path_factory.mktemp("tiny_package")
+    export_package(tiny_checkpoint, out, progress=False)
+    return out

@@ -247,6 +247,45 @@ def _sample(args):
     return data, f"wrote {args.out}: {args.strands} strands + {data['guides']} guides"
 
 
+def _export(args):
+    from tress_export.export import export_package
+
+    manifest = export_package(args.checkpoint, args.out, weights=args.weights)
+    total = sum(f["bytes"] for f in manifest["files"].values())
+    data = {"out": str(args.out), "model_id": manifest["model_id"], "bytes": total,
+            "files": {k: v["bytes"] for k, v in manifest["files"].items()}}
+    return data, f"wrote {len(manifest['files'])} files ({total / 2**20:.1f} MB) and manifest.json to {args.out}"
+
+
+def _vectors(args):
+    from tress.package import ModelPackage
+    from tress_export.vectors import write_vectors
+
+    package = None if args.no_models else ModelPackage(args.models)
+    written = write_vectors(args.out, package)
+    return {"written": [str(p) for p in written]}, "wrote " + ", ".join(str(p) for p in written)
+
+
+def _generate(args):
+    from tress.generate import Recipe, generate
+    from tress.package import ModelPackage
+
+    if args.recipe:
+        recipe = Recipe.read(args.recipe)
+    else:
+        recipe = Recipe(seed=args.seed, strands=args.strands, curliness=args.curliness,
+                        curl_seed=args.curl_seed, temperature=args.temperature, guides=args.guides)
+    result = generate(ModelPackage(args.models, threads=args.threads), recipe)
+    formats.write(args.out, result.hairstyle(with_guides=args.with_guides))
+    recipe_path = args.out.with_name(args.out.name + ".recipe.json")
+    result.recipe.write(recipe_path)
+    timings = {k: round(v, 4) for k, v in result.timings.items()}
+    data = {"output": str(args.out), "recipe": str(recipe_path), **result.recipe.to_json(),
+            "seconds": timings}
+    return data, (f"wrote {args.out} ({recipe.strands} strands) and {recipe_path}; "
+                  f"{timings['total']:.2f} s")
+
+
 def _dataset_gallery(args):
     from tress.data.build import load_card
     from tress.data.shard import Shard
@@ -454,6 +493,31 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--temperature", type=float, default=1.0, help="z ~ N(0, T^2 I)")
     p.add_argument("--no-guides", action="store_true", help="write the dense strands only")
     p.add_argument("--out", type=Path, required=True, help="any writable format")
+    p = command("export", _export, "export a checkpoint as ONNX graphs + UV table + head + "
+                "manifest (the model package the web app and `tress generate` load)")
+    p.add_argument("--checkpoint", type=Path, required=True)
+    p.add_argument("--out", type=Path, required=True, help="e.g. web/public/models")
+    p.add_argument("--weights", choices=["float32", "float16"], default="float32",
+                   help="how weights are stored (arithmetic is float32 either way)")
+    p = command("generate", _generate, "generate a hairstyle with onnxruntime from the model "
+                "package; writes FILE and FILE.recipe.json")
+    p.add_argument("--recipe", type=Path, help="regenerate a recipe (other options ignored)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--strands", type=int, default=10_000)
+    p.add_argument("--curliness", type=float, default=1.0)
+    p.add_argument("--curl-seed", type=int, default=0)
+    p.add_argument("--temperature", type=float, default=1.0)
+    p.add_argument("--guides", type=int, default=512)
+    p.add_argument("--models", type=Path, help="the model package (default: $TRESS_MODELS or "
+                   "the repository's web/public/models)")
+    p.add_argument("--with-guides", action="store_true", help="also write the guides, flagged")
+    p.add_argument("--threads", type=int, default=0, help="onnxruntime threads (0: its default)")
+    p.add_argument("--out", type=Path, required=True, help="any writable format")
+    p = command("vectors", _vectors, "write the cross-language test vectors (sampler, compose, "
+                "ONNX golden outputs of the model package)")
+    p.add_argument("--out", type=Path, default=Path("tests/vectors"))
+    p.add_argument("--models", type=Path, help="the model package (default: as tress generate)")
+    p.add_argument("--no-models", action="store_true", help="sampler and compose vectors only")
     p = command("eval", _eval, "evaluate a checkpoint on the test split (paper Tables 2, 3, 5; "
                 "prior-sample quality); writes eval.json and eval.md")
     p.add_argument("--checkpoint", type=Path, required=True)

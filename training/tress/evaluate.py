@@ -23,13 +23,13 @@ reported x 1e-4 m^2 as in the paper.
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 import torch
 
+from tress.atomic import write_text
 from tress.data.loader import HairDataset
 from tress.metrics import chamfer, pairwise_distance
 from tress.models.densify import nearest_guide_copy
@@ -202,7 +202,5 @@ def write_reports(reports: dict[str, dict], out: Path) -> tuple[Path, Path]:
     out.mkdir(parents=True, exist_ok=True)
     paths = out / "eval.json", out / "eval.md"
     for path, text in zip(paths, (json.dumps(reports, indent=2), markdown(reports))):
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text(text)
-        os.replace(tmp, path)
+        write_text(path, text)
     return paths

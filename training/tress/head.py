@@ -14,12 +14,13 @@ from __future__ import annotations
 
 import functools
 import os
-import tempfile
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 from skimage.measure import marching_cubes
+
+from tress.atomic import write_text
 
 Vec3 = tuple[float, float, float]
 
@@ -105,19 +106,11 @@ class HeadMesh:
 
     def write_obj(self, path: str | os.PathLike) -> None:
         """Write a Wavefront OBJ (v, vn, f v//vn), atomically: temp file then os.replace."""
-        path = os.fspath(path)
         lines = [f"# Tress canonical head: {len(self.vertices)} vertices, {len(self.faces)} faces"]
         lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in self.vertices]
         lines += [f"vn {x:.5f} {y:.5f} {z:.5f}" for x, y, z in self.normals]
         lines += [f"f {a}//{a} {b}//{b} {c}//{c}" for a, b, c in self.faces + 1]
-        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", suffix=".obj.tmp")
-        try:
-            with os.fdopen(fd, "w") as f:
-                f.write("\n".join(lines) + "\n")
-            os.replace(tmp, path)
-        except BaseException:
-            os.unlink(tmp)
-            raise
+        write_text(path, "\n".join(lines) + "\n")
 
 
 @dataclass(frozen=True)

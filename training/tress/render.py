@@ -14,7 +14,6 @@ import copy
 import functools
 import math
 import os
-import tempfile
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,6 +22,7 @@ from matplotlib.colors import hsv_to_rgb
 from matplotlib.figure import Figure
 from scipy.ndimage import gaussian_filter, maximum_filter, uniform_filter
 
+from tress.atomic import atomic_path
 from tress.hairstyle import Hairstyle
 from tress.head import CANONICAL_HEAD, HeadMesh
 
@@ -562,20 +562,9 @@ def write_png(image: np.ndarray, out: str | os.PathLike, texts=(), *,
     for x, y, text, ha, va in texts:
         fig.text(x / w, 1 - y / h, text, ha=ha, va=va, fontsize=font_px * 0.72,
                  color="#444444")
-    out = os.fspath(out)
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(out) or ".", suffix=".png.tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            # No software/version metadata: the same image gives the same bytes everywhere.
-            fig.savefig(f, format="png", dpi=100, metadata={"Software": None})
-        # mkstemp makes the file private; give it the permissions a plain open() would.
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, out)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    with atomic_path(out) as tmp:
+        # No software/version metadata: the same image gives the same bytes everywhere.
+        fig.savefig(tmp, format="png", dpi=100, metadata={"Software": None})
 
 
 def _font_px(panel: int) -> float:

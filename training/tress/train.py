@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from tress.atomic import atomic_path, write_text
 from tress.data.loader import HairDataset
 from tress.models.config import ModelConfig, get_config
 from tress.models.hair import HairModel
@@ -109,9 +110,8 @@ def git_revision() -> str:
 
 
 def atomic_save(obj, path: Path) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    torch.save(obj, tmp)
-    os.replace(tmp, path)
+    with atomic_path(path) as tmp:
+        torch.save(obj, tmp)
 
 
 def load_checkpoint(path, map_location="cpu") -> dict:
@@ -324,9 +324,7 @@ class Trainer:
             return
         keep = [line for line in path.read_text().splitlines()
                 if line.strip() and json.loads(line)["step"] <= self.step]
-        tmp = path.with_name(path.name + ".tmp")
-        tmp.write_text("".join(line + "\n" for line in keep))
-        os.replace(tmp, path)
+        write_text(path, "".join(line + "\n" for line in keep))
 
 
 def _resumable(stored: TrainConfig, given: TrainConfig) -> TrainConfig:
@@ -366,7 +364,6 @@ def plot_log(log: Path, out: Path) -> None:
         ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    tmp = out.with_name(out.stem + ".tmp.png")
-    fig.savefig(tmp)
+    with atomic_path(out) as tmp:
+        fig.savefig(tmp, format="png")
     plt.close(fig)
-    os.replace(tmp, out)

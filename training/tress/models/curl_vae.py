@@ -13,7 +13,7 @@ import torch
 from torch import nn
 
 from tress.models.config import ModelConfig
-from tress.models.dual import DualDecoder, DualEncoder
+from tress.models.dual import DualDecoder, DualEncoder, Field
 from tress.models.strand import StrandDecoder, StrandEncoder
 
 
@@ -37,9 +37,17 @@ class CurlVAE(nn.Module):
         codes = self.strand_encoder(high)  # (B, D, code)
         return self.encoder(codes, roots[..., :2], torch.cat([codes, local], -1), roots, z_guide)
 
+    def field(self, z: torch.Tensor, z_guide: torch.Tensor) -> Field:
+        """(B, Z_c) curl latent and (B, Z) guide latent -> the curl feature field."""
+        return self.decoder(z, z_guide)
+
+    def curves(self, field: Field, roots: torch.Tensor, local: torch.Tensor) -> torch.Tensor:
+        """The field at (B, D, R) roots with (B, D, F) local features -> (B, D, 32, 3)
+        coefficients; each strand on its own."""
+        return self.strand_decoder(self.decoder.local_features(field, roots, local))
+
     def decode(self, z: torch.Tensor, z_guide: torch.Tensor, roots: torch.Tensor,
                local: torch.Tensor) -> torch.Tensor:
         """(B, Z_c) curl latent, (B, Z) guide latent, (B, D, R) roots, (B, D, F) local features
         -> (B, D, 32, 3) coefficients."""
-        field = self.decoder(z, z_guide)
-        return self.strand_decoder(self.decoder.local_features(field, roots, local))
+        return self.curves(self.field(z, z_guide), roots, local)

@@ -107,11 +107,19 @@ class HairModel(nn.Module):
         """(B, D, 32, 3) coefficients (dataset units) -> curl posterior mu, logvar (B, Z_c)."""
         return self.curls.encode(high * self.cfg.high_scale, roots, dense_features, z)
 
+    def curl_field(self, z_curl: torch.Tensor, z: torch.Tensor) -> Field:
+        """(B, Z_c) curl latent and (B, Z) guide latent -> the curl feature field."""
+        return self.curls.field(z_curl, z)
+
+    def curl_curves(self, field: Field, roots: torch.Tensor, dense_features: torch.Tensor) -> torch.Tensor:
+        """The curl field at (B, D, R) roots with their (B, D, F) dense features -> (B, D, 32, 3)
+        curl coefficients in dataset units."""
+        return self.curls.curves(field, roots, dense_features) / self.cfg.high_scale
+
     def curl_decode(self, z_curl: torch.Tensor, z: torch.Tensor, roots: torch.Tensor,
                     dense_features: torch.Tensor) -> torch.Tensor:
         """-> (B, D, 32, 3) curl coefficients in dataset units."""
-        high = self.curls.decode(z_curl, z, roots, dense_features)
-        return high / self.cfg.high_scale
+        return self.curl_curves(self.curl_field(z_curl, z), roots, dense_features)
 
     # -- training
     def forward(self, batch: dict[str, torch.Tensor]) -> Output:

@@ -128,14 +128,17 @@ def scatter_mean(values: torch.Tensor, uv: torch.Tensor, size: int) -> torch.Ten
     """Average (B, N, C) per-strand values into the cells of their roots: (B, C + 1, H, W).
 
     Empty cells are zero; the last channel is the occupancy (1 where a cell holds a root).
-    The sums are index_add over the flat cells of the whole batch, so the result does not
+    The sums are scatter-adds over the flat cells of the whole batch, so the result does not
     depend on the strands' order (up to float rounding).
     """
     b, n, c = values.shape
     cells = size * size
     index = (cell_index(uv, size) + cells * torch.arange(b, device=uv.device)[:, None]).flatten()
-    sums = values.new_zeros(b * cells, c).index_add_(0, index, values.reshape(b * n, c))
-    counts = values.new_zeros(b * cells).index_add_(0, index, values.new_ones(b * n))
+    # scatter_add_ rather than index_add_: it exports to ONNX ScatterElements with
+    # reduction="add", which sums strands sharing a cell (index_add_'s export does not).
+    sums = values.new_zeros(b * cells, c).scatter_add_(0, index[:, None].expand(-1, c),
+                                                       values.reshape(b * n, c))
+    counts = values.new_zeros(b * cells).scatter_add_(0, index, values.new_ones(b * n))
     grid = torch.cat([sums / counts.clamp(min=1)[:, None], (counts > 0).to(values.dtype)[:, None]], 1)
     return grid.view(b, size, size, c + 1).permute(0, 3, 1, 2)  # (B, C + 1, H, W)
 

@@ -1,0 +1,1 @@
+"""ONNX export of a trained Tress model: graphs, UV table, head mesh, manifest (docs/export.md)."""

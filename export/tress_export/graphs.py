@@ -1,0 +1,148 @@
+"""The exported graphs: one small nn.Module per ONNX file, each a slice of HairModel.
+
+Generation runs them in this order (docs/export.md has the contract):
+
+    guide_field   z -> guide grid, guide context, density maps
+    guide_curves  guide grid + context, guide roots -> guide features, guide low curves
+    densify       guide grid, guides (uv, features), dense roots -> dense features, low curves
+    curl_field    z_curl, z -> curl grid, curl context
+    curl_curves   curl grid + context, dense roots + features -> curl coefficients
+and, for import and edit, guide_encoder and curl_encoder.
+
+Roots enter as uv and metres; the graphs normalise them as HairModel.roots does. Curves and
+coefficients leave in dataset units (metres, raw DCT coefficients). Strand-wise graphs treat
+every strand on its own, so callers may split a large strand count into chunks.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+
+from tress.models.dual import Field
+from tress.models.hair import HairModel
+
+
+class GuideField(nn.Module):
+    def __init__(self, model: HairModel) -> None:
+        super().__init__()
+        self.model = model
+
+    def forward(self, z):
+        field, density = self.model.decode(z)  # (B, C, H, W), (B, C_g), (B, 2, H, W) logits
+        density = torch.softmax(density.flatten(2), -1).view_as(density)  # cell probabilities
+        return field.grid, field.context, density
+
+
+class GuideCurves(nn.Module):
+    def __init__(self, model: HairModel) -> None:
+        super().__init__()
+        self.model = model
+
+    def forward(self, grid, context, guide_uv, guide_root):
+        features = self.model.guide_features(Field(grid, context), self.model.roots(guide_uv, guide_root))
+        return features, self.model.curves(features)  # (B, G, F), (B, G, 16, 3)
+
+
+class Densify(nn.Module):
+    def __init__(self, model: HairModel) -> None:
+        super().__init__()
+        self.model = model
+
+    def forward(self, grid, guide_uv, guide_features, dense_uv, dense_root):
+        field = Field(grid, grid.new_zeros(grid.shape[0], 0))  # the context is not used here
+        features = self.model.dense_features(field, self.model.roots(dense_uv, dense_root), guide_uv,
+                                             guide_features)
+        return features, self.model.curves(features)  # (B, N, F), (B, N, 16, 3)
+
+
+class CurlField(nn.Module):
+    def __init__(self, model: HairModel) -> None:
+        super().__init__()
+        self.model = model
+
+    def forward(self, z_curl, z):
+        field = self.model.curl_field(z_curl, z)
+        return field.grid, field.context
+
+
+class CurlCurves(nn.Module):
+    def __init__(self, model: HairModel) -> None:
+        super().__init__()
+        self.model = model
+
+    def forward(self, curl_grid, curl_context, dense_uv, dense_root, dense_features):
+        return self.model.curl_curves(Field(curl_grid, curl_context),
+                                      self.model.roots(dense_uv, dense_root), dense_features)
+
+
+class GuideEncoder(nn.Module):
+    def __init__(self, model: HairModel) -> None:
+        super().__init__()
+        self.model = model
+
+    def forward(self, guide_uv, guide_root, guide_low, dense_uv, dense_low):
+        return self.model.encode({"guide_uv": guide_uv, "guide_root": guide_root,
+                                  "guide_low": guide_low, "dense_uv": dense_uv, "dense_low": dense_low})
+
+
+class CurlEncoder(nn.Module):
+    def __init__(self, model: HairModel) -> None:
+        super().__init__()
+        self.model = model
+
+    def forward(self, dense_high, dense_uv, dense_root, dense_features, z):
+        return self.model.curl_encode(dense_high, self.model.roots(dense_uv, dense_root),
+                                      dense_features, z)
+
+
+@dataclass(frozen=True)
+class Tensor:
+    """One graph input or output: its name and shape (ints, or names of dynamic axes)."""
+
+    name: str
+    shape: tuple
+
+
+@dataclass(frozen=True)
+class Graph:
+    name: str
+    module: type[nn.Module]
+    inputs: tuple[Tensor, ...]
+    outputs: tuple[Tensor, ...]
+
+
+def graphs(model: HairModel) -> list[Graph]:
+    """The graphs of `model` with their tensors' shapes (B batch, G guides, N strands)."""
+    c = model.cfg
+    grid = ("B", c.conv_widths[0], c.grid, c.grid)
+    context = ("B", c.point_widths[-1])
+    curl_grid = ("B", c.curl_conv_widths[0], c.curl_grid, c.curl_grid)
+    curl_context = ("B", c.curl_point_widths[-1])
+    f = c.local_features
+    t = Tensor
+    guide_uv, guide_root = t("guide_uv", ("B", "G", 2)), t("guide_root", ("B", "G", 3))
+    dense_uv, dense_root = t("dense_uv", ("B", "N", 2)), t("dense_root", ("B", "N", 3))
+    guide_features, dense_features = t("guide_features", ("B", "G", f)), t("dense_features", ("B", "N", f))
+    z, z_curl = t("z", ("B", c.latent)), t("z_curl", ("B", c.curl_latent))
+    return [
+        Graph("guide_field", GuideField, (z,),
+              (t("grid", grid), t("context", context), t("density", ("B", 2, c.grid, c.grid)))),
+        Graph("guide_curves", GuideCurves, (t("grid", grid), t("context", context), guide_uv, guide_root),
+              (guide_features, t("guide_low", ("B", "G", c.low_points, 3)))),
+        Graph("densify", Densify, (t("grid", grid), guide_uv, guide_features, dense_uv, dense_root),
+              (dense_features, t("dense_low", ("B", "N", c.low_points, 3)))),
+        Graph("curl_field", CurlField, (z_curl, z),
+              (t("curl_grid", curl_grid), t("curl_context", curl_context))),
+        Graph("curl_curves", CurlCurves,
+              (t("curl_grid", curl_grid), t("curl_context", curl_context), dense_uv, dense_root, dense_features),
+              (t("dense_high", ("B", "N", c.high_coeffs, 3)),)),
+        Graph("guide_encoder", GuideEncoder,
+              (guide_uv, guide_root, t("guide_low", ("B", "G", c.low_points, 3)), dense_uv,
+               t("dense_low", ("B", "N", c.low_points, 3))),
+              (t("mu", ("B", c.latent)), t("logvar", ("B", c.latent)))),
+        Graph("curl_encoder", CurlEncoder,
+              (t("dense_high", ("B", "N", c.high_coeffs, 3)), dense_uv, dense_root, dense_features, z),
+              (t("curl_mu", ("B", c.curl_latent)), t("curl_logvar", ("B", c.curl_latent)))),
+    ]

@@ -1,0 +1,128 @@
+"""`tress vectors`: the cross-language test vectors in tests/vectors/, written by Python.
+
+    sampler.json   PCG32 words, uniforms, the first 1,000 normals and roots per seed
+    compose.json   strands composed from (root, l^L, l~^H) at several curliness values
+    onnx.json      inputs and outputs of every generation graph of the shipped package, and one
+                   whole recipe, for onnxruntime-web (Node, WASM) to match within 1e-4
+
+Arrays travel as {"dtype", "shape", "base64"} of little-endian bytes: exact and compact.
+"""
+from __future__ import annotations
+
+import base64
+import json
+from pathlib import Path
+
+import numpy as np
+
+from tress import sampler
+from tress.atomic import write_text
+from tress.generate import Recipe, generate
+from tress.package import ModelPackage
+
+SEEDS = (0, 1, 42, sampler.MAX_SEED)
+COUNT = 1000
+GOLDEN_GUIDES, GOLDEN_STRANDS = 16, 6
+
+
+def encode(array: np.ndarray) -> dict:
+    array = np.ascontiguousarray(array)
+    dtype = {np.dtype(np.float32): "float32", np.dtype(np.float64): "float64",
+             np.dtype(np.uint32): "uint32"}[array.dtype]
+    return {"dtype": dtype, "shape": list(array.shape),
+            "base64": base64.b64encode(array.astype(array.dtype.newbyteorder("<")).tobytes()).decode()}
+
+
+def decode(entry: dict) -> np.ndarray:
+    data = base64.b64decode(entry["base64"])
+    return np.frombuffer(data, np.dtype(entry["dtype"]).newbyteorder("<")).reshape(entry["shape"]).copy()
+
+
+def example_density() -> np.ndarray:
+    """An (8, 16) float32 map with empty cells, a peak and a last-cell weight of zero."""
+    rng = np.random.default_rng(7)
+    weights = rng.random((8, 16)).astype(np.float32) ** 3
+    weights[:, :3] = 0
+    weights[2, 9] = 5.0
+    weights[-1, -1] = 0
+    return weights
+
+
+def sampler_vectors() -> dict:
+    reference = sampler.PCG32(42, 54).words(6)
+    density = example_density()
+    cases = []
+    for seed in SEEDS:
+        cases.append({
+            "seed": seed,
+            "words_stream_1": encode(sampler.PCG32(seed, 1).words(16)),
+            "uniforms_stream_1": encode(sampler.PCG32(seed, 1).uniforms(16)),
+            "normals_stream_1": encode(sampler.PCG32(seed, sampler.STREAM_Z).normals(COUNT)),
+            "roots_stream_2": encode(sampler.roots(density, seed, COUNT, sampler.STREAM_GUIDE_ROOTS)),
+        })
+    return {"spec": "docs/sampler.md", "reference": {"seed": 42, "stream": 54, "words": encode(reference)},
+            "density": encode(density), "cases": cases}
+
+
+def compose_vectors() -> dict:
+    from tress.samples import sample_hairstyle
+    from tress.spectral import compose, decompose
+
+    spectrum = decompose(sample_hairstyle(6, seed=3, curl_radius=0.006))
+    cases = [{"curliness": c, "strands": encode(compose(spectrum.root, spectrum.low, spectrum.high,
+                                                       curliness=c).astype(np.float32))}
+             for c in (0.0, 1.0, 1.7)]
+    return {"spec": "docs/representation.md (compose)", "root": encode(spectrum.root.astype(np.float32)),
+            "low": encode(spectrum.low.astype(np.float32)), "high": encode(spectrum.high.astype(np.float32)),
+            "cases": cases}
+
+
+def onnx_vectors(package: ModelPackage) -> dict:
+    """Each generation graph run on the inputs one small recipe gives it, and the recipe's
+    composed strands."""
+    recipe = Recipe(seed=11, strands=GOLDEN_STRANDS, guides=GOLDEN_GUIDES, curl_seed=5,
+                    curliness=1.0, model_id=package.model_id)
+    gen = generate(package, recipe)
+    z = sampler.latent(recipe.seed, package.manifest["model"]["latent"])[None]
+    z_curl = sampler.latent(recipe.curl_seed, package.manifest["model"]["curl_latent"],
+                            sampler.STREAM_CURL)[None]
+    field = package.run("guide_field", z=z)
+    guides = package.run("guide_curves", grid=field["grid"], context=field["context"],
+                         guide_uv=gen.guide_uv[None], guide_root=gen.guide_root[None])
+    dense = package.run("densify", grid=field["grid"], guide_uv=gen.guide_uv[None],
+                        guide_features=guides["guide_features"], dense_uv=gen.dense_uv[None],
+                        dense_root=gen.dense_root[None])
+    curl = package.run("curl_field", z_curl=z_curl, z=z)
+    feeds = {
+        "guide_field": {"z": z},
+        "guide_curves": {"grid": field["grid"], "context": field["context"],
+                         "guide_uv": gen.guide_uv[None], "guide_root": gen.guide_root[None]},
+        "densify": {"grid": field["grid"], "guide_uv": gen.guide_uv[None],
+                    "guide_features": guides["guide_features"], "dense_uv": gen.dense_uv[None],
+                    "dense_root": gen.dense_root[None]},
+        "curl_field": {"z_curl": z_curl, "z": z},
+        "curl_curves": {"curl_grid": curl["curl_grid"], "curl_context": curl["curl_context"],
+                        "dense_uv": gen.dense_uv[None], "dense_root": gen.dense_root[None],
+                        "dense_features": dense["dense_features"]},
+    }
+    graphs = {}
+    for name, feed in feeds.items():
+        outputs = package.run(name, **feed)
+        graphs[name] = {"inputs": {k: encode(np.asarray(v, np.float32)) for k, v in feed.items()},
+                        "outputs": {k: encode(v) for k, v in outputs.items()}}
+    return {"model_id": package.model_id, "tolerance": 1e-4, "recipe": recipe.to_json(),
+            "graphs": graphs, "strands": encode(gen.strands),
+            "guide_uv": encode(gen.guide_uv), "dense_uv": encode(gen.dense_uv)}
+
+
+def write_vectors(out, package: ModelPackage | None = None) -> list[Path]:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    parts = {"sampler.json": sampler_vectors(), "compose.json": compose_vectors()}
+    if package is not None:
+        parts["onnx.json"] = onnx_vectors(package)
+    for name, data in parts.items():
+        write_text(out / name, json.dumps(data, indent=1) + "\n")
+        written.append(out / name)
+    return written

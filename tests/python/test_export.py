@@ -1,0 +1,206 @@
+import json
+import shutil
+
+import numpy as np
+import pytest
+import torch
+
+from tress.cli import main
+from tress.generate import Recipe, RecipeError, generate
+from tress.package import MANIFEST, ModelPackage, PackageError, sha256
+from tress.train import load_model
+from tress_export.export import example_inputs
+from tress_export.graphs import graphs
+
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
+
+TOLERANCE = 1e-4  # metres (and raw curl coefficients): the issue's parity bound
+CURVES = ("guide_low", "dense_low", "dense_high")
+
+
+def _sized(model, graph, guides, strands):
+    """example_inputs at other guide / strand counts (same recipe: uv on the scalp, etc.)."""
+    import tress_export.export as ex
+
+    saved = ex.EXAMPLE_GUIDES, ex.EXAMPLE_STRANDS
+    ex.EXAMPLE_GUIDES, ex.EXAMPLE_STRANDS = guides, strands
+    try:
+        return example_inputs(model, graph, seed=guides + strands)
+    finally:
+        ex.EXAMPLE_GUIDES, ex.EXAMPLE_STRANDS = saved
+
+
+@pytest.mark.parametrize("guides,strands", [(16, 1), (16, 10_000), (512, 1), (512, 10_000)])
+def test_every_graph_matches_pytorch(tiny_checkpoint, tiny_package, guides, strands):
+    model, _ = load_model(tiny_checkpoint)
+    package = ModelPackage(tiny_package)
+    for graph in graphs(model):
+        inputs = _sized(model, graph, guides, strands)
+        with torch.no_grad():
+            expected = graph.module(model)(*inputs.values())
+        expected = (expected,) if isinstance(expected, torch.Tensor) else expected
+        got = package.run(graph.name, **{k: v.numpy() for k, v in inputs.items()})
+        for t, want in zip(graph.outputs, expected):
+            have = got[t.name]
+            assert have.shape == tuple(want.shape), (graph.name, t.name)
+            error = np.abs(have - want.numpy()).max()
+            # Curves are metres: the issue's 1e-4 m. Features are model units of order one.
+            bound = TOLERANCE if t.name in CURVES else 1e-3 * max(1.0, float(want.abs().max()))
+            assert error <= bound, (graph.name, t.name, error)
+
+
+def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
+    """The ONNX generator against HairModel's own pieces on the same latents and roots."""
+    from tress import sampler
+    from tress.spectral import compose
+
+    model, _ = load_model(tiny_checkpoint)
+    package = ModelPackage(tiny_package)
+    recipe = Recipe(seed=4, strands=300, guides=64, curl_seed=9, curliness=1.3)
+    gen = generate(package, recipe)
+    t = lambda a: torch.from_numpy(np.asarray(a))[None]  # noqa: E731
+    with torch.no_grad():
+        z = t(sampler.latent(4, model.cfg.latent))
+        field, density = model.decode(z)
+        probs = torch.softmax(density.flatten(2), -1).view_as(density)
+        uv = sampler.roots(probs[0, 1].numpy(), 4, 300, sampler.STREAM_DENSE_ROOTS)
+        np.testing.assert_array_equal(uv, gen.dense_uv)  # same map -> same roots
+        guide_roots = model.roots(t(gen.guide_uv), t(gen.guide_root))
+        dense_roots = model.roots(t(gen.dense_uv), t(gen.dense_root))
+        gf = model.guide_features(field, guide_roots)
+        df = model.dense_features(field, dense_roots, t(gen.guide_uv), gf)
+        z_curl = t(sampler.latent(9, model.cfg.curl_latent, sampler.STREAM_CURL))
+        high = model.curl_decode(z_curl, z, dense_roots, df)[0].numpy()
+        low = model.curves(df)[0].numpy()
+    assert np.abs(model.curves(gf)[0].detach().numpy() - gen.guide_low).max() <= TOLERANCE
+    assert np.abs(low - gen.dense_low).max() <= TOLERANCE
+    assert np.abs(high - gen.dense_high).max() <= TOLERANCE
+    strands = compose(gen.dense_root, low, high, curliness=1.3)
+    assert np.abs(strands - gen.strands).max() <= TOLERANCE
+
+
+def test_encoders_match_on_a_test_split_hairstyle(tiny_checkpoint, tiny_package, tiny_dataset):
+    from tress.data.loader import HairDataset
+
+    model, _ = load_model(tiny_checkpoint)
+    package = ModelPackage(tiny_package)
+    item = {k: v[None] for k, v in HairDataset(tiny_dataset, "test", n_guides=32, n_dense=200)[0].items()}
+    with torch.no_grad():
+        mu, logvar = model.encode(item)
+        out = model(item).recon
+    got = package.run("guide_encoder", **{k: item[k].numpy() for k in
+                                          ("guide_uv", "guide_root", "guide_low", "dense_uv", "dense_low")})
+    assert np.abs(got["mu"] - mu.numpy()).max() <= 1e-3
+    field = package.run("guide_field", z=got["mu"])
+    curves = package.run("guide_curves", grid=field["grid"], context=field["context"],
+                         guide_uv=item["guide_uv"].numpy(), guide_root=item["guide_root"].numpy())
+    assert np.abs(curves["guide_low"] - out.guide_low.numpy()).max() <= TOLERANCE
+
+
+def test_manifest_lists_every_file_with_its_hash(tiny_package):
+    manifest = json.loads((tiny_package / MANIFEST).read_text())
+    assert set(manifest["files"]) == {p.name for p in tiny_package.iterdir() if p.name != MANIFEST}
+    for name, entry in manifest["files"].items():
+        assert sha256(tiny_package / name) == entry["sha256"]
+    assert manifest["onnx"]["opset"] == 18
+    rep = manifest["representation"]
+    assert (rep["n_points"], rep["low_cut"], rep["high_cut"]) == (100, 8, 40)
+    graph = manifest["graphs"]["densify"]
+    assert [t["name"] for t in graph["inputs"]] == ["grid", "guide_uv", "guide_features", "dense_uv",
+                                                   "dense_root"]
+    assert graph["inputs"][1]["shape"] == ["B", "G", 2] and graph["inputs"][1]["dtype"] == "float32"
+    assert sum(e["bytes"] for e in manifest["files"].values()) <= 30 * 2**20
+
+
+def test_corrupted_missing_or_foreign_packages_are_refused(tiny_package, tmp_path):
+    broken = tmp_path / "pkg"
+    shutil.copytree(tiny_package, broken)
+    data = bytearray((broken / "densify.onnx").read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    (broken / "densify.onnx").write_bytes(bytes(data))
+    with pytest.raises(PackageError, match=r"densify.onnx is corrupted: sha256"):
+        ModelPackage(broken)
+    (broken / "densify.onnx").unlink()
+    with pytest.raises(PackageError, match=r"densify.onnx is missing"):
+        ModelPackage(broken)
+    with pytest.raises(PackageError, match="manifest.json is missing"):
+        ModelPackage(tmp_path / "nothing")
+    (broken / MANIFEST).write_text("{not json")
+    with pytest.raises(PackageError, match="not valid JSON"):
+        ModelPackage(broken)
+    manifest = json.loads((tiny_package / MANIFEST).read_text())
+    (broken / MANIFEST).write_text(json.dumps({**manifest, "version": 99}))
+    with pytest.raises(PackageError, match="manifest version 99"):
+        ModelPackage(broken)
+
+
+def test_recipe_round_trip_gives_identical_output(tiny_package, tmp_path, capsys):
+    from tress import formats
+
+    first = tmp_path / "a.hair"
+    assert main(["generate", "--models", str(tiny_package), "--seed", "3", "--strands", "500",
+                 "--guides", "32", "--curliness", "0.7", "--curl-seed", "8", "--out", str(first)]) == 0
+    recipe = json.loads((tmp_path / "a.hair.recipe.json").read_text())
+    assert recipe["model_id"] == ModelPackage(tiny_package).model_id and recipe["strands"] == 500
+    second = tmp_path / "b.hair"
+    assert main(["generate", "--models", str(tiny_package), "--recipe",
+                 str(tmp_path / "a.hair.recipe.json"), "--out", str(second)]) == 0
+    a, b = formats.read(first), formats.read(second)
+    assert a.n_strands == 500 and np.array_equal(a.points, b.points)
+    capsys.readouterr()
+    (tmp_path / "other.json").write_text(json.dumps({**recipe, "model_id": "f" * 64}))
+    assert main(["generate", "--models", str(tiny_package), "--recipe", str(tmp_path / "other.json"),
+                 "--out", str(tmp_path / "c.hair")]) == 1
+    assert "The recipe was made with model ffffffffffff" in capsys.readouterr().err
+    assert not (tmp_path / "c.hair").exists()
+
+
+def test_more_strands_keep_the_first_ones_and_curliness_keeps_roots(tiny_package):
+    package = ModelPackage(tiny_package)
+    few = generate(package, Recipe(seed=2, strands=100, guides=32))
+    many = generate(package, Recipe(seed=2, strands=400, guides=32))
+    np.testing.assert_array_equal(many.dense_uv[:100], few.dense_uv)
+    np.testing.assert_allclose(many.strands[:100], few.strands, atol=1e-6)
+    flat = generate(package, Recipe(seed=2, strands=100, guides=32, curliness=0.0))
+    np.testing.assert_array_equal(flat.strands[:, 0], few.strands[:, 0])
+    assert np.abs(flat.strands - few.strands).max() > 0
+
+
+@pytest.mark.parametrize("field,value,message", [
+    ("strands", 0, "strands must be an integer in 1..1,000,000"),
+    ("strands", 10**9, "strands must be"),
+    ("guides", 4, "guides must be an integer in 8.."),
+    ("seed", -1, "seed must be an integer in 0..4294967295"),
+    ("seed", 1.5, "seed must be"),
+    ("curliness", float("nan"), "curliness must be a number"),
+    ("temperature", -1.0, "temperature must be"),
+])
+def test_bad_recipes_name_the_field(field, value, message):
+    with pytest.raises((RecipeError, ValueError), match=message):
+        Recipe(**{field: value})
+
+
+def test_recipe_files_are_checked(tmp_path):
+    path = tmp_path / "r.json"
+    path.write_text("[1, 2]")
+    with pytest.raises(RecipeError, match="Not a Tress recipe"):
+        Recipe.read(path)
+    path.write_text(json.dumps({**Recipe().to_json(), "colour": "red"}))
+    with pytest.raises(RecipeError, match=r"Unknown recipe fields: \['colour'\]"):
+        Recipe.read(path)
+    path.write_text(json.dumps({**Recipe().to_json(), "version": 7}))
+    with pytest.raises(RecipeError, match="Recipe version 7"):
+        Recipe.read(path)
+    assert Recipe.from_json(Recipe(seed=5).to_json()) == Recipe(seed=5)
+
+
+def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_package, tmp_path):
+    from tress_export.export import export_package
+
+    export_package(tiny_checkpoint, tmp_path, weights="float16", progress=False)
+    half, full = ModelPackage(tmp_path), ModelPackage(tiny_package)
+    size = lambda p: sum(f["bytes"] for n, f in p.manifest["files"].items() if n.endswith(".onnx"))  # noqa: E731
+    assert size(half) < 0.6 * size(full)
+    recipe = Recipe(seed=1, strands=200, guides=32)
+    error = np.abs(generate(half, recipe).strands - generate(full, recipe).strands).max()
+    assert error < 5e-3  # the figure is measured on the shipped model in docs/export.md

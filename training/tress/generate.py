@@ -1,0 +1,196 @@
+"""Generation from the model package with onnxruntime: `tress generate`, recipes.
+
+The path of docs/generation.md, the one the browser runs:
+
+    seed -> z (stream 1) x temperature -> guide_field -> density maps, grid, context
+         -> guide roots (stream 2, guide map) -> UV table -> guide_curves
+         -> dense roots (stream 3, dense map) -> UV table -> densify      (in chunks)
+         -> z_curl (curl seed, stream 4) -> curl_field -> curl_curves       (in chunks)
+         -> compose(curliness) -> 100-point polylines
+
+A Recipe holds everything that decides the result; with the same model package it gives the
+same hairstyle here and in the browser.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field, fields, replace
+from pathlib import Path
+
+import numpy as np
+
+from tress import sampler
+from tress.atomic import write_text
+from tress.hairstyle import Hairstyle
+from tress.package import ModelPackage
+
+RECIPE_FORMAT = "tress-recipe"
+RECIPE_VERSION = 1
+MAX_STRANDS = 1_000_000  # 100 points each: 400 MB of float32 output
+MAX_GUIDES = 4096
+MAX_CURLINESS = 4.0
+MAX_TEMPERATURE = 4.0
+CHUNK = 16_384  # strands per densify / curl run: bounds the (N, G) neighbour search's memory
+
+
+class RecipeError(ValueError):
+    """A recipe that cannot be run: malformed, out of range, or for other models."""
+
+
+@dataclass(frozen=True)
+class Recipe:
+    seed: int = 0  # hairstyle: latent, guide roots, dense roots
+    strands: int = 10_000
+    curliness: float = 1.0  # scales the curl coefficients; 0 gives the low-pass hair
+    curl_seed: int = 0  # the curl latent
+    temperature: float = 1.0  # z ~ N(0, T^2 I)
+    guides: int = 512
+    model_id: str = ""  # the package it was made with ("" = whatever is installed)
+
+    def __post_init__(self) -> None:
+        sampler.check_seed(self.seed, "seed")
+        sampler.check_seed(self.curl_seed, "curl_seed")
+        _check_int("strands", self.strands, 1, MAX_STRANDS)
+        _check_int("guides", self.guides, 8, MAX_GUIDES)
+        _check_float("curliness", self.curliness, MAX_CURLINESS)
+        _check_float("temperature", self.temperature, MAX_TEMPERATURE)
+        if not isinstance(self.model_id, str):
+            raise RecipeError(f"model_id must be a string, got {self.model_id!r}")
+
+    def to_json(self) -> dict:
+        return {"format": RECIPE_FORMAT, "version": RECIPE_VERSION, **asdict(self)}
+
+    @classmethod
+    def from_json(cls, data) -> Recipe:
+        if not isinstance(data, dict) or data.get("format") != RECIPE_FORMAT:
+            raise RecipeError("Not a Tress recipe (expected a JSON object with "
+                              f"\"format\": \"{RECIPE_FORMAT}\")")
+        if data.get("version") != RECIPE_VERSION:
+            raise RecipeError(f"Recipe version {data.get('version')!r}; this Tress reads "
+                              f"version {RECIPE_VERSION}")
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - known - {"format", "version"})
+        if unknown:
+            raise RecipeError(f"Unknown recipe fields: {unknown}")
+        try:
+            return cls(**{k: v for k, v in data.items() if k in known})
+        except TypeError as exc:
+            raise RecipeError(str(exc)) from exc
+
+    @classmethod
+    def read(cls, path) -> Recipe:
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise RecipeError(f"{path}: cannot read a recipe: {exc}") from exc
+        try:
+            return cls.from_json(data)
+        except RecipeError as exc:
+            raise RecipeError(f"{path}: {exc}") from exc
+
+    def write(self, path) -> None:
+        write_text(path, json.dumps(self.to_json(), indent=2) + "\n")
+
+
+def _check_int(name: str, value, lo: int, hi: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
+        raise RecipeError(f"{name} must be an integer in {lo}..{hi:,}, got {value!r}")
+
+
+def _check_float(name: str, value, hi: float) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+            or not 0 <= value <= hi:
+        raise RecipeError(f"{name} must be a number in 0..{hi}, got {value!r}")
+
+
+@dataclass
+class Generation:
+    """A generated hairstyle, its parts, and how long each stage took (seconds)."""
+
+    recipe: Recipe
+    guide_uv: np.ndarray  # (G, 2)
+    guide_root: np.ndarray  # (G, 3)
+    guide_low: np.ndarray  # (G, 16, 3) root-centred
+    dense_uv: np.ndarray  # (N, 2)
+    dense_root: np.ndarray  # (N, 3)
+    dense_low: np.ndarray  # (N, 16, 3)
+    dense_high: np.ndarray  # (N, 32, 3)
+    strands: np.ndarray  # (N, 100, 3) composed with the recipe's curliness
+    timings: dict[str, float] = field(default_factory=dict)
+
+    def hairstyle(self, with_guides: bool = False) -> Hairstyle:
+        """The dense strands (and the guides' low-pass curves, flagged) as a Hairstyle."""
+        from tress.spectral import compose
+
+        parts, uv = [self.strands], [self.dense_uv]
+        if with_guides:
+            parts.append(compose(self.guide_root, self.guide_low))
+            uv.append(self.guide_uv)
+        strands = np.concatenate(parts).astype(np.float32)
+        guide = np.arange(len(strands)) >= len(self.strands)
+        return Hairstyle.from_dense(strands, root_uv=np.concatenate(uv).astype(np.float32),
+                                    guide=guide if with_guides else None)
+
+
+def check_recipe_model(recipe: Recipe, package: ModelPackage) -> None:
+    if recipe.model_id and recipe.model_id != package.model_id:
+        raise RecipeError(f"The recipe was made with model {recipe.model_id[:12]}..., but the "
+                          f"models in {package.root} are {package.model_id[:12]}...; install "
+                          "the package the recipe names or drop its model_id to run it anyway")
+
+
+def generate(package: ModelPackage, recipe: Recipe) -> Generation:
+    """Run `recipe` on `package` (docs/generation.md)."""
+    from tress.spectral import compose
+
+    check_recipe_model(recipe, package)
+    spec = package.manifest["model"]
+    timings: dict[str, float] = {}
+    clock = time.perf_counter()
+
+    def lap(stage: str) -> None:
+        nonlocal clock
+        now = time.perf_counter()
+        timings[stage] = timings.get(stage, 0.0) + now - clock
+        clock = now
+
+    z = sampler.latent(recipe.seed, spec["latent"])[None] * np.float32(recipe.temperature)
+    field = package.run("guide_field", z=z)
+    lap("guide_field")
+    guide_uv = sampler.roots(field["density"][0, 0], recipe.seed, recipe.guides,
+                             sampler.STREAM_GUIDE_ROOTS)
+    guide_root = package.uv_table.lookup(guide_uv)
+    dense_uv = sampler.roots(field["density"][0, 1], recipe.seed, recipe.strands,
+                             sampler.STREAM_DENSE_ROOTS)
+    dense_root = package.uv_table.lookup(dense_uv)
+    lap("roots")
+    guides = package.run("guide_curves", grid=field["grid"], context=field["context"],
+                         guide_uv=guide_uv[None], guide_root=guide_root[None])
+    lap("guide_curves")
+
+    z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)[None]
+    curl = package.run("curl_field", z_curl=z_curl, z=z)
+    lap("curl_field")
+    low, high = [], []
+    for start in range(0, recipe.strands, CHUNK):
+        part = slice(start, start + CHUNK)
+        dense = package.run("densify", grid=field["grid"], guide_uv=guide_uv[None],
+                            guide_features=guides["guide_features"], dense_uv=dense_uv[None, part],
+                            dense_root=dense_root[None, part])
+        lap("densify")
+        high.append(package.run("curl_curves", curl_grid=curl["curl_grid"],
+                                curl_context=curl["curl_context"], dense_uv=dense_uv[None, part],
+                                dense_root=dense_root[None, part],
+                                dense_features=dense["dense_features"])["dense_high"][0])
+        low.append(dense["dense_low"][0])
+        lap("curl_curves")
+    dense_low, dense_high = np.concatenate(low), np.concatenate(high)
+    strands = compose(dense_root, dense_low, dense_high, curliness=recipe.curliness)
+    lap("compose")
+    timings["total"] = sum(timings.values())
+    return Generation(replace(recipe, model_id=package.model_id), guide_uv, guide_root,
+                      guides["guide_low"][0], dense_uv, dense_root, dense_low, dense_high,
+                      strands.astype(np.float32), timings)
