@@ -4,7 +4,9 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: test test-python bench demo clean
+NODE_STAMP := node_modules/.installed
+
+.PHONY: test test-python test-web bench demo clean
 
 $(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
@@ -13,10 +15,18 @@ $(STAMP): pyproject.toml requirements.lock
 
 venv: $(STAMP)
 
-test: test-python
+$(NODE_STAMP): package.json package-lock.json
+	npm ci --no-audit --no-fund
+	touch $(NODE_STAMP)
+
+test: test-python test-web
 
 test-python: $(STAMP)
 	$(PY) -m pytest
+
+# vitest: TypeScript against the Python-written vectors (onnxruntime-web in Node, WASM).
+test-web: $(NODE_STAMP)
+	npx vitest run
 
 # Speed and memory of the representation on a 10,000-strand, 100-point hairstyle.
 bench: $(STAMP)
@@ -28,4 +38,4 @@ demo: $(STAMP)
 	@$(VENV)/bin/tress --help
 
 clean:
-	rm -rf $(VENV) *.egg-info training/*.egg-info
+	rm -rf $(VENV) node_modules *.egg-info training/*.egg-info export/*.egg-info

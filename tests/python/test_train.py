@@ -6,7 +6,7 @@ import pytest
 import torch
 
 from tress.cli import main
-from tress.train import CHECKPOINT, LOG, PLOT, TrainConfig, Trainer, TrainingError, load_checkpoint, load_model
+from tress.train import CHECKPOINT, LOG, MODEL, PLOT, TrainConfig, Trainer, TrainingError, load_checkpoint, load_model
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
@@ -46,6 +46,9 @@ def test_ten_steps_resume_ten_steps_equals_twenty_straight(tiny_dataset, tmp_pat
                         if "split" not in r]
     assert rows("straight") == rows("cut") and [r["step"] for r in rows("cut")] == [5, 10, 15, 20]
     assert (tmp_path / "cut" / PLOT).stat().st_size > 1000
+    model, ckpt = load_model(tmp_path / "cut" / MODEL)  # the finished run's weights-only file
+    assert ckpt["step"] == 20 and "optimizer" not in ckpt
+    assert all(torch.equal(model.state_dict()[k], b[k]) for k in b)
 
 
 def test_data_order_is_a_function_of_the_step(tiny_dataset, tmp_path):

@@ -160,6 +160,49 @@ def stage_train(config, threads):
             "work_mb": None}
 
 
+GENERATION_STRANDS = (10_000, 100_000)
+SHIPPED_CHECKPOINT = "checkpoints/small.pt"
+
+
+def stage_generate_onnx(strands):
+    """The ONNX generator on the shipped package: per-stage seconds, best of 3 after a warm-up."""
+    from tress.generate import Recipe, generate
+    from tress.package import ModelPackage
+
+    package = ModelPackage()
+    generate(package, Recipe(seed=0, strands=1000))  # sessions created, caches warm
+    runs = [generate(package, Recipe(seed=0, strands=strands)).timings for _ in range(3)]
+    best = min(runs, key=lambda t: t["total"])
+    return {**best, "seconds": best["total"], "peak_mb": _peak_mb(), "work_mb": None}
+
+
+def stage_generate_torch(strands):
+    """The same path in PyTorch eager (tress.models.sample.generate + compose), 2 threads."""
+    from pathlib import Path
+
+    import torch
+
+    from tress.models.sample import generate
+    from tress.spectral import compose
+    from tress.train import load_model
+
+    torch.set_num_threads(mp.cpu_count())
+    model, _ = load_model(Path(__file__).resolve().parents[2] / SHIPPED_CHECKPOINT)
+
+    def once():
+        g = torch.Generator().manual_seed(0)
+        start = time.perf_counter()
+        gen = generate(model, torch.randn(1, model.cfg.latent, generator=g), 512, strands, g)
+        middle = time.perf_counter()
+        compose(gen.dense_root[0].numpy(), gen.dense_low[0].numpy(), gen.dense_high[0].numpy())
+        end = time.perf_counter()
+        return {"model": middle - start, "compose": end - middle, "total": end - start}
+
+    once()
+    best = min((once() for _ in range(3)), key=lambda t: t["total"])
+    return {**best, "seconds": best["total"], "peak_mb": _peak_mb(), "work_mb": None}
+
+
 def _run(ctx, fn, *args):
     with ctx.Pool(1) as pool:
         return pool.apply(fn, args)
@@ -217,6 +260,20 @@ def main() -> int:
     for name, row in train.items():
         print(f"  {name:<26} {row['seconds']:7.3f} {row['steps_per_second']:8.2f} {row['peak_mb']:8.0f}")
     r["train"] = train
+
+    generation = {}
+    for strands in GENERATION_STRANDS:
+        generation[f"onnxruntime, {strands}"] = _run(ctx, stage_generate_onnx, strands)
+        generation[f"pytorch eager, {strands}"] = _run(ctx, stage_generate_torch, strands)
+    stages = ("guide_field", "roots", "guide_curves", "curl_field", "densify", "curl_curves",
+              "model", "compose", "total")
+    print("\ngeneration, one hairstyle, 512 guides (seconds; onnxruntime from web/public/models, "
+          "PyTorch from checkpoints/small.pt):")
+    print(f"  {'path, strands':<24} " + " ".join(f"{s:>12}" for s in stages) + f" {'peak MB':>8}")
+    for name, row in generation.items():
+        cells = " ".join(f"{row[s]:12.3f}" if s in row else " " * 12 for s in stages)
+        print(f"  {name:<24} {cells} {row['peak_mb']:8.0f}")
+    r["generation"] = generation
     if "--json" in sys.argv:
         print(json.dumps(r, indent=2))
     return 0

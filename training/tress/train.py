@@ -5,6 +5,7 @@ One CPU process by default; the same code runs on a GPU and under `torchrun` (on
 GPU, DistributedDataParallel: each rank takes its share of every global batch). A run folder:
 
     checkpoint.pt   model, optimiser, step, RNG, configs, git revision (atomic writes)
+    model.pt        the finished model: weights and configs only (a quarter the size)
     log.jsonl       one line per logged step: learning rate, gradient norm, every loss term;
                     validation lines carry "split": "val"
     loss.png        the curves of log.jsonl, redrawn at each checkpoint
@@ -35,6 +36,7 @@ from tress.models.hair import HairModel
 from tress.models.losses import Losses
 
 CHECKPOINT = "checkpoint.pt"
+MODEL = "model.pt"  # weights only, written when the schedule is complete: what ships
 LOG = "log.jsonl"
 PLOT = "loss.png"
 FORMAT_VERSION = 1
@@ -272,6 +274,8 @@ class Trainer:
                 signal.signal(s, handler)
         if self.saved_step != self.step:
             self.checkpoint(validate=not self._stop)
+        if self.step >= self.cfg.steps and self.dist.main:
+            atomic_save(weights_only(self.state()), self.out / MODEL)
         if self._stop:
             raise KeyboardInterrupt(f"stopped at step {self.step}; checkpoint written")
         return last
