@@ -16,11 +16,12 @@ evaluated at, and the card reports the measured maximum.
 from __future__ import annotations
 
 import os
-import secrets
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from tress.atomic import atomic_path
 
 FORMAT_VERSION = 1
 _ARRAYS = {"root_uv": np.float32, "root": np.float32, "low": np.float16, "high": np.float16,
@@ -60,15 +61,12 @@ class Shard:
 
     def save(self, path: Path) -> None:
         """Write to a temp file beside `path`, then rename: a shard is whole or absent."""
-        path = Path(path)
-        tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
-        with open(tmp, "wb") as f:
+        with atomic_path(path) as tmp, open(tmp, "wb") as f:
             np.savez(f, format=FORMAT_VERSION, style=self.style, seed=self.seed, source=self.source,
                      low_f16_max_m=self.low_f16_max_m, high_f16_max=self.high_f16_max,
                      **{name: getattr(self, name) for name in _ARRAYS})
             f.flush()
             os.fsync(f.fileno())
-        os.replace(tmp, path)
 
     @classmethod
     def load(cls, path: Path) -> Shard:

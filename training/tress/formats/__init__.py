@@ -14,10 +14,9 @@ write(f: BinaryIO, hairstyle, path, **options); `path` only names the file in er
 """
 from __future__ import annotations
 
-import os
-import secrets
 from pathlib import Path
 
+from tress.atomic import atomic_path
 from tress.formats import ct2hair, cyhair, npz, obj, ply, tressfx, usc, usda
 from tress.formats.errors import FormatError
 from tress.hairstyle import Hairstyle
@@ -70,13 +69,5 @@ def write(path, hairstyle: Hairstyle, **options) -> None:
         raise FormatError(path, None, f"cannot write {path.suffix!r} files; writable: "
                           f"{', '.join(WRITE_FORMATS)}")
     hairstyle.validate()
-    temp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
-    # O_EXCL: never clobber another writer's temp file; 0o666 lets the umask set the mode.
-    fd = os.open(temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            writer(f, hairstyle, path, **options)
-        os.replace(temp, path)
-    except BaseException:
-        temp.unlink(missing_ok=True)
-        raise
+    with atomic_path(path) as temp, open(temp, "wb") as f:
+        writer(f, hairstyle, path, **options)
