@@ -4,6 +4,8 @@
     compose.json   strands composed from (root, l^L, l~^H) at several curliness values
     onnx.json      inputs and outputs of every generation graph of the shipped package, and one
                    whole recipe, for onnxruntime-web (Node, WASM) to match within 1e-4
+    files/         one small hairstyle in every format Python writes (sample.hair, .data, .obj,
+                   .ply, .usda) and its strands (sample.json), for the web writers and readers
 
 Arrays travel as {"dtype", "shape", "base64"} of little-endian bytes: exact and compact.
 """
@@ -81,9 +83,9 @@ def onnx_vectors(package: ModelPackage) -> dict:
     """Each generation graph run on the inputs one small recipe gives it, and the recipe's
     composed strands."""
     recipe = Recipe(seed=11, strands=GOLDEN_STRANDS, guides=GOLDEN_GUIDES, curl_seed=5,
-                    curliness=1.0, model_id=package.model_id)
+                    curliness=1.3, temperature=0.85, model_id=package.model_id)
     gen = generate(package, recipe)
-    z = sampler.latent(recipe.seed, package.manifest["model"]["latent"])[None]
+    z = sampler.latent(recipe.seed, package.manifest["model"]["latent"])[None] * np.float32(recipe.temperature)
     z_curl = sampler.latent(recipe.curl_seed, package.manifest["model"]["curl_latent"],
                             sampler.STREAM_CURL)[None]
     field = package.run("guide_field", z=z)
@@ -115,10 +117,37 @@ def onnx_vectors(package: ModelPackage) -> dict:
             "guide_uv": encode(gen.guide_uv), "dense_uv": encode(gen.dense_uv)}
 
 
+FILE_FORMATS = (".hair", ".data", ".obj", ".ply", ".usda")
+
+
+def format_files(out: Path) -> list[Path]:
+    """A 5-strand hairstyle of varying point counts, with guides, widths and root uv, written in
+    every format; sample.json holds what each file should read back as."""
+    from tress import formats
+    from tress.hairstyle import Hairstyle
+    from tress.samples import sample_hairstyle
+
+    dense = sample_hairstyle(5, seed=8, n_points=12, curl_radius=0.005).dense()
+    strands = [dense[i, : 12 - 2 * i] for i in range(5)]  # 12, 10, 8, 6, 4 points
+    hair = Hairstyle.from_strands(strands, root_uv=np.linspace(0.1, 0.9, 10).reshape(5, 2).astype(np.float32),
+                                  guide=np.array([True, False, False, True, False]),
+                                  width=np.linspace(5e-5, 9e-5, 5).astype(np.float32))
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for ext in FILE_FORMATS:
+        formats.write(out / f"sample{ext}", hair)
+        paths.append(out / f"sample{ext}")
+    doc = {"points": encode(hair.points), "offsets": [int(o) for o in hair.offsets],
+           "root_uv": encode(hair.root_uv), "guide": [bool(g) for g in hair.guide],
+           "width": encode(hair.width), "formats": list(FILE_FORMATS)}
+    write_text(out / "sample.json", json.dumps(doc, indent=1) + "\n")
+    return [*paths, out / "sample.json"]
+
+
 def write_vectors(out, package: ModelPackage | None = None) -> list[Path]:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    written = []
+    written = format_files(out / "files")
     parts = {"sampler.json": sampler_vectors(), "compose.json": compose_vectors()}
     if package is not None:
         parts["onnx.json"] = onnx_vectors(package)

@@ -176,7 +176,7 @@ def test_more_strands_keep_the_first_ones_and_curliness_keeps_roots(tiny_package
     ("temperature", -1.0, "temperature must be"),
 ])
 def test_bad_recipes_name_the_field(field, value, message):
-    with pytest.raises((RecipeError, ValueError), match=message):
+    with pytest.raises(RecipeError, match=message):
         Recipe(**{field: value})
 
 
@@ -190,6 +190,9 @@ def test_recipe_files_are_checked(tmp_path):
         Recipe.read(path)
     path.write_text(json.dumps({**Recipe().to_json(), "version": 7}))
     with pytest.raises(RecipeError, match="Recipe version 7"):
+        Recipe.read(path)
+    path.write_text(json.dumps({**Recipe().to_json(), "seed": -3}))
+    with pytest.raises(RecipeError, match=r"r.json: seed must be an integer"):
         Recipe.read(path)
     assert Recipe.from_json(Recipe(seed=5).to_json()) == Recipe(seed=5)
 

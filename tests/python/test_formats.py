@@ -577,3 +577,19 @@ def test_fuzzed_fixtures_parse_or_raise_format_error(tmp_path):
             assert str(path) in str(error)
             outcomes["FormatError"] += 1
     assert outcomes["read"] and outcomes["FormatError"]
+
+
+def test_ply_float_index_columns_with_nan_are_format_errors(tmp_path):
+    header = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+              "property float z\nelement edge 2\nproperty float vertex1\nproperty float vertex2\n"
+              "end_header\n")
+    path = tmp_path / "nan.ply"
+    path.write_text(header + "0 0 0\n1 0 0\n2 0 0\n0 1\nnan 2\n")
+    with pytest.raises(FormatError, match="edge 1: vertex1 nan but there are 3 vertices"):
+        formats.read(path)
+    strand = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+              "property float z\nelement strand 2\nproperty float nsegs\nend_header\n"
+              "0 0 0\n1 0 0\n2 0 0\n1\nnan\n")
+    path.write_text(strand)
+    with pytest.raises(FormatError, match="strand 1: nsegs nan is not a count"):
+        formats.read(path)

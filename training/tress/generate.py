@@ -50,8 +50,11 @@ class Recipe:
     model_id: str = ""  # the package it was made with ("" = whatever is installed)
 
     def __post_init__(self) -> None:
-        sampler.check_seed(self.seed, "seed")
-        sampler.check_seed(self.curl_seed, "curl_seed")
+        for name in ("seed", "curl_seed"):
+            try:
+                sampler.check_seed(getattr(self, name), name)
+            except ValueError as exc:
+                raise RecipeError(str(exc)) from None
         _check_int("strands", self.strands, 1, MAX_STRANDS)
         _check_int("guides", self.guides, 8, MAX_GUIDES)
         _check_float("curliness", self.curliness, MAX_CURLINESS)

@@ -99,10 +99,11 @@ def _strands_from_nsegs(path, xyz, vertex: _Table, strand: _Table, unit) -> Hair
     if "nsegs" not in strand.columns:
         raise FormatError(path, strand.base, "the strand element has no nsegs property", unit)
     nsegs = strand.columns["nsegs"]
-    if len(nsegs) and nsegs.min() < 0:
-        row = int(np.argmin(nsegs))
-        raise FormatError(path, strand.location(row, "nsegs"), f"strand {row}: negative nsegs "
-                          f"{nsegs[row]}", unit)
+    bad = ~np.isfinite(nsegs) | (nsegs < 0)  # a float-typed column may hold NaN
+    if bad.any():
+        row = int(np.argmax(bad))
+        raise FormatError(path, strand.location(row, "nsegs"), f"strand {row}: nsegs "
+                          f"{nsegs[row]} is not a count", unit)
     counts = nsegs.astype(np.int64) + 1
     if counts.sum() != len(xyz):
         raise FormatError(path, strand.base, f"{len(counts)} strands of nsegs + 1 points hold "
@@ -117,7 +118,7 @@ def _strands_from_edges(path, xyz, edge: _Table, unit) -> Hairstyle:
         if name not in edge.columns:
             raise FormatError(path, edge.base, f"the edge element has no {name} property", unit)
         column = edge.columns[name]
-        bad = (column < 0) | (column >= len(xyz))
+        bad = ~np.isfinite(column) | (column < 0) | (column >= len(xyz))  # float columns: NaN
         if bad.any():
             row = int(np.argmax(bad))
             raise FormatError(path, edge.location(row, name), f"edge {row}: {name} "

@@ -21,10 +21,13 @@ from tress.models.layers import MLP
 def nearest_guides(query_uv: torch.Tensor, guide_uv: torch.Tensor, k: int
                    ) -> tuple[torch.Tensor, torch.Tensor]:
     """(B, Q, 2) queries, (B, G, 2) guides -> uv distances and indices (B, Q, min(k, G)),
-    nearest first. Distances are computed directly (not by the |a|^2 + |b|^2 - 2ab expansion,
-    which rounds differently with the number of queries)."""
-    dist = torch.cdist(query_uv, guide_uv, compute_mode="donot_use_mm_for_euclid_dist")  # (B, Q, G)
-    return dist.topk(min(k, guide_uv.shape[1]), dim=-1, largest=False)
+    nearest first. Squared distances are computed from the differences (not by the
+    |a|^2 + |b|^2 - 2ab expansion, which rounds differently with the number of queries), ranked,
+    and only the k kept are square-rooted: in ONNX this is Sub, Mul, ReduceSum, TopK, a third of
+    what a full cdist costs."""
+    diff = query_uv[:, :, None, :] - guide_uv[:, None, :, :]  # (B, Q, G, 2)
+    squared, index = (diff * diff).sum(-1).topk(min(k, guide_uv.shape[1]), dim=-1, largest=False)
+    return squared.sqrt(), index
 
 
 def _gather(values: torch.Tensor, index: torch.Tensor) -> torch.Tensor:

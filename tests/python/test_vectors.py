@@ -68,3 +68,11 @@ def test_streams_are_independent_and_seeds_checked():
             sampler.PCG32(bad, 1)
     with pytest.raises(ValueError, match="positive total"):
         sampler.sample_roots(np.zeros((4, 4)), np.zeros((1, 3)))
+
+
+def test_format_files_are_current(tmp_path):
+    from tress_export.vectors import FILE_FORMATS, format_files
+
+    format_files(tmp_path)
+    for name in [f"sample{ext}" for ext in FILE_FORMATS] + ["sample.json"]:
+        assert (VECTORS / "files" / name).read_bytes() == (tmp_path / name).read_bytes(), name

@@ -1,0 +1,70 @@
+// A GraphRunner over onnxruntime-web. Sessions are made on a graph's first run (the encoders are
+// never loaded for generation), and runs go one at a time: onnxruntime-web's WASM and WebGPU
+// backends do not take concurrent runs on one session, and one run at a time keeps the peak
+// memory of a generation to one graph's.
+import * as ort from 'onnxruntime-web';
+import type { Float32Tensor, GraphRunner, GraphSpec } from './pipeline';
+
+/** Gives the bytes of a package file (a manifest `graphs.*.file` name). */
+export type ModelLoader = (file: string) => Promise<Uint8Array>;
+
+export class OrtRunner implements GraphRunner {
+  private readonly sessions = new Map<string, ort.InferenceSession>();
+  // The end of the last queued job; it never rejects, so one failed run does not block the next.
+  private tail: Promise<void> = Promise.resolve();
+
+  /**
+   * @param graphs manifest.graphs: which file holds each graph.
+   * @param load the file loader (fetch in the browser, readFile in Node).
+   * @param executionProviders e.g. ['webgpu', 'wasm'] or ['wasm'], in order of preference.
+   */
+  constructor(
+    private readonly graphs: Record<string, Pick<GraphSpec, 'file'>>,
+    private readonly load: ModelLoader,
+    private readonly executionProviders: readonly ort.InferenceSession.ExecutionProviderConfig[],
+  ) {}
+
+  run(graph: string, feeds: Record<string, Float32Tensor>): Promise<Record<string, Float32Tensor>> {
+    return this.enqueue(() => this.runNow(graph, feeds));
+  }
+
+  /** Releases every session once the queued runs are done; a later run makes its session anew. */
+  release(): Promise<void> {
+    return this.enqueue(async () => {
+      const sessions = [...this.sessions.values()];
+      this.sessions.clear();
+      for (const session of sessions) await session.release();
+    });
+  }
+
+  private enqueue<T>(job: () => Promise<T>): Promise<T> {
+    const result = this.tail.then(job);
+    this.tail = result.then(() => undefined, () => undefined);
+    return result;
+  }
+
+  private async session(graph: string): Promise<ort.InferenceSession> {
+    const existing = this.sessions.get(graph);
+    if (existing) return existing;
+    const spec = this.graphs[graph];
+    if (spec === undefined) throw new Error(`The model package has no graph ${graph}`);
+    const session = await ort.InferenceSession.create(await this.load(spec.file), {
+      executionProviders: this.executionProviders,
+    });
+    this.sessions.set(graph, session);
+    return session;
+  }
+
+  private async runNow(graph: string, feeds: Record<string, Float32Tensor>): Promise<Record<string, Float32Tensor>> {
+    const session = await this.session(graph);
+    const inputs: Record<string, ort.Tensor> = {};
+    for (const [name, value] of Object.entries(feeds)) inputs[name] = new ort.Tensor('float32', value.data, value.dims);
+    const results = await session.run(inputs);
+    const outputs: Record<string, Float32Tensor> = {};
+    for (const [name, value] of Object.entries(results)) {
+      if (value.type !== 'float32') throw new Error(`${graph}.${name} is ${value.type}, expected float32`);
+      outputs[name] = { data: value.data as Float32Array, dims: [...value.dims] };
+    }
+    return outputs;
+  }
+}

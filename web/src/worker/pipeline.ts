@@ -1,0 +1,325 @@
+// The generation path of docs/generation.md, stage by stage as training/tress/generate.py
+// `generate` runs it, so a recipe gives the same hairstyle here as in `tress generate`. The graphs
+// run behind GraphRunner, so the same code drives onnxruntime-web in a Worker and in Node tests.
+import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../hair/compose';
+import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair/recipe';
+import { latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
+import type { UVTable } from '../hair/uvtable';
+
+export const MANIFEST_FORMAT = 'tress-models';
+export const MANIFEST_VERSION = 1;
+/** Strands per densify / curl_curves run: bounds densify's (N, G) neighbour search's memory. */
+export const CHUNK = 16_384;
+
+/** A float32 tensor: row-major data and its shape. */
+export interface Float32Tensor {
+  data: Float32Array;
+  dims: number[];
+}
+
+/** Runs one graph of the package on named float32 inputs; returns its outputs by name. */
+export interface GraphRunner {
+  run(graph: string, feeds: Record<string, Float32Tensor>): Promise<Record<string, Float32Tensor>>;
+}
+
+// ---------------------------------------------------------------------- the manifest
+export interface TensorSpec {
+  name: string;
+  shape: (number | string)[]; // strings are the dynamic axes B, G, N
+  dtype: string;
+}
+
+export interface GraphSpec {
+  file: string;
+  inputs: TensorSpec[];
+  outputs: TensorSpec[];
+}
+
+/** The parts of manifest.json (docs/export.md) the browser uses. */
+export interface Manifest {
+  format: typeof MANIFEST_FORMAT;
+  version: typeof MANIFEST_VERSION;
+  model_id: string;
+  representation: { n_points: number; low_points: number; high_coeffs: number };
+  model: { latent: number; curl_latent: number; guides: number; min_guides: number };
+  uv_map: { file: string; size: number };
+  head: { file: string };
+  graphs: Record<string, GraphSpec>;
+  files: Record<string, { sha256: string; bytes: number }>;
+}
+
+const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
+
+/** manifest.json, checked: its format, version and every field the browser reads. */
+export function parseManifest(json: unknown): Manifest {
+  const m = json as Record<string, unknown>;
+  if (typeof json !== 'object' || json === null || m.format !== MANIFEST_FORMAT) {
+    throw new Error(`manifest.json is not a Tress model manifest (expected "format": "${MANIFEST_FORMAT}")`);
+  }
+  if (m.version !== MANIFEST_VERSION) {
+    throw new Error(`manifest.json has manifest version ${String(m.version)}; this Tress reads version ${MANIFEST_VERSION}`);
+  }
+  const representation = object(m.representation, 'representation');
+  const model = object(m.model, 'model');
+  const uvMap = object(m.uv_map, 'uv_map');
+  const head = object(m.head, 'head');
+  const graphs: Record<string, GraphSpec> = {};
+  for (const [name, value] of Object.entries(object(m.graphs, 'graphs'))) {
+    const graph = object(value, `graphs.${name}`);
+    const tensors = (key: string): TensorSpec[] => array(graph[key], `graphs.${name}.${key}`).map((t, i) => {
+      const where = `graphs.${name}.${key}[${i}]`;
+      const spec = object(t, where);
+      return { name: string(spec.name, `${where}.name`), shape: array(spec.shape, `${where}.shape`) as (number | string)[], dtype: string(spec.dtype, `${where}.dtype`) };
+    });
+    graphs[name] = { file: string(graph.file, `graphs.${name}.file`), inputs: tensors('inputs'), outputs: tensors('outputs') };
+  }
+  for (const name of GENERATION_GRAPHS) {
+    if (!(name in graphs)) throw new Error(`manifest.json has no graph ${name}`);
+  }
+  const files: Manifest['files'] = {};
+  for (const [name, value] of Object.entries(object(m.files, 'files'))) {
+    const entry = object(value, `files.${name}`);
+    files[name] = { sha256: string(entry.sha256, `files.${name}.sha256`), bytes: count(entry.bytes, `files.${name}.bytes`) };
+  }
+  const parsed: Manifest = {
+    format: MANIFEST_FORMAT,
+    version: MANIFEST_VERSION,
+    model_id: string(m.model_id, 'model_id'),
+    representation: {
+      n_points: count(representation.n_points, 'representation.n_points'),
+      low_points: count(representation.low_points, 'representation.low_points'),
+      high_coeffs: count(representation.high_coeffs, 'representation.high_coeffs'),
+    },
+    model: {
+      latent: count(model.latent, 'model.latent'),
+      curl_latent: count(model.curl_latent, 'model.curl_latent'),
+      guides: count(model.guides, 'model.guides'),
+      min_guides: count(model.min_guides, 'model.min_guides'),
+    },
+    uv_map: { file: string(uvMap.file, 'uv_map.file'), size: count(uvMap.size, 'uv_map.size') },
+    head: { file: string(head.file, 'head.file') },
+    graphs,
+    files,
+  };
+  // compose.ts builds its operators for one strand representation; another would compose garbage.
+  const { n_points, low_points, high_coeffs } = parsed.representation;
+  if (n_points !== N_POINTS || low_points !== LOW_POINTS || high_coeffs !== HIGH_COEFFS) {
+    throw new Error(`manifest.json: representation (${n_points} points, ${low_points} low points, ${high_coeffs} curl `
+      + `coefficients) is not the ${N_POINTS}, ${LOW_POINTS}, ${HIGH_COEFFS} this Tress composes`);
+  }
+  return parsed;
+}
+
+function object(value: unknown, where: string): Record<string, unknown> {
+  if (typeof value !== 'object' || value === null || Array.isArray(value)) {
+    throw new Error(`manifest.json: ${where} must be an object`);
+  }
+  return value as Record<string, unknown>;
+}
+
+function array(value: unknown, where: string): unknown[] {
+  if (!Array.isArray(value)) throw new Error(`manifest.json: ${where} must be an array`);
+  return value;
+}
+
+function string(value: unknown, where: string): string {
+  if (typeof value !== 'string') throw new Error(`manifest.json: ${where} must be a string, got ${JSON.stringify(value)}`);
+  return value;
+}
+
+function count(value: unknown, where: string): number {
+  if (typeof value !== 'number' || !Number.isInteger(value) || value < 0) {
+    throw new Error(`manifest.json: ${where} must be a non-negative integer, got ${JSON.stringify(value)}`);
+  }
+  return value;
+}
+
+/**
+ * Refuses a recipe made with other models (docs/generation.md). A link carries only the first
+ * LINK_MODEL_DIGITS hex digits of the id, so a prefix that long matches too.
+ */
+export function checkRecipeModel(recipe: Recipe, manifest: Manifest): void {
+  const id = recipe.model_id;
+  const ok = id === '' || id === manifest.model_id
+    || (id.length >= LINK_MODEL_DIGITS && manifest.model_id.startsWith(id));
+  if (!ok) {
+    throw new RecipeError(`The recipe was made with model ${id.slice(0, 12)}..., but the installed models are `
+      + `${manifest.model_id.slice(0, 12)}...; install the package the recipe names or drop its model_id to run it anyway`);
+  }
+}
+
+// ---------------------------------------------------------------------- generation
+/** A generated hairstyle, its parts, and how long each stage took (ms). */
+export interface Generation {
+  recipe: Recipe; // with the model_id of the package that ran it
+  guideUv: Float32Array; // G * 2
+  guideRoot: Float32Array; // G * 3, metres
+  guideLow: Float32Array; // G * LOW_POINTS * 3, root-centred
+  denseUv: Float32Array; // N * 2
+  denseRoot: Float32Array; // N * 3
+  denseLow: Float32Array; // N * LOW_POINTS * 3, root-centred
+  denseHigh: Float32Array; // N * HIGH_COEFFS * 3, curl DCT coefficients
+  strands: Float32Array; // N * N_POINTS * 3, composed at the recipe's curliness
+  timings: Record<string, number>;
+}
+
+export interface GenerateOptions {
+  /** Strands per densify / curl_curves run (default CHUNK). */
+  chunk?: number;
+  /** Called after each stage with its name (a key of `timings`) and the share of it done. */
+  onProgress?: (stage: string, fraction: number) => void;
+}
+
+/**
+ * Run `recipe` on the package (docs/generation.md "The path").
+ *
+ * @returns guides G = recipe.guides and strands N = recipe.strands; layouts as in Generation.
+ */
+export async function generate(
+  runner: GraphRunner, manifest: Manifest, uv: UVTable, recipe: Recipe, options: GenerateOptions = {},
+): Promise<Generation> {
+  const checked = makeRecipe(recipe);
+  checkRecipeModel(checked, manifest);
+  const { latent: latentSize, curl_latent: curlLatentSize, min_guides: minGuides } = manifest.model;
+  if (checked.guides < minGuides) {
+    throw new RecipeError(`guides must be at least ${minGuides} for these models, got ${checked.guides}`);
+  }
+  const chunk = options.chunk ?? CHUNK;
+  if (!Number.isInteger(chunk) || chunk < 1) throw new Error(`chunk must be a positive integer, got ${chunk}`);
+  const G = checked.guides;
+  const N = checked.strands;
+
+  const timings: Record<string, number> = {};
+  let clock = performance.now();
+  const lap = (stage: string, fraction = 1): void => {
+    const now = performance.now();
+    timings[stage] = (timings[stage] ?? 0) + now - clock;
+    clock = now;
+    options.onProgress?.(stage, fraction);
+  };
+
+  // float32 latent times float32 temperature, rounded to float32: numpy's float32 product.
+  const z = latent(checked.seed, latentSize);
+  const temperature = Math.fround(checked.temperature);
+  for (let i = 0; i < z.length; i++) z[i] = Math.fround(z[i] * temperature);
+  const zTensor = tensor(z, [1, latentSize]);
+  const field = await runner.run('guide_field', { z: zTensor });
+  const grid = output(field, 'guide_field', 'grid');
+  const context = output(field, 'guide_field', 'context');
+  const density = output(field, 'guide_field', 'density');
+  if (density.dims.length !== 4 || density.dims[0] !== 1 || density.dims[1] !== 2) {
+    throw new Error(`guide_field.density has shape [${density.dims}], expected [1, 2, H, W]`);
+  }
+  lap('guide_field');
+
+  const [, , H, W] = density.dims;
+  const guideUv = roots(density.data.subarray(0, H * W), H, W, checked.seed, G, STREAM_GUIDE_ROOTS);
+  const guideRoot = uv.lookup(guideUv);
+  const denseUv = roots(density.data.subarray(H * W, 2 * H * W), H, W, checked.seed, N, STREAM_DENSE_ROOTS);
+  const denseRoot = uv.lookup(denseUv);
+  lap('roots');
+
+  const guideUvTensor = tensor(guideUv, [1, G, 2]);
+  const guides = await runner.run('guide_curves', {
+    grid, context, guide_uv: guideUvTensor, guide_root: tensor(guideRoot, [1, G, 3]),
+  });
+  const guideFeatures = output(guides, 'guide_curves', 'guide_features');
+  const guideLow = sized(output(guides, 'guide_curves', 'guide_low'), 'guide_curves', 'guide_low', G * LOW_POINTS * 3);
+  lap('guide_curves');
+
+  const zCurl = latent(checked.curl_seed, curlLatentSize, STREAM_CURL);
+  const curl = await runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatentSize]), z: zTensor });
+  const curlGrid = output(curl, 'curl_field', 'curl_grid');
+  const curlContext = output(curl, 'curl_field', 'curl_context');
+  lap('curl_field');
+
+  const denseLow = new Float32Array(N * LOW_POINTS * 3);
+  const denseHigh = new Float32Array(N * HIGH_COEFFS * 3);
+  for (let start = 0; start < N; start += chunk) {
+    const end = Math.min(start + chunk, N);
+    const n = end - start;
+    const partUv = tensor(denseUv.subarray(2 * start, 2 * end), [1, n, 2]);
+    const partRoot = tensor(denseRoot.subarray(3 * start, 3 * end), [1, n, 3]);
+    const dense = await runner.run('densify', {
+      grid, guide_uv: guideUvTensor, guide_features: guideFeatures, dense_uv: partUv, dense_root: partRoot,
+    });
+    denseLow.set(sized(output(dense, 'densify', 'dense_low'), 'densify', 'dense_low', n * LOW_POINTS * 3), start * LOW_POINTS * 3);
+    lap('densify', end / N);
+    const high = await runner.run('curl_curves', {
+      curl_grid: curlGrid, curl_context: curlContext, dense_uv: partUv, dense_root: partRoot,
+      dense_features: output(dense, 'densify', 'dense_features'),
+    });
+    denseHigh.set(sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), start * HIGH_COEFFS * 3);
+    lap('curl_curves', end / N);
+  }
+  const strands = compose(denseRoot, denseLow, denseHigh, checked.curliness);
+  lap('compose');
+  timings.total = Object.values(timings).reduce((a, b) => a + b, 0);
+  return {
+    recipe: makeRecipe({ ...checked, model_id: manifest.model_id }),
+    guideUv, guideRoot, guideLow, denseUv, denseRoot, denseLow, denseHigh, strands, timings,
+  };
+}
+
+/**
+ * The same hairstyle at another curliness, without running the models again: only compose.
+ * Its timings are those of this recomposition alone.
+ */
+export function recompose(gen: Generation, curliness: number): Generation {
+  const recipe = makeRecipe({ ...gen.recipe, curliness });
+  const start = performance.now();
+  const strands = compose(gen.denseRoot, gen.denseLow, gen.denseHigh, curliness);
+  const ms = performance.now() - start;
+  return { ...gen, recipe, strands, timings: { compose: ms, total: ms } };
+}
+
+/**
+ * The paper's Fig. 7 baseline (training/tress/models/densify.py nearest_guide_copy): every dense
+ * strand takes the low-pass curve of its nearest guide in uv (ties to the lower guide index),
+ * composed at its own root without curls. A brute-force N x G search, as densify's own.
+ *
+ * @returns N * N_POINTS * 3 float32, strand-major, root first.
+ */
+export function nearestGuideCopy(gen: Generation): Float32Array {
+  const G = gen.guideUv.length / 2;
+  const N = gen.denseUv.length / 2;
+  const size = LOW_POINTS * 3;
+  const low = new Float32Array(N * size);
+  for (let s = 0; s < N; s++) {
+    const u = gen.denseUv[2 * s];
+    const v = gen.denseUv[2 * s + 1];
+    let best = 0;
+    let bestDistance = Infinity;
+    for (let g = 0; g < G; g++) {
+      // Squared distance in float32 as torch computes it, so near-ties rank the same way.
+      const du = Math.fround(u - gen.guideUv[2 * g]);
+      const dv = Math.fround(v - gen.guideUv[2 * g + 1]);
+      const d = Math.fround(Math.fround(du * du) + Math.fround(dv * dv));
+      if (d < bestDistance) {
+        bestDistance = d;
+        best = g;
+      }
+    }
+    low.set(gen.guideLow.subarray(best * size, (best + 1) * size), s * size);
+  }
+  return compose(gen.denseRoot, low, null, 0);
+}
+
+// ---------------------------------------------------------------------- helpers
+function tensor(data: Float32Array, dims: number[]): Float32Tensor {
+  return { data, dims };
+}
+
+function output(outputs: Record<string, Float32Tensor>, graph: string, name: string): Float32Tensor {
+  const value = outputs[name];
+  if (value === undefined) throw new Error(`${graph} gave no output ${name}`);
+  return value;
+}
+
+/** The output's data, after checking it holds `length` values (a wrong model would misalign every strand). */
+function sized(value: Float32Tensor, graph: string, name: string, length: number): Float32Array {
+  if (value.data.length !== length) {
+    throw new Error(`${graph}.${name} has ${value.data.length} values (shape [${value.dims}]), expected ${length}`);
+  }
+  return value.data;
+}
