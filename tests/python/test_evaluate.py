@@ -38,13 +38,14 @@ def test_evaluate_reports_every_table(trained, tiny_dataset):
     rec, gen = report["reconstruction"], report["generation"]
     assert report["test_hairstyles"] == 1 and gen["samples"] == 1
     for key in ("guide_to_input_guides", "guide_to_dense_hair", "dense_learned",
-                "dense_nearest_guide", "dense_nearest_true_guide", "curl_mae", "curl_mae_zero"):
+                "dense_nearest_guide", "dense_nearest_true_guide", "curl_mae", "curl_mae_zero",
+                "curl_amplitude_ratio"):
         assert math.isfinite(rec[key]["mean"]) and rec[key]["mean"] >= 0, key
     assert rec["dense_nearest_true_guide"]["mean"] > 0
     for key in ("inside_head", "inside_head_1mm", "roots_off_scalp", "cov", "one_nna"):
         assert 0 <= gen[key] <= 1, key
     table = markdown({"small": report})
-    assert "Table 3: densified CD" in table and table.count("\n") == 15
+    assert "Table 3: densified CD" in table and table.count("\n") == 16
 
 
 def test_eval_command_writes_json_and_markdown(trained, tiny_dataset, tmp_path, capsys):

@@ -12,7 +12,8 @@ reported x 1e-4 m^2 as in the paper.
   paper's baseline; copying the true guides is listed too).
 - Table 5: mean absolute error of the curl coefficients l~^H at the dense strands (posterior
   mean), in model units (x 100, the paper's scale is not stated); predicting zero is the floor
-  any model must beat.
+  any model must beat; and the ratio of mean |l~^H| reconstructed to true (how much curl
+  survives).
 - Generation: `samples` prior draws z ~ N(0, T^2 I) against the test hairstyles, chamfer between
   hairstyles on `sample_strands` strands each: MMD (mean over references of the distance to the
   nearest sample), COV (fraction of references that are some sample's nearest), 1-NNA (leave-one-
@@ -80,6 +81,8 @@ def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict[str,
         scale = model.cfg.high_scale
         add("curl_mae", float((recon.dense_high - item["dense_high"]).abs().mean()) * scale)
         add("curl_mae_zero", float(item["dense_high"].abs().mean()) * scale)
+        # How much curl survives: 1 reproduces the data's amplitude, 0 is the low-pass hair.
+        add("curl_amplitude_ratio", float(recon.dense_high.abs().mean() / item["dense_high"].abs().mean()))
     return {k: _summary(v) for k, v in rows.items()}
 
 
@@ -174,6 +177,7 @@ TABLE_ROWS = (  # (section, key, label)
     ("reconstruction", "dense_nearest_true_guide", "Table 3: ... nearest true guide copy"),
     ("reconstruction", "curl_mae", "Table 5: curl coefficient MAE (x100 units)"),
     ("reconstruction", "curl_mae_zero", "Table 5: ... predicting zero"),
+    ("reconstruction", "curl_amplitude_ratio", "Curl amplitude, reconstructed / true"),
     ("generation", "mmd", "Generation: MMD-CD (x1e-4)"),
     ("generation", "cov", "Generation: COV"),
     ("generation", "one_nna", "Generation: 1-NNA (0.5 ideal)"),
