@@ -1,5 +1,8 @@
 import json
 import math
+import os
+import subprocess
+import sys
 from dataclasses import replace
 
 import pytest
@@ -135,3 +138,19 @@ def test_train_command_writes_the_run_folder(tiny_dataset, tmp_path, capsys):
     assert "exists: pass --resume" in capsys.readouterr().err
     assert main(args[:-1] + ["--resume", "--steps", "4"]) == 0
     assert load_checkpoint(tmp_path / "run" / CHECKPOINT)["step"] == 4
+
+
+def test_torchrun_with_two_processes_trains_and_writes_once(tiny_dataset, tmp_path):
+    """DistributedDataParallel on CPU (gloo): two ranks share each batch; rank 0 writes."""
+    out = tmp_path / "ddp"
+    cmd = [sys.executable, "-m", "torch.distributed.run", "--nproc_per_node", "2", "-m", "tress.cli",
+           "train", "--data", str(tiny_dataset), "--out", str(out), "--steps", "2", "--batch", "2",
+           "--guides", "16", "--dense", "16", "--log-every", "1", "--threads", "1"]
+    result = subprocess.run(cmd, capture_output=True, text=True, timeout=300,
+                            env={**os.environ, "OMP_NUM_THREADS": "1"})
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert result.stdout.count("step 2 of 2") == 1  # one report, from rank 0
+    rows = [json.loads(line) for line in (out / LOG).read_text().splitlines()]
+    assert [r["step"] for r in rows] == [1, 2, 2]
+    model, ckpt = load_model(out / MODEL)
+    assert ckpt["step"] == 2 and all(torch.isfinite(p).all() for p in model.parameters())

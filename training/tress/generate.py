@@ -197,3 +197,15 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     return Generation(replace(recipe, model_id=package.model_id), guide_uv, guide_root,
                       guides["guide_low"][0], dense_uv, dense_root, dense_low, dense_high,
                       strands.astype(np.float32), timings)
+
+
+def nearest_guide_low(gen: Generation) -> np.ndarray:
+    """(N, 16, 3) each dense strand's nearest guide's low-pass curve (nearest in uv): the
+    nearest-guide copy baseline (paper Fig. 7) of a generated hairstyle."""
+    import torch
+
+    from tress.models.densify import nearest_guide_copy
+
+    copied = nearest_guide_copy(torch.from_numpy(gen.dense_uv)[None], torch.from_numpy(gen.guide_uv)[None],
+                                torch.from_numpy(gen.guide_low)[None])
+    return copied[0].numpy()
