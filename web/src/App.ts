@@ -1,0 +1,294 @@
+// The page: what is on screen, what was asked for, and the wiring between the panel, the
+// generation worker, the viewer and files. Everything drawn comes from one place, `show*`, so
+// the stats, the share link and the page state always describe what is on screen.
+import { N_POINTS } from './hair/compose';
+import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe } from './hair/recipe';
+import { FormatError } from './io/errors';
+import { READ_FORMATS, readHairstyle, WRITE_FORMATS, writeHairstyle } from './io/formats';
+import { fromDense, pointCount, strandCount, type Hairstyle } from './io/hairstyle';
+import { HEAD_MAX, HEAD_MIN } from './render/canonicalHead';
+import { GuideLines } from './render/GuideLines';
+import { HairMesh } from './render/HairMesh';
+import { HeadMesh } from './render/HeadMesh';
+import { Viewer } from './render/Viewer';
+import { ControlPanel } from './ui/ControlPanel';
+import { ErrorBanner } from './ui/ErrorBanner';
+import { FileIntake } from './ui/FileIntake';
+import { publish } from './ui/pageState';
+import { ProgressBar } from './ui/ProgressBar';
+import { saveFile } from './ui/saveFile';
+import { formatStats } from './ui/stats';
+import { needsCopy, viewsOf } from './ui/viewModes';
+import { GenerationClient } from './worker/GenerationClient';
+import type { BackendChoice, Ready, Result } from './worker/messages';
+
+/** The most strands a link or a recipe file may ask of the page (docs/generation.md). */
+export const PAGE_MAX_STRANDS = 200_000;
+const DEFAULT_COLOUR = '#4e2f1f';
+
+export interface AppElements {
+  viewport: HTMLElement;
+  panel: HTMLElement;
+  stats: HTMLElement;
+  progress: HTMLElement;
+  error: HTMLElement;
+}
+
+/** The hairstyle on screen. */
+interface Shown {
+  hairstyle: Hairstyle;
+  /** Null for a hairstyle opened from a file. */
+  recipe: Recipe | null;
+  /** File names for saving it, without the extension. */
+  name: string;
+  hasCopy: boolean;
+}
+
+export class App {
+  private readonly viewer: Viewer;
+  private readonly client: GenerationClient;
+  private readonly panel: ControlPanel;
+  private readonly progress: ProgressBar;
+  private readonly errors: ErrorBanner;
+  private readonly intake: FileIntake;
+  private readonly stats: HTMLElement;
+  private backend = '';
+  private head: Promise<void> = Promise.resolve();
+  private shown: Shown | null = null;
+  /** The last recipe sent to the worker: what will be on screen once it answers. */
+  private requested: Recipe = DEFAULT_RECIPE;
+  /** The hash this page wrote, so its own writes are not taken for a pasted link. */
+  private writtenHash = '';
+
+  constructor(elements: AppElements, private readonly models: URL, backend: BackendChoice) {
+    this.stats = elements.stats;
+    this.progress = new ProgressBar(elements.progress);
+    this.errors = new ErrorBanner(elements.error);
+    this.viewer = new Viewer(elements.viewport);
+
+    const recipe = this.linkedRecipe() ?? DEFAULT_RECIPE;
+    this.panel = new ControlPanel(elements.panel, { ...recipe, colour: DEFAULT_COLOUR, view: 'dense' }, WRITE_FORMATS, {
+      generate: () => this.fromPanel('generate'),
+      recompose: () => this.fromPanel('recompose'),
+      colour: () => this.recolour(),
+      view: () => this.changeView(),
+      save: (format) => this.save(format),
+      saveRecipe: () => this.saveRecipe(),
+      open: () => this.intake.pick(),
+      copyLink: () => void this.copyLink(),
+    });
+    this.viewer.setViews(viewsOf(this.panel.settings.view));
+    this.intake = new FileIntake(document.body, [...READ_FORMATS, '.json'], (name, bytes) => this.open(name, bytes),
+      (message) => this.errors.show(message));
+
+    this.client = new GenerationClient(models, backend, {
+      download: ({ loaded, total }) => this.progress.show(`Downloading the models: ${mb(loaded)} of ${mb(total)}`, loaded / total),
+      ready: (ready) => this.ready(ready),
+      stage: (stage, fraction) => this.progress.show(`Generating: ${stage}`, fraction),
+      result: (result) => void this.showResult(result),
+      error: (message) => this.fail(message),
+    });
+    // The worker queues this behind its model download.
+    this.request('generate', recipe);
+    window.addEventListener('hashchange', () => this.followLink());
+  }
+
+  dispose(): void {
+    this.client.dispose();
+    this.intake.dispose();
+    this.panel.dispose();
+    this.viewer.dispose();
+  }
+
+  // -------------------------------------------------------------------- requests
+  private request(kind: 'generate' | 'recompose', recipe: Recipe): void {
+    this.requested = recipe;
+    const copy = needsCopy(this.panel.settings.view);
+    if (kind === 'generate') this.client.generate(recipe, copy);
+    else this.client.recompose(recipe, copy);
+    publish({ state: 'generating' });
+  }
+
+  private fromPanel(kind: 'generate' | 'recompose'): void {
+    // A change in the panel answers whatever the last error complained of.
+    this.errors.clear();
+    try {
+      this.request(kind, this.panel.recipe());
+    } catch (error) {
+      this.errors.show(message(error));
+    }
+  }
+
+  private ready(ready: Ready): void {
+    this.backend = ready.backend === 'webgpu'
+      ? `WebGPU${ready.adapter === '' ? '' : ` (${ready.adapter})`}`
+      : `WASM, ${ready.threads} thread${ready.threads === 1 ? '' : 's'}`;
+    publish({ backend: ready.backend });
+    this.progress.show('Generating…', null);
+    this.head = HeadMesh.load(new URL(ready.headFile, this.models).href)
+      .then((head) => this.viewer.set('head', head))
+      .catch((error: unknown) => this.errors.show(`Could not load the head mesh: ${message(error)}`));
+  }
+
+  private fail(text: string): void {
+    this.progress.hide();
+    this.errors.show(text);
+    publish({ state: 'error' });
+  }
+
+  // -------------------------------------------------------------------- what is on screen
+  private async showResult(result: Result): Promise<void> {
+    publish({ state: 'drawing' });
+    const n = result.recipe.strands;
+    const start = performance.now();
+    const hairstyle = fromDense(n, N_POINTS, result.strands, { rootUv: result.rootUv });
+    const colour = this.panel.settings.colour;
+    this.viewer.set('hair', new HairMesh(result.strands, hairstyle.offsets, colour));
+    this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
+    this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
+    const meshes = performance.now() - start;
+    // total: the worker's stages and the meshes, from request to something to draw.
+    const timings = { ...result.timings, meshes, total: (result.timings.total ?? 0) + meshes };
+    const r = result.recipe;
+    this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy: result.copy !== null };
+    this.writtenHash = recipeToHash(r);
+    history.replaceState(null, '', this.writtenHash);
+    await this.drawn(timings);
+  }
+
+  private showHairstyle(name: string, hairstyle: Hairstyle): void {
+    this.client.cancel();
+    publish({ state: 'drawing' });
+    this.viewer.set('hair', new HairMesh(hairstyle.points, hairstyle.offsets, this.panel.settings.colour));
+    this.viewer.set('guides', null);
+    this.viewer.set('copy', null);
+    this.shown = { hairstyle, recipe: null, name: name.replace(/\.[^.]*$/, ''), hasCopy: false };
+    if (!nearHead(hairstyle)) {
+      this.errors.show(`${name} is not around the canonical head (metres, +Y up, face toward +Z), so it may be out of `
+        + 'view: fitting hairstyles from other frames onto the scalp is not in the page yet');
+    }
+    // The link described the generated hairstyle, not this one.
+    this.writtenHash = '';
+    history.replaceState(null, '', location.pathname + location.search);
+    void this.drawn({});
+  }
+
+  private async drawn(timings: Record<string, number>): Promise<void> {
+    const shown = this.shown;
+    await this.head;
+    await this.viewer.drawn();
+    if (shown !== this.shown || shown === null) return; // replaced while drawing
+    this.progress.hide();
+    const strands = strandCount(shown.hairstyle);
+    const points = pointCount(shown.hairstyle);
+    const what = shown.recipe === null ? `${shown.name} (opened) · ` : '';
+    this.stats.textContent = what + formatStats(strands, points, this.backend, timings);
+    publish({ state: 'ready', strands, points, recipe: shown.recipe, timings });
+  }
+
+  private recolour(): void {
+    for (const part of ['hair', 'copy']) {
+      const mesh = this.viewer.get(part);
+      if (mesh instanceof HairMesh) mesh.setColour(this.panel.settings.colour);
+    }
+    this.viewer.requestRender();
+  }
+
+  private changeView(): void {
+    const mode = this.panel.settings.view;
+    this.viewer.setViews(viewsOf(mode));
+    // The copy baseline is computed on demand: ask for it with the hairstyle on its way.
+    if (needsCopy(mode) && this.shown !== null && this.shown.recipe !== null && !this.shown.hasCopy) {
+      this.request('recompose', this.requested);
+    }
+  }
+
+  // -------------------------------------------------------------------- links and files
+  /** The recipe in the page's hash, if it has one; a bad link is reported and ignored. */
+  private linkedRecipe(): Recipe | null {
+    if (location.hash === '' || location.hash === '#') return null;
+    try {
+      return recipeFromHash(location.hash, PAGE_MAX_STRANDS);
+    } catch (error) {
+      this.errors.show(`The link's recipe cannot be used: ${message(error)}`);
+      return null;
+    }
+  }
+
+  private followLink(): void {
+    if (location.hash === this.writtenHash) return;
+    const recipe = this.linkedRecipe();
+    if (recipe === null) return;
+    this.panel.show(recipe);
+    this.request('generate', recipe);
+  }
+
+  private async copyLink(): Promise<void> {
+    try {
+      await navigator.clipboard.writeText(location.href);
+    } catch (error) {
+      this.errors.show(`Could not copy the link (${message(error)}); the address bar holds it`);
+    }
+  }
+
+  private open(name: string, bytes: Uint8Array): void {
+    try {
+      if (name.toLowerCase().endsWith('.json')) {
+        const recipe = recipeFromJson(JSON.parse(new TextDecoder().decode(bytes)), PAGE_MAX_STRANDS);
+        this.panel.show(recipe);
+        this.request('generate', recipe);
+      } else {
+        this.showHairstyle(name, readHairstyle(name, bytes));
+      }
+    } catch (error) {
+      // The hairstyle on screen stays.
+      this.errors.show(error instanceof FormatError ? error.message : `${name}: ${message(error)}`);
+    }
+  }
+
+  private save(format: string): void {
+    if (this.shown === null) {
+      this.errors.show('There is no hairstyle to save yet');
+      return;
+    }
+    const name = `${this.shown.name}${format}`;
+    try {
+      saveFile(name, writeHairstyle(name, this.shown.hairstyle));
+    } catch (error) {
+      this.errors.show(`Could not save ${name}: ${message(error)}`);
+    }
+  }
+
+  private saveRecipe(): void {
+    const shown = this.shown;
+    if (shown === null || shown.recipe === null) {
+      this.errors.show(shown === null ? 'There is no hairstyle to save yet'
+        : 'The hairstyle on screen was opened from a file, so it has no recipe to save');
+      return;
+    }
+    const json = `${JSON.stringify(recipeToJson(shown.recipe), null, 2)}\n`;
+    saveFile(`${shown.name}.recipe.json`, json, 'application/json');
+  }
+}
+
+/** Whether the hairstyle's bounding box meets the head's, grown by half a metre: the canonical frame. */
+function nearHead(h: Hairstyle): boolean {
+  const lo = [HEAD_MIN.x - 0.5, HEAD_MIN.y - 0.5, HEAD_MIN.z - 0.5];
+  const hi = [HEAD_MAX.x + 0.5, HEAD_MAX.y + 0.5, HEAD_MAX.z + 0.5];
+  const min = [Infinity, Infinity, Infinity];
+  const max = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < h.points.length; i++) {
+    const a = i % 3;
+    min[a] = Math.min(min[a], h.points[i]);
+    max[a] = Math.max(max[a], h.points[i]);
+  }
+  return [0, 1, 2].every((a) => max[a] >= lo[a] && min[a] <= hi[a]);
+}
+
+function message(error: unknown): string {
+  return error instanceof Error ? error.message : String(error);
+}
+
+function mb(bytes: number): string {
+  return `${(bytes / 1e6).toFixed(1)} MB`;
+}

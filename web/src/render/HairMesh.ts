@@ -1,0 +1,146 @@
+// Dense strands as one LineSegments draw, shaded as fibres (Kajiya-Kay): a line has a tangent,
+// not a normal, so diffuse and highlights come from the angle between tangent and light.
+import * as THREE from 'three';
+import { HEAD_CENTRE } from './canonicalHead';
+
+const vertexShader = /* glsl */ `
+in vec4 strandTangent; // xyz unit tangent, w the strand's colour variation in [-1, 1]
+in float along;        // 0 at the root, 1 at the tip
+uniform vec3 centre; // the head's: the direction away from it stands in for a normal
+out vec3 vTangent;
+out vec3 vRadial;
+out vec3 vView;
+out float vAlong;
+out float vVariation;
+
+void main() {
+  vec4 mv = modelViewMatrix * vec4(position, 1.0);
+  // A direction, so the linear part of modelView, not the normal matrix.
+  vTangent = mat3(modelViewMatrix) * strandTangent.xyz;
+  vRadial = mat3(modelViewMatrix) * (position - centre);
+  vView = -mv.xyz;
+  vAlong = along;
+  vVariation = strandTangent.w;
+  gl_Position = projectionMatrix * mv;
+}
+`;
+
+const fragmentShader = /* glsl */ `
+#include <common>
+#include <lights_pars_begin>
+uniform vec3 diffuse;
+in vec3 vTangent;
+in vec3 vRadial;
+in vec3 vView;
+in float vAlong;
+in float vVariation;
+
+void main() {
+  vec3 T = normalize(vTangent);
+  vec3 V = normalize(vView);
+  vec3 N = normalize(vRadial);
+  // Roots sit in the shadow of the hair above them; tips catch more light.
+  float rootToTip = mix(0.45, 1.1, smoothstep(0.0, 0.7, vAlong));
+  vec3 base = diffuse * (1.0 + 0.22 * vVariation) * rootToTip;
+  vec3 colour = base * ambientLightColor;
+#if NUM_DIR_LIGHTS > 0
+  for (int i = 0; i < NUM_DIR_LIGHTS; i++) {
+    vec3 L = directionalLights[i].direction;
+    float TL = dot(T, L);
+    float kkDiffuse = sqrt(max(0.0, 1.0 - TL * TL));
+    // The far side of the head is shadowed by the hair in front: a wrapped radial term.
+    float side = clamp(0.35 + 0.65 * dot(N, L), 0.0, 1.0);
+    float TH = dot(T, normalize(L + V));
+    float sinTH = sqrt(max(0.0, 1.0 - TH * TH));
+    // A sharp white highlight and a broad one in the hair's own colour (Marschner's R and TRT).
+    vec3 highlight = vec3(0.22) * pow(sinTH, 160.0) + base * 0.5 * pow(sinTH, 24.0);
+    colour += directionalLights[i].color * side * (base * kkDiffuse + highlight * rootToTip);
+  }
+#endif
+  gl_FragColor = vec4(colour, 1.0);
+  #include <tonemapping_fragment>
+  #include <colorspace_fragment>
+}
+`;
+
+export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.ShaderMaterial> {
+  /** Strands in the hairstyle. */
+  readonly strandCount: number;
+
+  /**
+   * @param points P * 3 strand points, strand after strand, root first (kept, not copied).
+   * @param offsets N + 1: strand i is points offsets[i] .. offsets[i + 1] - 1.
+   */
+  constructor(points: Float32Array, offsets: Uint32Array, colour: THREE.ColorRepresentation) {
+    super(strandGeometry(points, offsets), new THREE.ShaderMaterial({
+      lights: true,
+      uniforms: THREE.UniformsUtils.merge([
+        THREE.UniformsLib.lights,
+        { diffuse: { value: new THREE.Color() }, centre: { value: HEAD_CENTRE.clone() } },
+      ]),
+      vertexShader,
+      fragmentShader,
+    }));
+    this.strandCount = offsets.length - 1;
+    this.setColour(colour);
+    // Hair around the head is always in view; culling would cost a pass over every point.
+    this.frustumCulled = false;
+  }
+
+  setColour(colour: THREE.ColorRepresentation): void {
+    (this.material.uniforms.diffuse.value as THREE.Color).set(colour);
+  }
+
+  dispose(): void {
+    this.geometry.dispose();
+    this.material.dispose();
+  }
+}
+
+function strandGeometry(points: Float32Array, offsets: Uint32Array): THREE.BufferGeometry {
+  const n = offsets.length - 1;
+  const count = points.length / 3;
+  // Int8 tangents and a Uint8 position along the strand: 5 bytes a point beside the 12 of xyz,
+  // which keeps 100,000 strands of 100 points within a browser's buffer budget.
+  const tangent = new Int8Array(count * 4);
+  const along = new Uint8Array(count);
+  const index = new Uint32Array((count - n) * 2);
+  let k = 0;
+  for (let s = 0; s < n; s++) {
+    const first = offsets[s];
+    const last = offsets[s + 1] - 1;
+    const variation = Math.round(127 * strandVariation(s));
+    for (let i = first; i <= last; i++) {
+      // Central differences inside the strand, one-sided at its ends.
+      const a = 3 * Math.max(i - 1, first);
+      const b = 3 * Math.min(i + 1, last);
+      const dx = points[b] - points[a];
+      const dy = points[b + 1] - points[a + 1];
+      const dz = points[b + 2] - points[a + 2];
+      const scale = 127 / (Math.hypot(dx, dy, dz) || 1);
+      tangent[4 * i] = Math.round(dx * scale);
+      tangent[4 * i + 1] = Math.round(dy * scale);
+      tangent[4 * i + 2] = Math.round(dz * scale);
+      tangent[4 * i + 3] = variation;
+      along[i] = Math.round((255 * (i - first)) / Math.max(last - first, 1));
+      if (i < last) {
+        index[k++] = i;
+        index[k++] = i + 1;
+      }
+    }
+  }
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(points, 3));
+  geometry.setAttribute('strandTangent', new THREE.BufferAttribute(tangent, 4, true));
+  geometry.setAttribute('along', new THREE.BufferAttribute(along, 1, true));
+  geometry.setIndex(new THREE.BufferAttribute(index, 1));
+  return geometry;
+}
+
+/** A fixed pseudo-random value in [-1, 1] per strand index, so a hairstyle always looks the same. */
+function strandVariation(strand: number): number {
+  let h = Math.imul(strand ^ 0x9e3779b9, 0x85ebca6b);
+  h = Math.imul(h ^ (h >>> 13), 0xc2b2ae35);
+  h ^= h >>> 16;
+  return (h >>> 0) / 0x7fffffff - 1;
+}

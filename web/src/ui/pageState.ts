@@ -1,0 +1,32 @@
+// What the page is doing, for people (the stats line) and for scripts: `document.body.dataset.state`
+// and `window.__tress`, which the end-to-end tests wait on.
+import type { Recipe } from '../hair/recipe';
+
+/** loading the models, generating, drawing a hairstyle (generated or opened), ready, or failed. */
+export type PageState = 'loading' | 'generating' | 'drawing' | 'ready' | 'error';
+
+export interface PageStatus {
+  state: PageState;
+  /** Strands and points of the hairstyle on screen (0 before the first). */
+  strands: number;
+  points: number;
+  /** 'webgpu' or 'wasm' once the models are loaded, else ''. */
+  backend: string;
+  /** The recipe on screen; null for a hairstyle opened from a file. */
+  recipe: Recipe | null;
+  timings: Record<string, number>;
+}
+
+declare global {
+  interface Window {
+    __tress: PageStatus;
+  }
+}
+
+const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {} };
+window.__tress = status;
+
+export function publish(update: Partial<PageStatus>): void {
+  Object.assign(status, update);
+  document.body.dataset.state = status.state;
+}

@@ -1,0 +1,93 @@
+// What the page and the generation worker (worker.ts) say to each other. Requests carry an id
+// that grows with every request the page sends: the worker answers only the newest one, so a
+// slider dragged through ten values draws the last value, not ten hairstyles in turn.
+import type { Recipe } from '../hair/recipe';
+
+export type Backend = 'webgpu' | 'wasm';
+/** 'auto' takes WebGPU when the browser gives an adapter, else WASM. */
+export type BackendChoice = Backend | 'auto';
+
+// ---------------------------------------------------------------------- page -> worker
+export interface InitRequest {
+  type: 'init';
+  /** Absolute URL of the model package folder (holding manifest.json), ending in '/'. */
+  models: string;
+  backend: BackendChoice;
+}
+
+/** Runs the whole generation path for the recipe. */
+export interface GenerateRequest {
+  type: 'generate';
+  id: number;
+  recipe: Recipe;
+  /** Also send the nearest-guide copy baseline's strands. */
+  copy: boolean;
+}
+
+/**
+ * The same hairstyle at the recipe's curliness: only compose runs when the worker's last
+ * hairstyle differs from the recipe in curliness alone, else it generates the recipe anew.
+ */
+export interface RecomposeRequest {
+  type: 'recompose';
+  id: number;
+  recipe: Recipe;
+  copy: boolean;
+}
+
+export type WorkerRequest = InitRequest | GenerateRequest | RecomposeRequest;
+
+// ---------------------------------------------------------------------- worker -> page
+/** Model package download: bytes so far of the total the manifest declares. */
+export interface DownloadProgress {
+  type: 'download';
+  loaded: number;
+  total: number;
+}
+
+export interface Ready {
+  type: 'ready';
+  backend: Backend;
+  /** The WebGPU adapter's vendor and architecture as the browser gives them ('' for WASM). */
+  adapter: string;
+  /** WASM threads (also used by WebGPU for the operators it leaves on the CPU). */
+  threads: number;
+  modelId: string;
+  /** The package's head mesh file name, relative to the models folder. */
+  headFile: string;
+}
+
+/** A stage of request `id` is `fraction` done (a key of Generation.timings). */
+export interface StageProgress {
+  type: 'stage';
+  id: number;
+  stage: string;
+  fraction: number;
+}
+
+/** A hairstyle; its arrays arrive as transferred buffers. */
+export interface Result {
+  type: 'result';
+  id: number;
+  /** The recipe as run, with the package's model_id. */
+  recipe: Recipe;
+  /** N * N_POINTS * 3 metres, strand-major, root first. */
+  strands: Float32Array;
+  /** N * 2 root uv. */
+  rootUv: Float32Array;
+  /** G * N_POINTS * 3: the guides' low-pass curves composed at their roots. */
+  guides: Float32Array;
+  /** N * N_POINTS * 3 nearest-guide copy strands, when the request asked for them. */
+  copy: Float32Array | null;
+  /** Stage times (ms) of this request alone, with its total. */
+  timings: Record<string, number>;
+}
+
+export interface Failure {
+  type: 'error';
+  /** The request that failed; null for initialisation. */
+  id: number | null;
+  message: string;
+}
+
+export type WorkerReply = DownloadProgress | Ready | StageProgress | Result | Failure;

@@ -1,0 +1,233 @@
+// The generation worker: owns onnxruntime-web (the only module that imports it, with
+// ortRunner.ts), downloads the model package, and runs the recipes the page sends, one at a
+// time, answering only the newest (messages.ts).
+import * as ort from 'onnxruntime-web';
+import { compose } from '../hair/compose';
+import type { Recipe } from '../hair/recipe';
+import { UVTable } from '../hair/uvtable';
+import type { Backend, BackendChoice, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
+import { OrtRunner } from './ortRunner';
+import {
+  checkRecipeModel, generate, nearestGuideCopy, parseManifest, recompose, type Generation, type Manifest,
+} from './pipeline';
+
+const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
+const MAX_THREADS = 4;
+
+interface Package {
+  manifest: Manifest;
+  uv: UVTable;
+  runner: OrtRunner;
+}
+
+/** Thrown from a generation's progress callback once a newer request has arrived. */
+class Superseded extends Error {}
+
+let pkg: Package | null = null;
+/** Why init failed, repeated to every request after it (the page shows the latest error only). */
+let initFailure: string | null = null;
+let newest = 0; // id of the newest generate / recompose request received
+// Every request waits for the one before (and for init): the models run one job at a time anyway,
+// and a recompose must see the hairstyle of the generate sent before it.
+let queue: Promise<void> = Promise.resolve();
+// The last finished hairstyle, for recompose. Its strands went to the page (transferred, so
+// detached here); recompose rebuilds strands from the parts it keeps.
+let current: Generation | null = null;
+
+// onnxruntime-web starts its WASM threads as module workers on the script that holds it, which is
+// this one; they are named em-pthread and must not answer the page's requests.
+if (!self.name.startsWith('em-pthread')) {
+  self.addEventListener('message', (event: MessageEvent<WorkerRequest>) => {
+    const request = event.data;
+    if (request.type === 'init') {
+      queue = queue.then(() => init(request)).catch((error: unknown) => {
+        initFailure = describe(error);
+        reply({ type: 'error', id: null, message: initFailure });
+      });
+      return;
+    }
+    newest = Math.max(newest, request.id);
+    queue = queue.then(() => serve(request));
+  });
+}
+
+function reply(message: WorkerReply, transfer: Transferable[] = []): void {
+  self.postMessage(message, { transfer });
+}
+
+function describe(error: unknown): string {
+  return error instanceof Error ? error.message : String(error);
+}
+
+// ---------------------------------------------------------------------- init
+async function init(request: InitRequest): Promise<void> {
+  if (pkg !== null) throw new Error('The generation worker is already initialised');
+  const manifest = parseManifest(await (await fetchOk(new URL('manifest.json', request.models))).json());
+  const files = [manifest.uv_map.file, ...GENERATION_GRAPHS.map((graph) => manifest.graphs[graph].file)];
+  const total = files.reduce((sum, file) => sum + declaredSize(manifest, file), 0);
+  let loaded = 0;
+  reply({ type: 'download', loaded, total });
+  const downloads = await Promise.all(files.map((file) => download(new URL(file, request.models), (bytes) => {
+    loaded += bytes;
+    reply({ type: 'download', loaded, total });
+  })));
+  await Promise.all(files.map((file, i) => verify(manifest, file, downloads[i])));
+  const bytes = new Map(files.map((file, i) => [file, downloads[i]]));
+  const uv = new UVTable(downloads[0], manifest.uv_map.size);
+
+  // Threads need SharedArrayBuffer, which only a cross-origin isolated page has.
+  const threads = self.crossOriginIsolated ? Math.min(navigator.hardwareConcurrency || 1, MAX_THREADS) : 1;
+  ort.env.wasm.numThreads = threads;
+  const load = async (file: string): Promise<Uint8Array> => {
+    const graph = bytes.get(file);
+    if (graph === undefined) throw new Error(`${file} is not one of the generation graphs this worker downloaded`);
+    return graph;
+  };
+  let { backend, adapter } = await pickBackend(request.backend);
+  let runner = new OrtRunner(manifest.graphs, load, [backend]);
+  try {
+    await warmUp(runner, manifest);
+  } catch (error) {
+    // An adapter that cannot run the graphs (a driver or browser short of a kernel they need): WASM can.
+    if (backend !== 'webgpu' || request.backend !== 'auto') throw error;
+    await runner.release();
+    backend = 'wasm';
+    adapter = '';
+    runner = new OrtRunner(manifest.graphs, load, [backend]);
+    await warmUp(runner, manifest);
+  }
+  pkg = { manifest, uv, runner };
+  reply({ type: 'ready', backend, adapter, threads, modelId: manifest.model_id, headFile: manifest.head.file });
+}
+
+/** What the worker needs of a WebGPU adapter; WebGPU's types are not in TypeScript's DOM library. */
+interface Adapter {
+  info?: { isFallbackAdapter?: boolean; vendor?: string; architecture?: string };
+}
+
+async function pickBackend(choice: BackendChoice): Promise<{ backend: Backend; adapter: string }> {
+  const wasm = { backend: 'wasm' as const, adapter: '' };
+  const gpu = (navigator as { gpu?: { requestAdapter(): Promise<Adapter | null> } }).gpu;
+  if (choice === 'wasm' || gpu === undefined) return wasm;
+  let adapter: Adapter | null;
+  try {
+    adapter = await gpu.requestAdapter();
+  } catch {
+    adapter = null;
+  }
+  if (adapter === null) return choice === 'webgpu' ? { backend: 'webgpu', adapter: '' } : wasm;
+  // A fallback adapter is the CPU standing in for a GPU (SwiftShader): measured here about 100
+  // times slower than WASM on the same cores, so 'auto' leaves it alone.
+  if (choice === 'auto' && adapter.info?.isFallbackAdapter === true) return wasm;
+  const { vendor = '', architecture = '' } = adapter.info ?? {};
+  return { backend: 'webgpu', adapter: `${vendor} ${architecture}`.trim() };
+}
+
+/** Makes guide_field's session (the first every generation needs) on a zero latent. */
+async function warmUp(runner: OrtRunner, manifest: Manifest): Promise<void> {
+  const size = manifest.model.latent;
+  await runner.run('guide_field', { z: { data: new Float32Array(size), dims: [1, size] } });
+}
+
+function declaredSize(manifest: Manifest, file: string): number {
+  const entry = manifest.files[file];
+  if (entry === undefined) throw new Error(`manifest.json lists no size and checksum for ${file}`);
+  return entry.bytes;
+}
+
+async function fetchOk(url: URL): Promise<Response> {
+  // no-cache revalidates: a replaced package must not mix with files cached from the old one.
+  const response = await fetch(url, { cache: 'no-cache' });
+  if (!response.ok) throw new Error(`Could not download ${url.pathname}: HTTP ${response.status} ${response.statusText}`);
+  return response;
+}
+
+async function download(url: URL, onBytes: (bytes: number) => void): Promise<Uint8Array<ArrayBuffer>> {
+  const response = await fetchOk(url);
+  if (response.body === null) throw new Error(`Could not download ${url.pathname}: the response has no body`);
+  const reader = response.body.getReader();
+  const chunks: Uint8Array[] = [];
+  let size = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    chunks.push(value);
+    size += value.byteLength;
+    onBytes(value.byteLength);
+  }
+  const bytes = new Uint8Array(size);
+  let at = 0;
+  for (const chunk of chunks) {
+    bytes.set(chunk, at);
+    at += chunk.byteLength;
+  }
+  return bytes;
+}
+
+/** The file's size and sha256 against the manifest, as tress.package does in Python. */
+async function verify(manifest: Manifest, file: string, bytes: Uint8Array<ArrayBuffer>): Promise<void> {
+  const entry = manifest.files[file];
+  if (bytes.byteLength !== entry.bytes) {
+    throw new Error(`${file} has ${bytes.byteLength} bytes but manifest.json says ${entry.bytes}: the model package is incomplete or mixed`);
+  }
+  // Web Crypto exists only in secure contexts (https, localhost); elsewhere the size check stands alone.
+  if (crypto.subtle === undefined) return;
+  const digest = new Uint8Array(await crypto.subtle.digest('SHA-256', bytes));
+  const hex = Array.from(digest, (b) => b.toString(16).padStart(2, '0')).join('');
+  if (hex !== entry.sha256) {
+    throw new Error(`${file} does not match its sha256 in manifest.json: the model package is corrupt or mixed`);
+  }
+}
+
+// ---------------------------------------------------------------------- requests
+async function serve(request: Exclude<WorkerRequest, InitRequest>): Promise<void> {
+  if (request.id !== newest) return;
+  try {
+    if (pkg === null) throw new Error(`The models did not load: ${initFailure ?? 'the page never asked for them'}`);
+    const gen = await produce(pkg, request);
+    current = gen;
+    if (request.id !== newest) return;
+    send(request.id, gen, request.copy);
+  } catch (error) {
+    if (error instanceof Superseded || request.id !== newest) return;
+    reply({ type: 'error', id: request.id, message: describe(error) });
+  }
+}
+
+async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest>): Promise<Generation> {
+  if (request.type === 'recompose' && current !== null && sameButCurliness(current, request.recipe)) {
+    checkRecipeModel(request.recipe, p.manifest);
+    return recompose(current, request.recipe.curliness);
+  }
+  return generate(p.runner, p.manifest, p.uv, request.recipe, {
+    onProgress: (stage, fraction) => {
+      if (request.id !== newest) throw new Superseded();
+      reply({ type: 'stage', id: request.id, stage, fraction });
+    },
+  });
+}
+
+function sameButCurliness(gen: Generation, recipe: Recipe): boolean {
+  const a = gen.recipe;
+  return a.seed === recipe.seed && a.strands === recipe.strands && a.curl_seed === recipe.curl_seed
+    && a.temperature === recipe.temperature && a.guides === recipe.guides;
+}
+
+function send(id: number, gen: Generation, withCopy: boolean): void {
+  const timings = { ...gen.timings };
+  let copy: Float32Array | null = null;
+  if (withCopy) {
+    const start = performance.now();
+    copy = nearestGuideCopy(gen);
+    timings.copy = performance.now() - start;
+    timings.total += timings.copy;
+  }
+  const guides = compose(gen.guideRoot, gen.guideLow, null, 0);
+  // rootUv is copied, not transferred: recompose and the copy baseline still need gen.denseUv.
+  const message: Result = {
+    type: 'result', id, recipe: gen.recipe, strands: gen.strands, rootUv: gen.denseUv.slice(), guides, copy, timings,
+  };
+  const transfer: Transferable[] = [gen.strands.buffer, message.rootUv.buffer, guides.buffer];
+  if (copy !== null) transfer.push(copy.buffer);
+  reply(message, transfer);
+}
