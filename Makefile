@@ -32,10 +32,11 @@ test-web: $(NODE_STAMP)
 bench: $(STAMP)
 	$(PY) -m tress.bench
 
-# The web demo arrives with the web app issue; until then the demo is the command line.
-demo: $(STAMP)
-	@echo "The web demo is not built yet. Today Tress runs from the command line:"
-	@$(VENV)/bin/tress --help
+# The web demo: build the app with the shipped model package and serve it on localhost.
+demo: $(NODE_STAMP)
+	npm run build
+	@echo "Tress demo: http://localhost:4173/ (Ctrl-C stops it)"
+	npx vite preview --port 4173 --strictPort
 
 clean:
 	rm -rf $(VENV) node_modules *.egg-info training/*.egg-info export/*.egg-info
