@@ -207,3 +207,11 @@ def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_pa
     recipe = Recipe(seed=1, strands=200, guides=32)
     error = np.abs(generate(half, recipe).strands - generate(full, recipe).strands).max()
     assert error < 5e-3  # the figure is measured on the shipped model in docs/export.md
+
+
+def test_parallel_chunks_give_the_same_hairstyle(tiny_package):
+    recipe = Recipe(seed=6, strands=700, guides=32)
+    one = generate(ModelPackage(tiny_package, workers=1), recipe)
+    three = generate(ModelPackage(tiny_package, workers=3), recipe)
+    np.testing.assert_array_equal(one.strands, three.strands)
+    assert {"strands", "densify", "curl_curves", "total"} <= set(three.timings)

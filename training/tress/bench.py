@@ -265,8 +265,8 @@ def main() -> int:
     for strands in GENERATION_STRANDS:
         generation[f"onnxruntime, {strands}"] = _run(ctx, stage_generate_onnx, strands)
         generation[f"pytorch eager, {strands}"] = _run(ctx, stage_generate_torch, strands)
-    stages = ("guide_field", "roots", "guide_curves", "curl_field", "densify", "curl_curves",
-              "model", "compose", "total")
+    stages = ("guide_field", "roots", "guide_curves", "curl_field", "strands", "model",
+              "compose", "total")
     print("\ngeneration, one hairstyle, 512 guides (seconds; onnxruntime from web/public/models, "
           "PyTorch from checkpoints/small.pt):")
     print(f"  {'path, strands':<24} " + " ".join(f"{s:>12}" for s in stages) + f" {'peak MB':>8}")

@@ -275,7 +275,7 @@ def _generate(args):
     else:
         recipe = Recipe(seed=args.seed, strands=args.strands, curliness=args.curliness,
                         curl_seed=args.curl_seed, temperature=args.temperature, guides=args.guides)
-    result = generate(ModelPackage(args.models, threads=args.threads), recipe)
+    result = generate(ModelPackage(args.models, workers=args.workers), recipe)
     formats.write(args.out, result.hairstyle(with_guides=args.with_guides))
     recipe_path = args.out.with_name(args.out.name + ".recipe.json")
     result.recipe.write(recipe_path)
@@ -511,7 +511,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--models", type=Path, help="the model package (default: $TRESS_MODELS or "
                    "the repository's web/public/models)")
     p.add_argument("--with-guides", action="store_true", help="also write the guides, flagged")
-    p.add_argument("--threads", type=int, default=0, help="onnxruntime threads (0: its default)")
+    p.add_argument("--workers", type=int, default=0,
+                   help="strand chunks run in parallel (0: one per CPU core)")
     p.add_argument("--out", type=Path, required=True, help="any writable format")
     p = command("vectors", _vectors, "write the cross-language test vectors (sampler, compose, "
                 "ONNX golden outputs of the model package)")

@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import math
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
@@ -32,7 +33,14 @@ MAX_STRANDS = 1_000_000  # 100 points each: 400 MB of float32 output
 MAX_GUIDES = 4096
 MAX_CURLINESS = 4.0
 MAX_TEMPERATURE = 4.0
-CHUNK = 16_384  # strands per densify / curl run: bounds the (N, G) neighbour search's memory
+CHUNK = 16_384  # most strands per densify / curl run: bounds the (N, G) neighbour search's memory
+
+
+def _parts(n: int, workers: int) -> list[slice]:
+    """At least one part per worker, none above CHUNK strands, sizes within one of each other."""
+    count = max(min(workers, n), math.ceil(n / CHUNK))
+    size = math.ceil(n / count)
+    return [slice(start, min(start + size, n)) for start in range(0, n, size)]
 
 
 class RecipeError(ValueError):
@@ -177,23 +185,32 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)[None]
     curl = package.run("curl_field", z_curl=z_curl, z=z)
     lap("curl_field")
-    low, high = [], []
-    for start in range(0, recipe.strands, CHUNK):
-        part = slice(start, start + CHUNK)
+    parts = _parts(recipe.strands, package.workers)
+
+    def strands_of(part: slice) -> tuple[np.ndarray, np.ndarray, float, float]:
+        start = time.perf_counter()
         dense = package.run("densify", grid=field["grid"], guide_uv=guide_uv[None],
                             guide_features=guides["guide_features"], dense_uv=dense_uv[None, part],
                             dense_root=dense_root[None, part])
-        lap("densify")
-        high.append(package.run("curl_curves", curl_grid=curl["curl_grid"],
-                                curl_context=curl["curl_context"], dense_uv=dense_uv[None, part],
-                                dense_root=dense_root[None, part],
-                                dense_features=dense["dense_features"])["dense_high"][0])
-        low.append(dense["dense_low"][0])
-        lap("curl_curves")
+        middle = time.perf_counter()
+        high = package.run("curl_curves", curl_grid=curl["curl_grid"],
+                           curl_context=curl["curl_context"], dense_uv=dense_uv[None, part],
+                           dense_root=dense_root[None, part],
+                           dense_features=dense["dense_features"])["dense_high"][0]
+        return dense["dense_low"][0], high, middle - start, time.perf_counter() - middle
+
+    # Strands are independent: chunks run in parallel on one-threaded sessions (onnxruntime
+    # releases the GIL), which on small CPUs beats intra-op threading of each graph.
+    with ThreadPoolExecutor(package.workers) as pool:
+        results = list(pool.map(strands_of, parts))
+    lap("strands")
+    low, high = [r[0] for r in results], [r[1] for r in results]
+    busy = {"densify": sum(r[2] for r in results), "curl_curves": sum(r[3] for r in results)}
     dense_low, dense_high = np.concatenate(low), np.concatenate(high)
     strands = compose(dense_root, dense_low, dense_high, curliness=recipe.curliness)
     lap("compose")
     timings["total"] = sum(timings.values())
+    timings.update(busy)  # summed over the parallel chunks: busy time, not wall time
     return Generation(replace(recipe, model_id=package.model_id), guide_uv, guide_root,
                       guides["guide_low"][0], dense_uv, dense_root, dense_low, dense_high,
                       strands.astype(np.float32), timings)

@@ -85,10 +85,13 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
 class ModelPackage:
     """An opened, verified model package; ONNX sessions are made on first use."""
 
-    def __init__(self, root=None, *, threads: int = 0) -> None:
+    def __init__(self, root=None, *, workers: int = 0) -> None:
         self.root = Path(root) if root is not None else default_models_dir()
         self.manifest = read_manifest(self.root)
-        self.threads = threads
+        # Sessions run on one thread each; `workers` chunks of strands run side by side
+        # (measured on 2 cores: 1.4 s for 10,000 strands with two intra-op threads, 0.74 s with
+        # one, less again with two chunks in parallel; docs/generation.md).
+        self.workers = workers or os.cpu_count() or 1
         self._sessions: dict = {}
         self._uv_table = None
 
@@ -103,8 +106,8 @@ class ModelPackage:
             import onnxruntime as ort
 
             options = ort.SessionOptions()
-            if self.threads:
-                options.intra_op_num_threads = self.threads
+            options.intra_op_num_threads = 1
+            options.inter_op_num_threads = 1
             path = self.root / self.manifest["graphs"][name]["file"]
             self._sessions[name] = ort.InferenceSession(str(path), options,
                                                         providers=["CPUExecutionProvider"])
