@@ -134,16 +134,23 @@ class Generation:
 
     def hairstyle(self, with_guides: bool = False) -> Hairstyle:
         """The dense strands (and the guides' low-pass curves, flagged) as a Hairstyle."""
-        from tress.spectral import compose
+        guides = (self.guide_root, self.guide_low, self.guide_uv) if with_guides else None
+        return dense_and_guides(self.strands, self.dense_uv, guides)
 
-        parts, uv = [self.strands], [self.dense_uv]
-        if with_guides:
-            parts.append(compose(self.guide_root, self.guide_low))
-            uv.append(self.guide_uv)
-        strands = np.concatenate(parts).astype(np.float32)
-        guide = np.arange(len(strands)) >= len(self.strands)
-        return Hairstyle.from_dense(strands, root_uv=np.concatenate(uv).astype(np.float32),
-                                    guide=guide if with_guides else None)
+
+def dense_and_guides(strands: np.ndarray, dense_uv: np.ndarray, guides=None) -> Hairstyle:
+    """(N, P, 3) dense strands at (N, 2) uv, then, given guides = (root (G, 3), low (G, 16, 3),
+    uv (G, 2)), the guides' low-pass curves flagged in Hairstyle.guide."""
+    from tress.spectral import compose
+
+    parts, uv = [strands], [dense_uv]
+    if guides is not None:
+        root, low, guide_uv = guides
+        parts.append(compose(root, low))
+        uv.append(guide_uv)
+    points = np.concatenate(parts).astype(np.float32)
+    flags = np.arange(len(points)) >= len(strands) if guides is not None else None
+    return Hairstyle.from_dense(points, root_uv=np.concatenate(uv).astype(np.float32), guide=flags)
 
 
 def check_recipe_model(recipe: Recipe, package: ModelPackage) -> None:

@@ -103,15 +103,11 @@ def to_hairstyle(gen: Generated, row: int = 0, curliness: float = 1.0, *,
     """Batch row `row` of `gen` as a tress Hairstyle of 100-point polylines: the dense strands
     with curl detail x curliness, then (with_guides) the guides as low-pass curves, flagged in
     Hairstyle.guide."""
-    from tress.hairstyle import Hairstyle
+    from tress.generate import dense_and_guides
     from tress.spectral import compose
 
     dense = compose(gen.dense_root[row].numpy(), gen.dense_low[row].numpy(),
                     gen.dense_high[row].numpy(), curliness=curliness)
-    parts, uv = [dense], [gen.dense_uv[row].numpy()]
-    if with_guides:
-        parts.append(compose(gen.guide_root[row].numpy(), gen.guide_low[row].numpy()))
-        uv.append(gen.guide_uv[row].numpy())
-    strands = np.concatenate(parts).astype(np.float32)
-    guide = np.arange(len(strands)) >= len(dense)
-    return Hairstyle.from_dense(strands, root_uv=np.concatenate(uv).astype(np.float32), guide=guide)
+    guides = (gen.guide_root[row].numpy(), gen.guide_low[row].numpy(),
+              gen.guide_uv[row].numpy()) if with_guides else None
+    return dense_and_guides(dense, gen.dense_uv[row].numpy(), guides)
