@@ -3,6 +3,7 @@
     OUT/guide_field.onnx ... curl_encoder.onnx   (tress_export.graphs)
     OUT/uv_table.bin                             the scalp UV map as a point table (tress.uvtable)
     OUT/head.obj                                 the canonical head mesh the app draws
+    OUT/head_grid.bin                            its distance grid, for keep-out (tress.keepout)
     OUT/manifest.json                            hashes, tensors, constants (tress.package)
 
 ONNX opset 18, TorchScript exporter (GroupNorm becomes InstanceNormalization, which every
@@ -25,11 +26,13 @@ from onnx import helper, numpy_helper
 from tress.head import CANONICAL_HEAD
 from tress.models.hair import HairModel
 from tress.package import MANIFEST, write_manifest
+from tress.synth.headgrid import build_grid
 from tress.train import load_model
 from tress.uvtable import DEFAULT_SIZE, UVTable
 from tress_export.graphs import Graph, graphs
 
 OPSET = 18
+HEAD_GRID = "head_grid.bin"
 HEAD_RESOLUTION = 96  # marching-cubes cells per axis: 20k vertices, 2.7 MB of OBJ
 EXAMPLE_GUIDES, EXAMPLE_STRANDS = 16, 24  # trace sizes; the axes stay dynamic
 
@@ -116,11 +119,13 @@ def export_package(checkpoint, out, *, weights: str = "float32", progress: bool 
             export_graph(model, graph, tmp / f"{graph.name}.onnx", weights)
         UVTable.build(DEFAULT_SIZE).write(tmp / "uv_table.bin")
         CANONICAL_HEAD.mesh(HEAD_RESOLUTION).write_obj(tmp / "head.obj")
+        head_grid = build_grid()
+        head_grid.write(tmp / HEAD_GRID)
         (out / MANIFEST).unlink(missing_ok=True)  # the old one would describe the old files
         for path in sorted(tmp.iterdir()):
             shutil.move(str(path), out / path.name)
         manifest = write_manifest(out, model, ckpt, specs, weights=weights,
-                                  uv_size=DEFAULT_SIZE, opset=OPSET)
+                                  uv_size=DEFAULT_SIZE, head_grid=head_grid.spec(HEAD_GRID), opset=OPSET)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return manifest

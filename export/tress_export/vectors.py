@@ -4,6 +4,8 @@
     compose.json   strands composed from (root, l^L, l~^H) at several curliness values
     onnx.json      inputs and outputs of every generation graph of the shipped package, and one
                    whole recipe, for onnxruntime-web (Node, WASM) to match within 1e-4
+    keep_out.json  the package's head grid at points around the head, and the keep-out stage on
+                   composed strands that reach into the head
     files/         one small hairstyle in every format Python writes (sample.hair, .data, .obj,
                    .ply, .usda) and its strands (sample.json), for the web writers and readers
 
@@ -25,6 +27,7 @@ from tress.package import ModelPackage
 SEEDS = (0, 1, 42, sampler.MAX_SEED)
 COUNT = 1000
 GOLDEN_GUIDES, GOLDEN_STRANDS = 16, 6
+KEEP_OUT_INSIDE, KEEP_OUT_OUTSIDE = 48, 8  # keep-out vector strands reaching into the head, not
 
 
 def encode(array: np.ndarray) -> dict:
@@ -117,6 +120,30 @@ def onnx_vectors(package: ModelPackage) -> dict:
             "guide_uv": encode(gen.guide_uv), "dense_uv": encode(gen.dense_uv)}
 
 
+def keep_out_vectors(package: ModelPackage) -> dict:
+    """The package's head grid read at points around the head, and the keep-out stage run on
+    strands of a generated hairstyle as composed (the ones reaching into the head, and a few
+    that do not)."""
+    from tress.generate import package_keep_out
+    from tress.spectral import compose
+
+    gen = generate(package, Recipe(seed=2, strands=2000, model_id=package.model_id))
+    composed = compose(gen.dense_root, gen.dense_low, gen.dense_high, curliness=1.0)
+    grid = package.head_grid
+    depth = grid.distance(composed[:, 1:].reshape(-1, 3)).reshape(len(composed), -1).min(1)
+    order = np.argsort(depth)
+    chosen = np.concatenate([order[:KEEP_OUT_INSIDE], order[-KEEP_OUT_OUTSIDE:]])  # outside ones last
+    strands = composed[chosen].astype(np.float32)
+    # Points in and around the grid's box, some past it (read by extrapolation).
+    hi = grid.lo + grid.step * (np.array(grid.values.shape) - 1)
+    points = np.random.default_rng(0).uniform(grid.lo - 0.02, hi + 0.02, (256, 3))
+    distance, normal = grid.distance_and_normal(points.astype(np.float32))
+    return {"spec": "tress.keepout, docs/generation.md", "tolerance": 1e-6,
+            "points": encode(points.astype(np.float32)), "distance": encode(distance),
+            "normal": encode(normal), "strands": encode(strands),
+            "kept_out": encode(package_keep_out(package, strands).astype(np.float32))}
+
+
 FILE_FORMATS = (".hair", ".data", ".obj", ".ply", ".usda")
 
 
@@ -151,6 +178,7 @@ def write_vectors(out, package: ModelPackage | None = None) -> list[Path]:
     parts = {"sampler.json": sampler_vectors(), "compose.json": compose_vectors()}
     if package is not None:
         parts["onnx.json"] = onnx_vectors(package)
+        parts["keep_out.json"] = keep_out_vectors(package)
     for name, data in parts.items():
         write_text(out / name, json.dumps(data, indent=1) + "\n")
         written.append(out / name)

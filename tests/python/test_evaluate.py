@@ -42,10 +42,11 @@ def test_evaluate_reports_every_table(trained, tiny_dataset):
                 "curl_amplitude_ratio"):
         assert math.isfinite(rec[key]["mean"]) and rec[key]["mean"] >= 0, key
     assert rec["dense_nearest_true_guide"]["mean"] > 0
-    for key in ("inside_head", "inside_head_1mm", "roots_off_scalp", "cov", "one_nna"):
+    for key in ("inside_head", "inside_head_1mm", "inside_head_raw", "roots_off_scalp", "cov", "one_nna"):
         assert 0 <= gen[key] <= 1, key
+    assert gen["inside_head"] <= gen["inside_head_raw"]
     table = markdown({"small": report})
-    assert "Table 3: densified CD" in table and table.count("\n") == 16
+    assert "Table 3: densified CD" in table and table.count("\n") == 17
 
 
 def test_eval_command_writes_json_and_markdown(trained, tiny_dataset, tmp_path, capsys):

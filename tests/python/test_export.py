@@ -52,6 +52,7 @@ def test_every_graph_matches_pytorch(tiny_checkpoint, tiny_package, guides, stra
 def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
     """The ONNX generator against HairModel's own pieces on the same latents and roots."""
     from tress import sampler
+    from tress.generate import package_keep_out
     from tress.spectral import compose
 
     model, _ = load_model(tiny_checkpoint)
@@ -75,8 +76,14 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
     assert np.abs(model.curves(gf)[0].detach().numpy() - gen.guide_low).max() <= TOLERANCE
     assert np.abs(low - gen.dense_low).max() <= TOLERANCE
     assert np.abs(high - gen.dense_high).max() <= TOLERANCE
+    # The last stage, keep-out, on what the generator composed; strands it left alone are the
+    # PyTorch pieces composed.
+    composed = compose(gen.dense_root, gen.dense_low, gen.dense_high, curliness=1.3).astype(np.float32)
+    np.testing.assert_array_equal(package_keep_out(package, composed).astype(np.float32), gen.strands)
+    untouched = (composed == gen.strands).all(axis=(1, 2))
+    assert untouched.any()
     strands = compose(gen.dense_root, low, high, curliness=1.3)
-    assert np.abs(strands - gen.strands).max() <= TOLERANCE
+    assert np.abs(strands - gen.strands)[untouched].max() <= TOLERANCE
 
 
 def test_encoders_match_on_a_test_split_hairstyle(tiny_checkpoint, tiny_package, tiny_dataset):
@@ -198,6 +205,7 @@ def test_recipe_files_are_checked(tmp_path):
 
 
 def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_package, tmp_path):
+    from tress.spectral import compose
     from tress_export.export import export_package
 
     export_package(tiny_checkpoint, tmp_path, weights="float16", progress=False)
@@ -205,7 +213,9 @@ def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_pa
     size = lambda p: sum(f["bytes"] for n, f in p.manifest["files"].items() if n.endswith(".onnx"))  # noqa: E731
     assert size(half) < 0.6 * size(full)
     recipe = Recipe(seed=1, strands=200, guides=32)
-    error = np.abs(generate(half, recipe).strands - generate(full, recipe).strands).max()
+    # Before keep-out, which can reroute a strand through the head the other way round.
+    composed = lambda g: compose(g.dense_root, g.dense_low, g.dense_high, curliness=g.recipe.curliness)  # noqa: E731
+    error = np.abs(composed(generate(half, recipe)) - composed(generate(full, recipe))).max()
     assert error < 5e-3  # the figure is measured on the shipped model in docs/export.md
 
 

@@ -9,6 +9,7 @@ import { compose, LOW_POINTS, N_POINTS } from '../../web/src/hair/compose';
 import {
   makeRecipe, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe,
 } from '../../web/src/hair/recipe';
+import { HeadGrid } from '../../web/src/hair/headGrid';
 import { MAX_SEED, PCG32, roots, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../../web/src/hair/sampler';
 import { UVTable } from '../../web/src/hair/uvtable';
 import { OrtRunner } from '../../web/src/worker/ortRunner';
@@ -34,6 +35,7 @@ const golden = readVectors<Golden>('onnx.json');
 const manifest = parseManifest(JSON.parse(readFileSync(`${MODELS}manifest.json`, 'utf8')));
 const tableBytes = new Uint8Array(readFileSync(`${MODELS}${manifest.uv_map.file}`));
 const table = new UVTable(tableBytes, manifest.uv_map.size);
+const headGrid = new HeadGrid(new Uint8Array(readFileSync(`${MODELS}${manifest.head_grid.file}`)), manifest.head_grid);
 const runner = new OrtRunner(manifest.graphs, async (file) => new Uint8Array(readFileSync(`${MODELS}${file}`)), ['wasm']);
 const goldenRecipe = recipeFromJson(golden.recipe);
 const f32 = (entry: Encoded): Float32Array => decode(entry) as Float32Array;
@@ -108,7 +110,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
     },
   };
   beforeAll(async () => {
-    gen = await generate(recording, manifest, table, goldenRecipe, { onProgress: (stage, f) => progress.push([stage, f]) });
+    gen = await generate(recording, manifest, table, headGrid, goldenRecipe, { onProgress: (stage, f) => progress.push([stage, f]) });
   });
 
   it('the vectors were written for the shipped models', () => {
@@ -145,20 +147,20 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
   });
 
   it('reports every stage, and times it', () => {
-    expect(progress.map(([stage]) => stage)).toEqual(['guide_field', 'roots', 'guide_curves', 'curl_field', 'densify', 'curl_curves', 'compose']);
-    expect(Object.keys(gen.timings).sort()).toEqual(['compose', 'curl_curves', 'curl_field', 'densify', 'guide_curves', 'guide_field', 'roots', 'total']);
+    expect(progress.map(([stage]) => stage)).toEqual(['guide_field', 'roots', 'guide_curves', 'curl_field', 'densify', 'curl_curves', 'compose', 'keep_out']);
+    expect(Object.keys(gen.timings).sort()).toEqual(['compose', 'curl_curves', 'curl_field', 'densify', 'guide_curves', 'guide_field', 'keep_out', 'roots', 'total']);
     for (const ms of Object.values(gen.timings)) expect(ms).toBeGreaterThanOrEqual(0);
   });
 
   it('gives the same strands in chunks, with progress per chunk', async () => {
     const steps: [string, number][] = [];
-    const chunked = await generate(runner, manifest, table, goldenRecipe, { chunk: 4, onProgress: (s, f) => steps.push([s, f]) });
+    const chunked = await generate(runner, manifest, table, headGrid, goldenRecipe, { chunk: 4, onProgress: (s, f) => steps.push([s, f]) });
     expect(steps.filter(([s]) => s === 'densify').map(([, f]) => f)).toEqual([4 / goldenRecipe.strands, 1]);
     expect(maxAbsDiff(chunked.strands, gen.strands)).toBeLessThanOrEqual(1e-6);
   });
 
   it('keeps the first strands when asked for more', async () => {
-    const more = await generate(runner, manifest, table, makeRecipe({ ...goldenRecipe, strands: 40 }), { chunk: 16 });
+    const more = await generate(runner, manifest, table, headGrid, makeRecipe({ ...goldenRecipe, strands: 40 }), { chunk: 16 });
     const n = goldenRecipe.strands;
     expect(sameBits(more.guideUv, gen.guideUv)).toBe(true);
     expect(sameBits(more.denseUv.subarray(0, 2 * n), gen.denseUv)).toBe(true);
@@ -167,7 +169,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
   });
 
   it('curliness moves points but never roots, and recompose equals a fresh generation', async () => {
-    const flat = await generate(runner, manifest, table, makeRecipe({ ...goldenRecipe, curliness: 0 }));
+    const flat = await generate(runner, manifest, table, headGrid, makeRecipe({ ...goldenRecipe, curliness: 0 }));
     let moved = 0;
     for (let s = 0; s < goldenRecipe.strands; s++) {
       const o = s * N_POINTS * 3;
@@ -175,27 +177,27 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
       moved = Math.max(moved, maxAbsDiff(flat.strands.subarray(o + 3, o + N_POINTS * 3), gen.strands.subarray(o + 3, o + N_POINTS * 3)));
     }
     expect(moved).toBeGreaterThan(1e-5);
-    const again = recompose(gen, 0);
+    const again = recompose(gen, 0, headGrid);
     expect(again.recipe.curliness).toBe(0);
     expect(maxAbsDiff(again.strands, flat.strands)).toBeLessThanOrEqual(1e-6);
-    const curly = await generate(runner, manifest, table, makeRecipe({ ...goldenRecipe, curliness: 1.7 }));
-    expect(maxAbsDiff(recompose(flat, 1.7).strands, curly.strands)).toBeLessThanOrEqual(1e-6);
-    expect(() => recompose(gen, 4.5)).toThrow('curliness must be a number in 0..4.0, got 4.5');
+    const curly = await generate(runner, manifest, table, headGrid, makeRecipe({ ...goldenRecipe, curliness: 1.7 }));
+    expect(maxAbsDiff(recompose(flat, 1.7, headGrid).strands, curly.strands)).toBeLessThanOrEqual(1e-6);
+    expect(() => recompose(gen, 4.5, headGrid)).toThrow('curliness must be a number in 0..4.0, got 4.5');
   });
 
   it('a new curl seed changes only the curls', async () => {
-    const other = await generate(runner, manifest, table, makeRecipe({ ...goldenRecipe, curl_seed: goldenRecipe.curl_seed + 1 }));
+    const other = await generate(runner, manifest, table, headGrid, makeRecipe({ ...goldenRecipe, curl_seed: goldenRecipe.curl_seed + 1 }));
     expect(sameBits(other.denseLow, gen.denseLow)).toBe(true);
     expect(maxAbsDiff(other.denseHigh, gen.denseHigh)).toBeGreaterThan(0);
   });
 
   it('refuses a recipe made with other models, and too few guides', async () => {
     const foreign = makeRecipe({ ...goldenRecipe, model_id: 'f'.repeat(64) });
-    await expect(generate(runner, manifest, table, foreign)).rejects.toThrow('The recipe was made with model ffffffffffff...');
+    await expect(generate(runner, manifest, table, headGrid, foreign)).rejects.toThrow('The recipe was made with model ffffffffffff...');
     const linked = makeRecipe({ ...goldenRecipe, model_id: manifest.model_id.slice(0, 16) });
-    expect((await generate(runner, manifest, table, linked)).recipe.model_id).toBe(manifest.model_id);
+    expect((await generate(runner, manifest, table, headGrid, linked)).recipe.model_id).toBe(manifest.model_id);
     const fewer = { ...goldenRecipe, guides: manifest.model.min_guides - 1 } as Recipe;
-    await expect(generate(runner, manifest, table, fewer)).rejects.toThrow('guides must be');
+    await expect(generate(runner, manifest, table, headGrid, fewer)).rejects.toThrow('guides must be');
   });
 
   describe('nearestGuideCopy', () => {
@@ -343,7 +345,7 @@ describe('parseManifest', () => {
 
   it('refuses other formats, versions and missing fields, naming them', () => {
     expect(() => parseManifest({ ...json, format: 'tress-recipe' })).toThrow('not a Tress model manifest');
-    expect(() => parseManifest({ ...json, version: 2 })).toThrow('manifest version 2; this Tress reads version 1');
+    expect(() => parseManifest({ ...json, version: 3 })).toThrow('manifest version 3; this Tress reads version 2');
     expect(() => parseManifest({ ...json, model: { ...json.model, latent: '256' } })).toThrow('model.latent must be a non-negative integer');
     const { densify: _, ...graphs } = json.graphs;
     expect(() => parseManifest({ ...json, graphs })).toThrow('manifest.json has no graph densify');

@@ -133,16 +133,21 @@ def generation_scores(distance: np.ndarray, n_samples: int) -> dict[str, float]:
 
 
 def plausibility(gen) -> dict[str, float]:
-    """Fraction of generated points inside the head and of roots off the scalp."""
+    """Fraction of generated points inside the head (after the keep-out stage, as generation
+    hands them out, and as the networks drew them) and of roots off the scalp."""
     from tress.head import CANONICAL_HEAD, canonical_scalp
+    from tress.keepout import keep_out
     from tress.spectral import compose
+    from tress.synth.headgrid import head_grid
 
-    strands = compose(gen.dense_root.reshape(-1, 3).numpy(), gen.dense_low.reshape(-1, 16, 3).numpy(),
-                      gen.dense_high.reshape(-1, 32, 3).numpy())  # (N, 100, 3)
-    field = CANONICAL_HEAD.field(strands[:, 1:].reshape(-1, 3))
+    raw = compose(gen.dense_root.reshape(-1, 3).numpy(), gen.dense_low.reshape(-1, 16, 3).numpy(),
+                  gen.dense_high.reshape(-1, 32, 3).numpy()).astype(np.float32)  # (N, 100, 3)
+    kept = keep_out(raw, head_grid())
+    field = lambda strands: CANONICAL_HEAD.field(strands[:, 1:].reshape(-1, 3).astype(np.float64))  # noqa: E731
+    inside, inside_raw = field(kept), field(raw)
     off = ~canonical_scalp().is_scalp(gen.dense_uv.reshape(-1, 2).double().numpy())
-    return {"inside_head": float((field < 0).mean()), "inside_head_1mm": float((field < -1e-3).mean()),
-            "roots_off_scalp": float(off.mean())}
+    return {"inside_head": float((inside < 0).mean()), "inside_head_1mm": float((inside < -1e-3).mean()),
+            "inside_head_raw": float((inside_raw < 0).mean()), "roots_off_scalp": float(off.mean())}
 
 
 def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig()) -> dict:
@@ -183,6 +188,7 @@ TABLE_ROWS = (  # (section, key, label)
     ("generation", "one_nna", "Generation: 1-NNA (0.5 ideal)"),
     ("generation", "inside_head", "Generation: points inside the head"),
     ("generation", "inside_head_1mm", "Generation: points > 1 mm inside"),
+    ("generation", "inside_head_raw", "Generation: ... before keep-out"),
     ("generation", "roots_off_scalp", "Generation: roots off the scalp"),
 )
 

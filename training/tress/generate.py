@@ -6,7 +6,8 @@ The path of docs/generation.md, the one the browser runs:
          -> guide roots (stream 2, guide map) -> UV table -> guide_curves
          -> dense roots (stream 3, dense map) -> UV table -> densify      (in chunks)
          -> z_curl (curl seed, stream 4) -> curl_field -> curl_curves       (in chunks)
-         -> compose(curliness) -> 100-point polylines
+         -> compose(curliness) -> keep-out (head grid)                     (in chunks)
+         -> 100-point polylines
 
 A Recipe holds everything that decides the result; with the same model package it gives the
 same hairstyle here and in the browser.
@@ -25,6 +26,7 @@ import numpy as np
 from tress import sampler
 from tress.atomic import write_text
 from tress.hairstyle import Hairstyle
+from tress.keepout import keep_out
 from tress.package import ModelPackage
 
 RECIPE_FORMAT = "tress-recipe"
@@ -129,7 +131,7 @@ class Generation:
     dense_root: np.ndarray  # (N, 3)
     dense_low: np.ndarray  # (N, 16, 3)
     dense_high: np.ndarray  # (N, 32, 3)
-    strands: np.ndarray  # (N, 100, 3) composed with the recipe's curliness
+    strands: np.ndarray  # (N, 100, 3) composed with the recipe's curliness, kept out of the head
     timings: dict[str, float] = field(default_factory=dict)
 
     def hairstyle(self, with_guides: bool = False) -> Hairstyle:
@@ -151,6 +153,13 @@ def dense_and_guides(strands: np.ndarray, dense_uv: np.ndarray, guides=None) -> 
     points = np.concatenate(parts).astype(np.float32)
     flags = np.arange(len(points)) >= len(strands) if guides is not None else None
     return Hairstyle.from_dense(points, root_uv=np.concatenate(uv).astype(np.float32), guide=flags)
+
+
+def package_keep_out(package: ModelPackage, strands: np.ndarray) -> np.ndarray:
+    """tress.keepout with the package's head grid and settings."""
+    spec = package.manifest["head_grid"]
+    return keep_out(strands, package.head_grid, margin=spec["margin"], ramp=spec["ramp"],
+                    rounds=spec["rounds"])
 
 
 def check_recipe_model(recipe: Recipe, package: ModelPackage) -> None:
@@ -193,34 +202,43 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     curl = package.run("curl_field", z_curl=z_curl, z=z)
     lap("curl_field")
     parts = _parts(recipe.strands, package.workers)
+    package.head_grid  # read once here, not by the chunks' threads at the same time
 
-    def strands_of(part: slice) -> tuple[np.ndarray, np.ndarray, float, float]:
-        start = time.perf_counter()
+    busy_stages = ("densify", "curl_curves", "compose", "keep_out")
+
+    def strands_of(part: slice) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[float]]:
+        """One chunk of strands, every per-strand stage; returns low, high, strands, and the
+        seconds each stage took."""
+        times = [time.perf_counter()]
         dense = package.run("densify", grid=field["grid"], guide_uv=guide_uv[None],
                             guide_features=guides["guide_features"], dense_uv=dense_uv[None, part],
                             dense_root=dense_root[None, part])
-        middle = time.perf_counter()
+        low = dense["dense_low"][0]
+        times.append(time.perf_counter())
         high = package.run("curl_curves", curl_grid=curl["curl_grid"],
                            curl_context=curl["curl_context"], dense_uv=dense_uv[None, part],
                            dense_root=dense_root[None, part],
                            dense_features=dense["dense_features"])["dense_high"][0]
-        return dense["dense_low"][0], high, middle - start, time.perf_counter() - middle
+        times.append(time.perf_counter())
+        # float32 before keep-out, as the browser's compose hands it over
+        strands = compose(dense_root[part], low, high, curliness=recipe.curliness).astype(np.float32)
+        times.append(time.perf_counter())
+        strands = package_keep_out(package, strands)
+        times.append(time.perf_counter())
+        return low, high, strands.astype(np.float32), np.diff(times).tolist()
 
-    # Strands are independent: chunks run in parallel on one-threaded sessions (onnxruntime
-    # releases the GIL), which on small CPUs beats intra-op threading of each graph.
+    # Strands are independent: chunks run in parallel on one-threaded sessions (onnxruntime and
+    # numpy release the GIL), which on small CPUs beats intra-op threading of each graph.
     with ThreadPoolExecutor(package.workers) as pool:
         results = list(pool.map(strands_of, parts))
     lap("strands")
-    low, high = [r[0] for r in results], [r[1] for r in results]
-    busy = {"densify": sum(r[2] for r in results), "curl_curves": sum(r[3] for r in results)}
-    dense_low, dense_high = np.concatenate(low), np.concatenate(high)
-    strands = compose(dense_root, dense_low, dense_high, curliness=recipe.curliness)
-    lap("compose")
+    dense_low, dense_high, strands = (np.concatenate([r[k] for r in results]) for k in range(3))
     timings["total"] = sum(timings.values())
-    timings.update(busy)  # summed over the parallel chunks: busy time, not wall time
+    # Summed over the parallel chunks: busy time, not wall time.
+    timings.update({stage: sum(r[3][k] for r in results) for k, stage in enumerate(busy_stages)})
     return Generation(replace(recipe, model_id=package.model_id), guide_uv, guide_root,
                       guides["guide_low"][0], dense_uv, dense_root, dense_low, dense_high,
-                      strands.astype(np.float32), timings)
+                      strands, timings)
 
 
 def nearest_guide_low(gen: Generation) -> np.ndarray:

@@ -12,11 +12,12 @@ import os
 from dataclasses import asdict
 from pathlib import Path
 
+from tress import keepout
 from tress.atomic import write_text
 
 MANIFEST = "manifest.json"
 FORMAT = "tress-models"
-VERSION = 1
+VERSION = 2  # 2: head_grid.bin, the head the keep-out stage pushes strands out of
 MODEL_CARD = "docs/model-card.md"
 
 
@@ -45,12 +46,12 @@ def default_models_dir() -> Path:
 
 
 def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_size: int,
-                   opset: int) -> dict:
+                   head_grid: dict, opset: int) -> dict:
     """manifest.json for the files already in `out` (written whole: temp file, then rename)."""
     from tress.spectral import DEFAULT
 
     cfg = model.cfg
-    names = [f"{g.name}.onnx" for g in graphs] + ["uv_table.bin", "head.obj"]
+    names = [f"{g.name}.onnx" for g in graphs] + ["uv_table.bin", "head.obj", head_grid["file"]]
     files = {name: {"sha256": sha256(out / name), "bytes": (out / name).stat().st_size}
              for name in names}
     tensor = lambda t: {"name": t.name, "shape": list(t.shape), "dtype": "float32"}  # noqa: E731
@@ -74,6 +75,8 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
                              "bilinear, uv clamped to [0, 1]",
                    "map": "equal-area scalp map of the canonical head (docs/head.md)"},
         "head": {"file": "head.obj", "units": "metres", "frame": "+Y up, face toward +Z"},
+        "head_grid": {**head_grid, "margin": keepout.MARGIN, "ramp": keepout.RAMP, "rounds": keepout.ROUNDS,
+                      "use": "keep-out stage after compose (docs/generation.md)"},
         "graphs": {g.name: {"file": f"{g.name}.onnx", "inputs": [tensor(t) for t in g.inputs],
                             "outputs": [tensor(t) for t in g.outputs]} for g in graphs},
         "files": files,
@@ -94,6 +97,7 @@ class ModelPackage:
         self.workers = workers or os.cpu_count() or 1
         self._sessions: dict = {}
         self._uv_table = None
+        self._head_grid = None
 
     @property
     def model_id(self) -> str:
@@ -130,6 +134,16 @@ class ModelPackage:
             spec = self.manifest["uv_map"]
             self._uv_table = UVTable.read(self.root / spec["file"], spec["size"])
         return self._uv_table
+
+    @property
+    def head_grid(self):
+        """The head's distance grid (tress.synth.headgrid.HeadGrid) the keep-out stage uses."""
+        if self._head_grid is None:
+            from tress.synth.headgrid import HeadGrid
+
+            spec = self.manifest["head_grid"]
+            self._head_grid = HeadGrid.read(self.root / spec["file"], spec)
+        return self._head_grid
 
 
 def read_manifest(root: Path) -> dict:

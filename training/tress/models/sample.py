@@ -101,13 +101,16 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
 def to_hairstyle(gen: Generated, row: int = 0, curliness: float = 1.0, *,
                  with_guides: bool = True):
     """Batch row `row` of `gen` as a tress Hairstyle of 100-point polylines: the dense strands
-    with curl detail x curliness, then (with_guides) the guides as low-pass curves, flagged in
-    Hairstyle.guide."""
+    with curl detail x curliness, kept out of the head (tress.keepout), then (with_guides) the
+    guides as low-pass curves, flagged in Hairstyle.guide."""
     from tress.generate import dense_and_guides
+    from tress.keepout import keep_out
     from tress.spectral import compose
+    from tress.synth.headgrid import head_grid
 
-    dense = compose(gen.dense_root[row].numpy(), gen.dense_low[row].numpy(),
-                    gen.dense_high[row].numpy(), curliness=curliness)
+    dense = keep_out(compose(gen.dense_root[row].numpy(), gen.dense_low[row].numpy(),
+                             gen.dense_high[row].numpy(), curliness=curliness).astype(np.float32),
+                     head_grid())
     guides = (gen.guide_root[row].numpy(), gen.guide_low[row].numpy(),
               gen.guide_uv[row].numpy()) if with_guides else None
     return dense_and_guides(dense, gen.dense_uv[row].numpy(), guides)

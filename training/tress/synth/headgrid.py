@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -39,11 +40,11 @@ class HeadGrid:
     values: np.ndarray
 
     def distance(self, points: np.ndarray) -> np.ndarray:
-        """(M,) float32 signed distance of (M, 3) points."""
+        """(M,) float64 signed distance of (M, 3) points (float32 grid coordinates)."""
         return self._interpolate(points, gradient=False)[0]
 
     def distance_and_normal(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(M,) float32 signed distance and (M, 3) float32 unit outward normal."""
+        """(M,) signed distance and (M, 3) unit outward normal, float64 (the cell offsets are)."""
         d, g = self._interpolate(points, gradient=True)
         return d, g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12)
 
@@ -58,6 +59,28 @@ class HeadGrid:
                       / np.float32(self.step)).astype(np.int64)
         idx = np.clip(idx, 0, shape - 1)
         return self.values.ravel()[(idx[:, 0] * shape[1] + idx[:, 1]) * shape[2] + idx[:, 2]]
+
+    # -- as a file of the model package (docs/export.md), read by the browser's keep-out stage
+    def spec(self, file: str) -> dict:
+        """The manifest's description of this grid written as `file`."""
+        return {"file": file, "shape": list(self.values.shape), "lo": self.lo.tolist(),
+                "step": self.step, "dtype": "float32", "units": "metres",
+                "layout": "row-major [x][y][z], node (i, j, k) at lo + step * (i, j, k); "
+                          "trilinear; past the grid: the nearest grid point's value + distance"}
+
+    def write(self, path) -> None:
+        """Raw little-endian float32 values, (nx, ny, nz) row-major."""
+        Path(path).write_bytes(self.values.astype("<f4").tobytes())
+
+    @classmethod
+    def read(cls, path, spec: dict) -> HeadGrid:
+        shape = tuple(int(n) for n in spec["shape"])
+        data = Path(path).read_bytes()
+        if len(shape) != 3 or min(shape) < 2 or len(data) != 4 * np.prod(shape):
+            raise ValueError(f"{path}: expected {4 * int(np.prod(shape))} bytes for a "
+                             f"{' x '.join(map(str, shape))} head grid, found {len(data)}")
+        values = np.frombuffer(data, "<f4").reshape(shape).astype(np.float32)
+        return cls(np.asarray(spec["lo"], np.float64), float(spec["step"]), values)
 
     def _interpolate(self, points, gradient: bool):
         shape = np.array(self.values.shape)

@@ -4,10 +4,12 @@
 import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../hair/compose';
 import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair/recipe';
 import { latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
+import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
+import { keepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
 
 export const MANIFEST_FORMAT = 'tress-models';
-export const MANIFEST_VERSION = 1;
+export const MANIFEST_VERSION = 2;
 /** Strands per densify / curl_curves run: bounds densify's (N, G) neighbour search's memory. */
 export const CHUNK = 16_384;
 
@@ -44,6 +46,7 @@ export interface Manifest {
   model: { latent: number; curl_latent: number; guides: number; min_guides: number };
   uv_map: { file: string; size: number };
   head: { file: string };
+  head_grid: HeadGridSpec;
   graphs: Record<string, GraphSpec>;
   files: Record<string, { sha256: string; bytes: number }>;
 }
@@ -63,6 +66,7 @@ export function parseManifest(json: unknown): Manifest {
   const model = object(m.model, 'model');
   const uvMap = object(m.uv_map, 'uv_map');
   const head = object(m.head, 'head');
+  const headGrid = object(m.head_grid, 'head_grid');
   const graphs: Record<string, GraphSpec> = {};
   for (const [name, value] of Object.entries(object(m.graphs, 'graphs'))) {
     const graph = object(value, `graphs.${name}`);
@@ -98,6 +102,15 @@ export function parseManifest(json: unknown): Manifest {
     },
     uv_map: { file: string(uvMap.file, 'uv_map.file'), size: count(uvMap.size, 'uv_map.size') },
     head: { file: string(head.file, 'head.file') },
+    head_grid: {
+      file: string(headGrid.file, 'head_grid.file'),
+      shape: triple(headGrid.shape, 'head_grid.shape', count),
+      lo: triple(headGrid.lo, 'head_grid.lo', finite),
+      step: finite(headGrid.step, 'head_grid.step'),
+      margin: finite(headGrid.margin, 'head_grid.margin'),
+      ramp: finite(headGrid.ramp, 'head_grid.ramp'),
+      rounds: count(headGrid.rounds, 'head_grid.rounds'),
+    },
     graphs,
     files,
   };
@@ -125,6 +138,19 @@ function array(value: unknown, where: string): unknown[] {
 function string(value: unknown, where: string): string {
   if (typeof value !== 'string') throw new Error(`manifest.json: ${where} must be a string, got ${JSON.stringify(value)}`);
   return value;
+}
+
+function finite(value: unknown, where: string): number {
+  if (typeof value !== 'number' || !Number.isFinite(value)) {
+    throw new Error(`manifest.json: ${where} must be a number, got ${JSON.stringify(value)}`);
+  }
+  return value;
+}
+
+function triple(value: unknown, where: string, item: (v: unknown, where: string) => number): [number, number, number] {
+  const values = array(value, where);
+  if (values.length !== 3) throw new Error(`manifest.json: ${where} must have 3 values, got ${values.length}`);
+  return [item(values[0], `${where}[0]`), item(values[1], `${where}[1]`), item(values[2], `${where}[2]`)];
 }
 
 function count(value: unknown, where: string): number {
@@ -159,7 +185,7 @@ export interface Generation {
   denseRoot: Float32Array; // N * 3
   denseLow: Float32Array; // N * LOW_POINTS * 3, root-centred
   denseHigh: Float32Array; // N * HIGH_COEFFS * 3, curl DCT coefficients
-  strands: Float32Array; // N * N_POINTS * 3, composed at the recipe's curliness
+  strands: Float32Array; // N * N_POINTS * 3, composed at the recipe's curliness, kept out of the head
   timings: Record<string, number>;
 }
 
@@ -176,7 +202,7 @@ export interface GenerateOptions {
  * @returns guides G = recipe.guides and strands N = recipe.strands; layouts as in Generation.
  */
 export async function generate(
-  runner: GraphRunner, manifest: Manifest, uv: UVTable, recipe: Recipe, options: GenerateOptions = {},
+  runner: GraphRunner, manifest: Manifest, uv: UVTable, head: HeadGrid, recipe: Recipe, options: GenerateOptions = {},
 ): Promise<Generation> {
   const checked = makeRecipe(recipe);
   checkRecipeModel(checked, manifest);
@@ -252,8 +278,10 @@ export async function generate(
     denseHigh.set(sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), start * HIGH_COEFFS * 3);
     lap('curl_curves', end / N);
   }
-  const strands = compose(denseRoot, denseLow, denseHigh, checked.curliness);
+  const composed = compose(denseRoot, denseLow, denseHigh, checked.curliness);
   lap('compose');
+  const strands = keepOut(composed, N_POINTS, head);
+  lap('keep_out');
   timings.total = Object.values(timings).reduce((a, b) => a + b, 0);
   return {
     recipe: makeRecipe({ ...checked, model_id: manifest.model_id }),
@@ -262,15 +290,17 @@ export async function generate(
 }
 
 /**
- * The same hairstyle at another curliness, without running the models again: only compose.
- * Its timings are those of this recomposition alone.
+ * The same hairstyle at another curliness, without running the models again: compose and
+ * keep-out. Its timings are those of this recomposition alone.
  */
-export function recompose(gen: Generation, curliness: number): Generation {
+export function recompose(gen: Generation, curliness: number, head: HeadGrid): Generation {
   const recipe = makeRecipe({ ...gen.recipe, curliness });
   const start = performance.now();
-  const strands = compose(gen.denseRoot, gen.denseLow, gen.denseHigh, curliness);
-  const ms = performance.now() - start;
-  return { ...gen, recipe, strands, timings: { compose: ms, total: ms } };
+  const composed = compose(gen.denseRoot, gen.denseLow, gen.denseHigh, curliness);
+  const middle = performance.now();
+  const strands = keepOut(composed, N_POINTS, head);
+  const end = performance.now();
+  return { ...gen, recipe, strands, timings: { compose: middle - start, keep_out: end - middle, total: end - start } };
 }
 
 /**

@@ -4,6 +4,7 @@
 import * as ort from 'onnxruntime-web';
 import { compose } from '../hair/compose';
 import type { Recipe } from '../hair/recipe';
+import { HeadGrid } from '../hair/headGrid';
 import { UVTable } from '../hair/uvtable';
 import type { Backend, BackendChoice, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
 import { OrtRunner } from './ortRunner';
@@ -17,6 +18,7 @@ const MAX_THREADS = 4;
 interface Package {
   manifest: Manifest;
   uv: UVTable;
+  head: HeadGrid;
   runner: OrtRunner;
 }
 
@@ -63,7 +65,7 @@ function describe(error: unknown): string {
 async function init(request: InitRequest): Promise<void> {
   if (pkg !== null) throw new Error('The generation worker is already initialised');
   const manifest = parseManifest(await (await fetchOk(new URL('manifest.json', request.models))).json());
-  const files = [manifest.uv_map.file, ...GENERATION_GRAPHS.map((graph) => manifest.graphs[graph].file)];
+  const files = [manifest.uv_map.file, manifest.head_grid.file, ...GENERATION_GRAPHS.map((graph) => manifest.graphs[graph].file)];
   const total = files.reduce((sum, file) => sum + declaredSize(manifest, file), 0);
   let loaded = 0;
   reply({ type: 'download', loaded, total });
@@ -74,6 +76,7 @@ async function init(request: InitRequest): Promise<void> {
   await Promise.all(files.map((file, i) => verify(manifest, file, downloads[i])));
   const bytes = new Map(files.map((file, i) => [file, downloads[i]]));
   const uv = new UVTable(downloads[0], manifest.uv_map.size);
+  const head = new HeadGrid(downloads[1], manifest.head_grid);
 
   // Threads need SharedArrayBuffer, which only a cross-origin isolated page has.
   const threads = self.crossOriginIsolated ? Math.min(navigator.hardwareConcurrency || 1, MAX_THREADS) : 1;
@@ -96,7 +99,7 @@ async function init(request: InitRequest): Promise<void> {
     runner = new OrtRunner(manifest.graphs, load, [backend]);
     await warmUp(runner, manifest);
   }
-  pkg = { manifest, uv, runner };
+  pkg = { manifest, uv, head, runner };
   reply({ type: 'ready', backend, adapter, threads, modelId: manifest.model_id, headFile: manifest.head.file });
 }
 
@@ -197,9 +200,9 @@ async function serve(request: Exclude<WorkerRequest, InitRequest>): Promise<void
 async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest>): Promise<Generation> {
   if (request.type === 'recompose' && current !== null && sameButCurliness(current, request.recipe)) {
     checkRecipeModel(request.recipe, p.manifest);
-    return recompose(current, request.recipe.curliness);
+    return recompose(current, request.recipe.curliness, p.head);
   }
-  return generate(p.runner, p.manifest, p.uv, request.recipe, {
+  return generate(p.runner, p.manifest, p.uv, p.head, request.recipe, {
     onProgress: (stage, fraction) => {
       if (request.id !== newest) throw new Superseded();
       reply({ type: 'stage', id: request.id, stage, fraction });

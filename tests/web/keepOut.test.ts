@@ -1,0 +1,79 @@
+// The keep-out stage (web/src/hair/keepOut.ts) and the head grid it reads, against what Python's
+// tress.keepout wrote in tests/vectors/keep_out.json with the shipped package's head_grid.bin.
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { N_POINTS } from '../../web/src/hair/compose';
+import { HeadGrid } from '../../web/src/hair/headGrid';
+import { keepOut } from '../../web/src/hair/keepOut';
+import { parseManifest } from '../../web/src/worker/pipeline';
+import { decode, maxAbsDiff, readVectors, ROOT, type Encoded } from './vectors';
+
+interface KeepOutVectors {
+  tolerance: number;
+  points: Encoded;
+  distance: Encoded;
+  normal: Encoded;
+  strands: Encoded;
+  kept_out: Encoded;
+}
+
+const MODELS = `${ROOT}web/public/models/`;
+const manifest = parseManifest(JSON.parse(readFileSync(`${MODELS}manifest.json`, 'utf8')));
+const grid = new HeadGrid(new Uint8Array(readFileSync(`${MODELS}${manifest.head_grid.file}`)), manifest.head_grid);
+const vectors = readVectors<KeepOutVectors>('keep_out.json');
+const f32 = (e: Encoded): Float32Array => decode(e) as Float32Array;
+
+describe('HeadGrid', () => {
+  it('reads the distances and normals Python reads, past the grid too', () => {
+    const points = f32(vectors.points);
+    const distance = new Float64Array(points.length / 3);
+    const normals = new Float64Array(points.length);
+    const normal = new Float64Array(3);
+    for (let k = 0; k < distance.length; k++) {
+      distance[k] = grid.distance(points[3 * k], points[3 * k + 1], points[3 * k + 2], normal);
+      normals.set(normal, 3 * k);
+    }
+    expect(maxAbsDiff(distance, f32(vectors.distance))).toBeLessThanOrEqual(1e-6);
+    expect(maxAbsDiff(normals, f32(vectors.normal))).toBeLessThanOrEqual(1e-4);
+  });
+
+  it('refuses a file of the wrong size, naming the sizes', () => {
+    expect(() => new HeadGrid(new Uint8Array(10), { ...manifest.head_grid, shape: [2, 2, 2] }))
+      .toThrow('Expected 32 bytes for a 2 x 2 x 2 head grid, found 10');
+  });
+});
+
+describe('keepOut', () => {
+  const strands = f32(vectors.strands);
+  const kept = keepOut(strands, N_POINTS, grid);
+  const size = N_POINTS * 3;
+
+  it('gives the strands Python gives', () => {
+    expect(maxAbsDiff(kept, f32(vectors.kept_out))).toBeLessThanOrEqual(vectors.tolerance);
+  });
+
+  it('keeps roots and segment lengths, leaves strands outside the head alone, and takes points out', () => {
+    let inside = 0;
+    let insideBefore = 0;
+    for (let s = 0; s < strands.length / size; s++) {
+      const o = s * size;
+      expect([kept[o], kept[o + 1], kept[o + 2]]).toEqual([strands[o], strands[o + 1], strands[o + 2]]);
+      for (let i = 1; i < N_POINTS; i++) {
+        const a = o + 3 * i;
+        const length = (p: Float32Array): number => Math.hypot(p[a] - p[a - 3], p[a + 1] - p[a - 2], p[a + 2] - p[a - 1]);
+        expect(Math.abs(length(kept) - length(strands))).toBeLessThan(1e-6);
+        if (grid.distance(strands[a], strands[a + 1], strands[a + 2]) < 0) insideBefore++;
+        if (grid.distance(kept[a], kept[a + 1], kept[a + 2]) < 0) inside++;
+      }
+    }
+    expect(insideBefore).toBeGreaterThan(1000);
+    expect(inside).toBeLessThan(insideBefore / 10);
+    // The vector's last strands never reach into the head: untouched, bit for bit.
+    const last = strands.length - size;
+    expect(kept.subarray(last)).toEqual(strands.subarray(last));
+  });
+
+  it('refuses strands that are not whole', () => {
+    expect(() => keepOut(new Float32Array(7), N_POINTS, grid)).toThrow('keepOut needs strands of 100 points (300 values each), got 7 values');
+  });
+});

@@ -1,0 +1,31 @@
+"""The keep-out stage of generation: composed strands pushed out of the head.
+
+The networks put a few percent of their points inside the head (docs/model-card.md); this stage,
+after compose, re-places each strand with a point inside from the root outward, sliding it along
+the skin (tress.synth.relax.settle, follow-the-leader with push-out): roots stay, every segment
+keeps its length. It reads the head as the model package's distance grid (head_grid.bin), as the
+browser does (web/src/hair/keepOut.ts repeats the arithmetic in numpy's order and precisions),
+and pushes a point d inside to
+min(MARGIN, RAMP d) above the skin rather than straight to MARGIN: a point a rounding error
+inside then moves by about that error, not by a millimetre.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from tress.synth.headgrid import HeadGrid
+from tress.synth.relax import settle
+
+MARGIN = 0.001  # metres above the skin a point found inside is put (covers the grid's error)
+RAMP = 10.0  # a point 0.1 mm inside goes 1 mm out; shallower ones go 10x their depth out
+ROUNDS = 2  # passes over the strands (the second catches what the first pushed back in)
+
+
+def keep_out(strands: np.ndarray, grid: HeadGrid, *, margin: float = MARGIN, ramp: float = RAMP,
+             rounds: int = ROUNDS) -> np.ndarray:
+    """(N, P, 3) strands, metres -> (N, P, 3) float64 strands out of the head (a package's
+    manifest names its margin, ramp and rounds)."""
+    x = np.array(strands, np.float64)  # a copy: settle works in place
+    step = np.diff(x, axis=1)
+    rest = np.sqrt(step[..., 0] * step[..., 0] + step[..., 1] * step[..., 1] + step[..., 2] * step[..., 2])
+    return settle(x, grid, rest, margin=margin, rounds=rounds, ramp=ramp)
