@@ -1,12 +1,13 @@
 // The page: what is on screen, what was asked for, and the wiring between the panel, the
 // generation worker, the viewer and files. Everything drawn comes from one place, `show*`, so
 // the stats, the share link and the page state always describe what is on screen.
+import { alignToScalp, FIT_THRESHOLD, rootDistance } from './hair/align';
 import { N_POINTS } from './hair/compose';
+import { HeadGrid } from './hair/headGrid';
 import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe } from './hair/recipe';
 import { FormatError } from './io/errors';
 import { READ_FORMATS, readHairstyle, WRITE_FORMATS, writeHairstyle } from './io/formats';
 import { fromDense, pointCount, strandCount, type Hairstyle } from './io/hairstyle';
-import { HEAD_MAX, HEAD_MIN } from './render/canonicalHead';
 import { GuideLines } from './render/GuideLines';
 import { HairMesh } from './render/HairMesh';
 import { HeadMesh } from './render/HeadMesh';
@@ -42,6 +43,8 @@ interface Shown {
   /** File names for saving it, without the extension. */
   name: string;
   hasCopy: boolean;
+  /** What the stats line says first: '' for a generated hairstyle. */
+  note: string;
 }
 
 export class App {
@@ -54,6 +57,8 @@ export class App {
   private readonly stats: HTMLElement;
   private backend = '';
   private head: Promise<void> = Promise.resolve();
+  /** The package's head grid, once the worker has it: opened files are fitted onto the scalp with it. */
+  private headGrid: HeadGrid | null = null;
   private shown: Shown | null = null;
   /** The last recipe sent to the worker: what will be on screen once it answers. */
   private requested: Recipe = DEFAULT_RECIPE;
@@ -124,6 +129,7 @@ export class App {
       ? `WebGPU${ready.adapter === '' ? '' : ` (${ready.adapter})`}`
       : `WASM, ${ready.threads} thread${ready.threads === 1 ? '' : 's'}`;
     publish({ backend: ready.backend });
+    this.headGrid = new HeadGrid(ready.headGrid.bytes, ready.headGrid.spec);
     this.progress.show('Generating…', null);
     this.head = HeadMesh.load(new URL(ready.headFile, this.models).href)
       .then((head) => this.viewer.set('head', head))
@@ -150,23 +156,33 @@ export class App {
     // total: the worker's stages and the meshes, from request to something to draw.
     const timings = { ...result.timings, meshes, total: (result.timings.total ?? 0) + meshes };
     const r = result.recipe;
-    this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy: result.copy !== null };
+    this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy: result.copy !== null, note: '' };
     this.writtenHash = recipeToHash(r);
     history.replaceState(null, '', this.writtenHash);
     await this.drawn(timings);
   }
 
-  private showHairstyle(name: string, hairstyle: Hairstyle): void {
+  private showHairstyle(name: string, opened: Hairstyle): void {
+    if (this.headGrid === null) {
+      this.errors.show(`${name} can be opened once the models have loaded (the head they bring fits it onto the scalp)`);
+      return;
+    }
     this.client.cancel();
     publish({ state: 'drawing' });
+    let hairstyle = opened;
+    let note = `${name} (opened)`;
+    // Roots away from the skin: another frame or unit (CT2Hair's millimetres, +X up), as
+    // `tress align` fits them; saving writes the fitted strands.
+    if (rootDistance(opened, this.headGrid) > FIT_THRESHOLD) {
+      const fit = alignToScalp(opened, this.headGrid);
+      hairstyle = fit.hairstyle;
+      note = `${name} (opened; fitted onto the scalp: up ${fit.up}, front ${fit.front}, scale ${fit.scale.toPrecision(3)}, `
+        + `roots ${fit.rootMedianMm.toFixed(1)} mm from the skin before snapping)`;
+    }
     this.viewer.set('hair', new HairMesh(hairstyle.points, hairstyle.offsets, this.panel.settings.colour));
     this.viewer.set('guides', null);
     this.viewer.set('copy', null);
-    this.shown = { hairstyle, recipe: null, name: name.replace(/\.[^.]*$/, ''), hasCopy: false };
-    if (!nearHead(hairstyle)) {
-      this.errors.show(`${name} is not around the canonical head (metres, +Y up, face toward +Z), so it may be out of `
-        + 'view: fitting hairstyles from other frames onto the scalp is not in the page yet');
-    }
+    this.shown = { hairstyle, recipe: null, name: name.replace(/\.[^.]*$/, ''), hasCopy: false, note };
     // The link described the generated hairstyle, not this one.
     this.writtenHash = '';
     history.replaceState(null, '', location.pathname + location.search);
@@ -181,7 +197,7 @@ export class App {
     this.progress.hide();
     const strands = strandCount(shown.hairstyle);
     const points = pointCount(shown.hairstyle);
-    const what = shown.recipe === null ? `${shown.name} (opened) · ` : '';
+    const what = shown.note === '' ? '' : `${shown.note} · `;
     this.stats.textContent = what + formatStats(strands, points, this.backend, timings);
     publish({ state: 'ready', strands, points, recipe: shown.recipe, timings });
   }
@@ -269,20 +285,6 @@ export class App {
     const json = `${JSON.stringify(recipeToJson(shown.recipe), null, 2)}\n`;
     saveFile(`${shown.name}.recipe.json`, json, 'application/json');
   }
-}
-
-/** Whether the hairstyle's bounding box meets the head's, grown by half a metre: the canonical frame. */
-function nearHead(h: Hairstyle): boolean {
-  const lo = [HEAD_MIN.x - 0.5, HEAD_MIN.y - 0.5, HEAD_MIN.z - 0.5];
-  const hi = [HEAD_MAX.x + 0.5, HEAD_MAX.y + 0.5, HEAD_MAX.z + 0.5];
-  const min = [Infinity, Infinity, Infinity];
-  const max = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < h.points.length; i++) {
-    const a = i % 3;
-    min[a] = Math.min(min[a], h.points[i]);
-    max[a] = Math.max(max[a], h.points[i]);
-  }
-  return [0, 1, 2].every((a) => max[a] >= lo[a] && min[a] <= hi[a]);
 }
 
 function message(error: unknown): string {

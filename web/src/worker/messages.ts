@@ -1,6 +1,7 @@
 // What the page and the generation worker (worker.ts) say to each other. Requests carry an id
 // that grows with every request the page sends: the worker answers only the newest one, so a
 // slider dragged through ten values draws the last value, not ten hairstyles in turn.
+import type { HeadGridSpec } from '../hair/headGrid';
 import type { Recipe } from '../hair/recipe';
 
 export type Backend = 'webgpu' | 'wasm';
@@ -55,6 +56,9 @@ export interface Ready {
   modelId: string;
   /** The package's head mesh file name, relative to the models folder. */
   headFile: string;
+  /** The package's head grid (a copy of head_grid.bin and its manifest entry): opened files
+   * are fitted onto the scalp with it. */
+  headGrid: { bytes: Uint8Array; spec: HeadGridSpec };
 }
 
 /** A stage of request `id` is `fraction` done (a key of Generation.timings). */

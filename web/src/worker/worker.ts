@@ -100,7 +100,9 @@ async function init(request: InitRequest): Promise<void> {
     await warmUp(runner, manifest);
   }
   pkg = { manifest, uv, head, runner };
-  reply({ type: 'ready', backend, adapter, threads, modelId: manifest.model_id, headFile: manifest.head.file });
+  const headGrid = { bytes: downloads[1].slice(), spec: manifest.head_grid };
+  reply({ type: 'ready', backend, adapter, threads, modelId: manifest.model_id, headFile: manifest.head.file, headGrid },
+    [headGrid.bytes.buffer]);
 }
 
 /** What the worker needs of a WebGPU adapter; WebGPU's types are not in TypeScript's DOM library. */
