@@ -4,7 +4,7 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { N_POINTS } from '../../web/src/hair/compose';
 import { HeadGrid } from '../../web/src/hair/headGrid';
-import { keepOut } from '../../web/src/hair/keepOut';
+import { evenOffsets, keepOut } from '../../web/src/hair/keepOut';
 import { parseManifest } from '../../web/src/worker/pipeline';
 import { decode, maxAbsDiff, readVectors, ROOT, type Encoded } from './vectors';
 
@@ -45,7 +45,7 @@ describe('HeadGrid', () => {
 
 describe('keepOut', () => {
   const strands = f32(vectors.strands);
-  const kept = keepOut(strands, N_POINTS, grid);
+  const kept = keepOut(strands, evenOffsets(strands.length / (3 * N_POINTS), N_POINTS), grid);
   const size = N_POINTS * 3;
 
   it('gives the strands Python gives', () => {
@@ -73,7 +73,11 @@ describe('keepOut', () => {
     expect(kept.subarray(last)).toEqual(strands.subarray(last));
   });
 
-  it('refuses strands that are not whole', () => {
-    expect(() => keepOut(new Float32Array(7), N_POINTS, grid)).toThrow('keepOut needs strands of 100 points (300 values each), got 7 values');
+  it('takes ragged strands, and refuses offsets that do not cover the points', () => {
+    // Two strands of 60 and 40 points: each is kept out as the same points in a 100-point strand would be.
+    const first = strands.subarray(0, 60 * 3);
+    const ragged = keepOut(Float32Array.from([...first, ...strands.subarray(size, size + 40 * 3)]), [0, 60, 100], grid);
+    expect(ragged.subarray(0, 180)).toEqual(keepOut(first, [0, 60], grid));
+    expect(() => keepOut(new Float32Array(9), [0, 2], grid)).toThrow('keepOut needs offsets from 0 to the 3 points, got 2 offsets ending at 2');
   });
 });

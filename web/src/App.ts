@@ -4,6 +4,7 @@
 import { alignToScalp, FIT_THRESHOLD, rootDistance } from './hair/align';
 import { N_POINTS } from './hair/compose';
 import { HeadGrid } from './hair/headGrid';
+import { keepOut } from './hair/keepOut';
 import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe } from './hair/recipe';
 import { FormatError } from './io/errors';
 import { READ_FORMATS, readHairstyle, WRITE_FORMATS, writeHairstyle } from './io/formats';
@@ -171,11 +172,11 @@ export class App {
     publish({ state: 'drawing' });
     let hairstyle = opened;
     let note = `${name} (opened)`;
-    // Roots away from the skin: another frame or unit (CT2Hair's millimetres, +X up), as
-    // `tress align` fits them; saving writes the fitted strands.
+    // Roots away from the skin: another frame or unit (CT2Hair's millimetres, +X up), fitted,
+    // snapped and kept out of the head as `tress align` does; saving writes the fitted strands.
     if (rootDistance(opened, this.headGrid) > FIT_THRESHOLD) {
       const fit = alignToScalp(opened, this.headGrid);
-      hairstyle = fit.hairstyle;
+      hairstyle = { ...fit.hairstyle, points: keepOut(fit.hairstyle.points, fit.hairstyle.offsets, this.headGrid) };
       note = `${name} (opened; fitted onto the scalp: up ${fit.up}, front ${fit.front}, scale ${fit.scale.toPrecision(3)}, `
         + `roots ${fit.rootMedianMm.toFixed(1)} mm from the skin before snapping)`;
     }

@@ -7,23 +7,27 @@
 import type { HeadGrid } from './headGrid';
 
 /**
- * @param strands n * points * 3 float32, strand-major, root first (not modified).
+ * @param points xyz of every strand's points back to back, root first (not modified).
+ * @param offsets (N + 1) strand i is points offsets[i] .. offsets[i + 1] - 1.
  * @returns the strands out of the head, a new array.
  */
-export function keepOut(strands: Float32Array, points: number, grid: HeadGrid): Float32Array {
-  const size = points * 3;
-  if (points < 2 || strands.length % size !== 0) {
-    throw new Error(`keepOut needs strands of ${points} points (${size} values each), got ${strands.length} values`);
+export function keepOut(points: Float32Array, offsets: ArrayLike<number>, grid: HeadGrid): Float32Array {
+  const n = offsets.length - 1;
+  if (n < 0 || offsets[0] !== 0 || 3 * offsets[n] !== points.length) {
+    throw new Error(`keepOut needs offsets from 0 to the ${points.length / 3} points, got ${offsets.length} offsets ending at ${offsets[n]}`);
   }
-  const out = new Float32Array(strands);
-  const x = new Float64Array(size);
-  const rest = new Float64Array(points - 1);
+  const out = new Float32Array(points);
+  let longest = 0;
+  for (let s = 0; s < n; s++) longest = Math.max(longest, offsets[s + 1] - offsets[s]);
+  const x = new Float64Array(3 * longest);
+  const rest = new Float64Array(Math.max(longest - 1, 0));
   const work = new Workspace();
-  for (let s = 0; s < strands.length / size; s++) {
-    const offset = s * size;
-    if (!reachesIn(strands, offset, points, grid)) continue;
-    for (let k = 0; k < size; k++) x[k] = strands[offset + k];
-    for (let i = 1; i < points; i++) {
+  for (let s = 0; s < n; s++) {
+    const offset = 3 * offsets[s];
+    const count = offsets[s + 1] - offsets[s];
+    if (count < 2 || !reachesIn(points, offset, count, grid)) continue;
+    for (let k = 0; k < 3 * count; k++) x[k] = points[offset + k];
+    for (let i = 1; i < count; i++) {
       const a = 3 * i;
       const dx = x[a] - x[a - 3];
       const dy = x[a + 1] - x[a - 2];
@@ -31,12 +35,17 @@ export function keepOut(strands: Float32Array, points: number, grid: HeadGrid): 
       rest[i - 1] = Math.sqrt(dx * dx + dy * dy + dz * dz);
     }
     for (let round = 0; round < grid.spec.rounds; round++) {
-      if (round > 0 && !reachesIn(x, 0, points, grid)) break;
-      walk(x, rest, points, grid, work);
+      if (round > 0 && !reachesIn(x, 0, count, grid)) break;
+      walk(x, rest, count, grid, work);
     }
-    for (let k = 0; k < size; k++) out[offset + k] = x[k];
+    for (let k = 0; k < 3 * count; k++) out[offset + k] = x[k];
   }
   return out;
+}
+
+/** Offsets of n strands of p points each. */
+export function evenOffsets(n: number, p: number): Uint32Array {
+  return Uint32Array.from({ length: n + 1 }, (_, i) => i * p);
 }
 
 /** Whether a point past the root is inside the head; the nearest node culls the far ones. */

@@ -5,7 +5,7 @@ import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../hair/compose';
 import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair/recipe';
 import { latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
 import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
-import { keepOut } from '../hair/keepOut';
+import { evenOffsets, keepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
 
 export const MANIFEST_FORMAT = 'tress-models';
@@ -280,7 +280,7 @@ export async function generate(
   }
   const composed = compose(denseRoot, denseLow, denseHigh, checked.curliness);
   lap('compose');
-  const strands = keepOut(composed, N_POINTS, head);
+  const strands = keepOut(composed, evenOffsets(N, N_POINTS), head);
   lap('keep_out');
   timings.total = Object.values(timings).reduce((a, b) => a + b, 0);
   return {
@@ -298,7 +298,7 @@ export function recompose(gen: Generation, curliness: number, head: HeadGrid): G
   const start = performance.now();
   const composed = compose(gen.denseRoot, gen.denseLow, gen.denseHigh, curliness);
   const middle = performance.now();
-  const strands = keepOut(composed, N_POINTS, head);
+  const strands = keepOut(composed, evenOffsets(gen.denseUv.length / 2, N_POINTS), head);
   const end = performance.now();
   return { ...gen, recipe, strands, timings: { compose: middle - start, keep_out: end - middle, total: end - start } };
 }
