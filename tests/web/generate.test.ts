@@ -36,7 +36,7 @@ const manifest = parseManifest(JSON.parse(readFileSync(`${MODELS}manifest.json`,
 const tableBytes = new Uint8Array(readFileSync(`${MODELS}${manifest.uv_map.file}`));
 const table = new UVTable(tableBytes, manifest.uv_map.size);
 const headGrid = new HeadGrid(new Uint8Array(readFileSync(`${MODELS}${manifest.head_grid.file}`)), manifest.head_grid);
-const runner = new OrtRunner(manifest.graphs, async (file) => new Uint8Array(readFileSync(`${MODELS}${file}`)), ['wasm']);
+const runner = new OrtRunner(ort, manifest.graphs, async (file) => new Uint8Array(readFileSync(`${MODELS}${file}`)), ['wasm']);
 const goldenRecipe = recipeFromJson(golden.recipe);
 const f32 = (entry: Encoded): Float32Array => decode(entry) as Float32Array;
 

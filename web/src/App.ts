@@ -22,7 +22,7 @@ import { saveFile } from './ui/saveFile';
 import { formatStats } from './ui/stats';
 import { needsCopy, viewsOf } from './ui/viewModes';
 import { GenerationClient } from './worker/GenerationClient';
-import type { BackendChoice, Ready, Result } from './worker/messages';
+import type { EngineChoice, Ready, Result } from './worker/messages';
 
 /** The most strands a link or a recipe file may ask of the page (docs/generation.md). */
 export const PAGE_MAX_STRANDS = 200_000;
@@ -66,7 +66,7 @@ export class App {
   /** The hash this page wrote, so its own writes are not taken for a pasted link. */
   private writtenHash = '';
 
-  constructor(elements: AppElements, private readonly models: URL, backend: BackendChoice) {
+  constructor(elements: AppElements, private readonly models: URL, engine: EngineChoice) {
     this.stats = elements.stats;
     this.progress = new ProgressBar(elements.progress);
     this.errors = new ErrorBanner(elements.error);
@@ -87,7 +87,7 @@ export class App {
     this.intake = new FileIntake(document.body, [...READ_FORMATS, '.json'], (name, bytes) => this.open(name, bytes),
       (message) => this.errors.show(message));
 
-    this.client = new GenerationClient(models, backend, {
+    this.client = new GenerationClient(models, engine, {
       download: ({ loaded, total }) => this.progress.show(`Downloading the models: ${mb(loaded)} of ${mb(total)}`, loaded / total),
       ready: (ready) => this.ready(ready),
       stage: (stage, fraction) => this.progress.show(`Generating: ${stage}`, fraction),

@@ -1,9 +1,10 @@
 // Entry point: finds the page's elements and starts the app. `?backend=wasm` (or webgpu) forces a
-// backend, for comparing them and for machines whose WebGPU adapter misbehaves.
+// backend, for comparing them and for machines whose WebGPU adapter misbehaves; `?threads=N`
+// (1 to 16) sets the WASM threads instead of taking them from the cores.
 import { App } from './App';
 import { ErrorBanner } from './ui/ErrorBanner';
 import { publish } from './ui/pageState';
-import type { BackendChoice } from './worker/messages';
+import type { EngineChoice } from './worker/messages';
 
 function element(id: string): HTMLElement {
   const found = document.getElementById(id);
@@ -11,9 +12,14 @@ function element(id: string): HTMLElement {
   return found;
 }
 
-function backendChoice(): BackendChoice {
-  const asked = new URLSearchParams(location.search).get('backend');
-  return asked === 'wasm' || asked === 'webgpu' ? asked : 'auto';
+function engineChoice(): EngineChoice {
+  const query = new URLSearchParams(location.search);
+  const backend = query.get('backend');
+  const threads = Number(query.get('threads'));
+  return {
+    backend: backend === 'wasm' || backend === 'webgpu' ? backend : 'auto',
+    threads: Number.isInteger(threads) && threads >= 1 && threads <= 16 ? threads : null,
+  };
 }
 
 const errors = new ErrorBanner(element('error'));
@@ -27,7 +33,7 @@ try {
   new App(
     { viewport: element('viewport'), panel: element('panel'), stats: element('stats'), progress: element('progress'), error: element('error') },
     new URL('models/', document.baseURI),
-    backendChoice(),
+    engineChoice(),
   );
 } catch (error) {
   errors.show(`Tress could not start: ${error instanceof Error ? error.message : String(error)}`);

@@ -2,7 +2,7 @@
 // what answers the newest one. The worker already skips superseded work; this also drops a reply
 // that was on its way when a newer request left.
 import type { Recipe } from '../hair/recipe';
-import type { BackendChoice, DownloadProgress, Ready, Result, WorkerReply, WorkerRequest } from './messages';
+import type { DownloadProgress, EngineChoice, Ready, Result, WorkerReply, WorkerRequest } from './messages';
 
 export interface GenerationEvents {
   download(progress: DownloadProgress): void;
@@ -18,13 +18,13 @@ export class GenerationClient {
   private latest = 0;
 
   /** @param models absolute URL of the model package folder, ending in '/'. */
-  constructor(models: URL, backend: BackendChoice, private readonly events: GenerationEvents) {
+  constructor(models: URL, engine: EngineChoice, private readonly events: GenerationEvents) {
     this.worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module', name: 'tress-generation' });
     this.worker.addEventListener('message', (event: MessageEvent<WorkerReply>) => this.receive(event.data));
     this.worker.addEventListener('error', (event) => {
       events.error(`The generation worker failed: ${event.message || 'it could not be loaded'}`, null);
     });
-    this.post({ type: 'init', models: models.href, backend });
+    this.post({ type: 'init', models: models.href, engine });
   }
 
   /** Generates the recipe; returns the request id. */

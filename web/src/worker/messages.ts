@@ -8,12 +8,18 @@ export type Backend = 'webgpu' | 'wasm';
 /** 'auto' takes WebGPU when the browser gives an adapter, else WASM. */
 export type BackendChoice = Backend | 'auto';
 
+/** What the page asks of onnxruntime-web: a backend, and WASM threads (null: from the cores). */
+export interface EngineChoice {
+  backend: BackendChoice;
+  threads: number | null;
+}
+
 // ---------------------------------------------------------------------- page -> worker
 export interface InitRequest {
   type: 'init';
   /** Absolute URL of the model package folder (holding manifest.json), ending in '/'. */
   models: string;
-  backend: BackendChoice;
+  engine: EngineChoice;
 }
 
 /** Runs the whole generation path for the recipe. */

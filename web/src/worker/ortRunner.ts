@@ -2,26 +2,42 @@
 // never loaded for generation), and runs go one at a time: onnxruntime-web's WASM and WebGPU
 // backends do not take concurrent runs on one session, and one run at a time keeps the peak
 // memory of a generation to one graph's.
-import * as ort from 'onnxruntime-web';
+//
+// The only module that imports onnxruntime-web. The browser loads one of two builds: the WASM
+// build for the wasm backend, and the WebGPU (JSEP) build only for WebGPU. The JSEP build runs
+// the same graphs on the CPU about 1.6 times slower (its WASM is instrumented for WebGPU's async
+// calls; measured in headless chromium, docs in web/README.md) and is twice the download.
+import type * as OrtModule from 'onnxruntime-web';
+import type { Backend } from './messages';
 import type { Float32Tensor, GraphRunner, GraphSpec } from './pipeline';
+
+/** The onnxruntime-web module (any of its builds: they share one API). */
+export type Ort = typeof OrtModule;
+
+/** The build of onnxruntime-web for `backend`. */
+export async function loadOrt(backend: Backend): Promise<Ort> {
+  return backend === 'webgpu' ? import('onnxruntime-web/webgpu') : import('onnxruntime-web/wasm');
+}
 
 /** Gives the bytes of a package file (a manifest `graphs.*.file` name). */
 export type ModelLoader = (file: string) => Promise<Uint8Array>;
 
 export class OrtRunner implements GraphRunner {
-  private readonly sessions = new Map<string, ort.InferenceSession>();
+  private readonly sessions = new Map<string, OrtModule.InferenceSession>();
   // The end of the last queued job; it never rejects, so one failed run does not block the next.
   private tail: Promise<void> = Promise.resolve();
 
   /**
+   * @param ort the onnxruntime-web module to run on (loadOrt, or the package root in Node).
    * @param graphs manifest.graphs: which file holds each graph.
    * @param load the file loader (fetch in the browser, readFile in Node).
    * @param executionProviders e.g. ['webgpu', 'wasm'] or ['wasm'], in order of preference.
    */
   constructor(
+    private readonly ort: Ort,
     private readonly graphs: Record<string, Pick<GraphSpec, 'file'>>,
     private readonly load: ModelLoader,
-    private readonly executionProviders: readonly ort.InferenceSession.ExecutionProviderConfig[],
+    private readonly executionProviders: readonly OrtModule.InferenceSession.ExecutionProviderConfig[],
   ) {}
 
   run(graph: string, feeds: Record<string, Float32Tensor>): Promise<Record<string, Float32Tensor>> {
@@ -43,12 +59,12 @@ export class OrtRunner implements GraphRunner {
     return result;
   }
 
-  private async session(graph: string): Promise<ort.InferenceSession> {
+  private async session(graph: string): Promise<OrtModule.InferenceSession> {
     const existing = this.sessions.get(graph);
     if (existing) return existing;
     const spec = this.graphs[graph];
     if (spec === undefined) throw new Error(`The model package has no graph ${graph}`);
-    const session = await ort.InferenceSession.create(await this.load(spec.file), {
+    const session = await this.ort.InferenceSession.create(await this.load(spec.file), {
       executionProviders: this.executionProviders,
     });
     this.sessions.set(graph, session);
@@ -57,8 +73,8 @@ export class OrtRunner implements GraphRunner {
 
   private async runNow(graph: string, feeds: Record<string, Float32Tensor>): Promise<Record<string, Float32Tensor>> {
     const session = await this.session(graph);
-    const inputs: Record<string, ort.Tensor> = {};
-    for (const [name, value] of Object.entries(feeds)) inputs[name] = new ort.Tensor('float32', value.data, value.dims);
+    const inputs: Record<string, OrtModule.Tensor> = {};
+    for (const [name, value] of Object.entries(feeds)) inputs[name] = new this.ort.Tensor('float32', value.data, value.dims);
     const results = await session.run(inputs);
     const outputs: Record<string, Float32Tensor> = {};
     for (const [name, value] of Object.entries(results)) {

@@ -1,13 +1,12 @@
-// The generation worker: owns onnxruntime-web (the only module that imports it, with
-// ortRunner.ts), downloads the model package, and runs the recipes the page sends, one at a
+// The generation worker: owns onnxruntime-web (through ortRunner.ts, the only module that
+// imports it), downloads the model package, and runs the recipes the page sends, one at a
 // time, answering only the newest (messages.ts).
-import * as ort from 'onnxruntime-web';
 import { compose } from '../hair/compose';
 import type { Recipe } from '../hair/recipe';
 import { HeadGrid } from '../hair/headGrid';
 import { UVTable } from '../hair/uvtable';
 import type { Backend, BackendChoice, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
-import { OrtRunner } from './ortRunner';
+import { loadOrt, OrtRunner } from './ortRunner';
 import {
   checkRecipeModel, generate, nearestGuideCopy, parseManifest, recompose, type Generation, type Manifest,
 } from './pipeline';
@@ -79,24 +78,29 @@ async function init(request: InitRequest): Promise<void> {
   const head = new HeadGrid(downloads[1], manifest.head_grid);
 
   // Threads need SharedArrayBuffer, which only a cross-origin isolated page has.
-  const threads = self.crossOriginIsolated ? Math.min(navigator.hardwareConcurrency || 1, MAX_THREADS) : 1;
-  ort.env.wasm.numThreads = threads;
+  const threads = !self.crossOriginIsolated ? 1
+    : request.engine.threads ?? Math.min(navigator.hardwareConcurrency || 1, MAX_THREADS);
   const load = async (file: string): Promise<Uint8Array> => {
     const graph = bytes.get(file);
     if (graph === undefined) throw new Error(`${file} is not one of the generation graphs this worker downloaded`);
     return graph;
   };
-  let { backend, adapter } = await pickBackend(request.backend);
-  let runner = new OrtRunner(manifest.graphs, load, [backend]);
+  const runnerFor = async (chosen: Backend): Promise<OrtRunner> => {
+    const ort = await loadOrt(chosen);
+    ort.env.wasm.numThreads = threads;
+    return new OrtRunner(ort, manifest.graphs, load, [chosen]);
+  };
+  let { backend, adapter } = await pickBackend(request.engine.backend);
+  let runner = await runnerFor(backend);
   try {
     await warmUp(runner, manifest);
   } catch (error) {
     // An adapter that cannot run the graphs (a driver or browser short of a kernel they need): WASM can.
-    if (backend !== 'webgpu' || request.backend !== 'auto') throw error;
+    if (backend !== 'webgpu' || request.engine.backend !== 'auto') throw error;
     await runner.release();
     backend = 'wasm';
     adapter = '';
-    runner = new OrtRunner(manifest.graphs, load, [backend]);
+    runner = await runnerFor(backend);
     await warmUp(runner, manifest);
   }
   pkg = { manifest, uv, head, runner };
