@@ -73,7 +73,8 @@ export class App {
     this.viewer = new Viewer(elements.viewport);
 
     const recipe = this.linkedRecipe() ?? DEFAULT_RECIPE;
-    this.panel = new ControlPanel(elements.panel, { ...recipe, colour: DEFAULT_COLOUR, view: 'dense' }, WRITE_FORMATS, {
+    const settings = { ...recipe, colour: DEFAULT_COLOUR, view: 'dense' as const, backend: engine.backend };
+    this.panel = new ControlPanel(elements.panel, settings, WRITE_FORMATS, {
       generate: () => this.fromPanel('generate'),
       recompose: () => this.fromPanel('recompose'),
       colour: () => this.recolour(),
@@ -82,6 +83,7 @@ export class App {
       saveRecipe: () => this.saveRecipe(),
       open: () => this.intake.pick(),
       copyLink: () => void this.copyLink(),
+      backend: () => this.switchBackend(),
     });
     this.viewer.setViews(viewsOf(this.panel.settings.view));
     this.intake = new FileIntake(document.body, [...READ_FORMATS, '.json'], (name, bytes) => this.open(name, bytes),
@@ -238,6 +240,13 @@ export class App {
     if (recipe === null) return;
     this.panel.show(recipe);
     this.request('generate', recipe);
+  }
+
+  /** onnxruntime-web picks its build and backend once per worker: reload the page (the hash keeps the hairstyle). */
+  private switchBackend(): void {
+    const url = new URL(location.href);
+    url.searchParams.set('backend', this.panel.settings.backend);
+    location.assign(url.href);
   }
 
   private async copyLink(): Promise<void> {

@@ -1,8 +1,10 @@
-// The lil-gui panel: the recipe's fields, the hair colour, the view mode, files and the share link.
+// The lil-gui panel: the recipe's fields, the hair colour, the view mode, files, the share link and
+// the backend.
 // It keeps its own copy of the settings and says which kind of change happened; the page decides
 // what to run.
 import GUI, { type Controller } from 'lil-gui';
 import { makeRecipe, MAX_GUIDES, MIN_GUIDES, type Recipe } from '../hair/recipe';
+import type { BackendChoice } from '../worker/messages';
 import { VIEW_MODES, type ViewMode } from './viewModes';
 
 export interface PanelSettings {
@@ -14,6 +16,8 @@ export interface PanelSettings {
   guides: number;
   colour: string;
   view: ViewMode;
+  /** The backend asked for (the page's ?backend=, 'auto' without one). */
+  backend: BackendChoice;
 }
 
 export interface PanelActions {
@@ -27,6 +31,8 @@ export interface PanelActions {
   saveRecipe(): void;
   open(): void;
   copyLink(): void;
+  /** Another backend was chosen. */
+  backend(): void;
 }
 
 const MIN_STRANDS = 1_000;
@@ -89,6 +95,9 @@ export class ControlPanel {
     files.add({ saveRecipe: () => actions.saveRecipe() }, 'saveRecipe').name('save recipe .json');
     files.add({ open: () => actions.open() }, 'open').name('open file… (or drop it)');
     files.add({ copyLink: () => actions.copyLink() }, 'copyLink').name('copy share link');
+
+    const engine = this.gui.addFolder('engine');
+    engine.add(s, 'backend', ['auto', 'wasm', 'webgpu']).onChange(() => actions.backend());
   }
 
   /** Shows a recipe from elsewhere (a link, a file) in the fields. */
