@@ -152,7 +152,7 @@ export class App {
     const start = performance.now();
     const hairstyle = fromDense(n, N_POINTS, result.strands, { rootUv: result.rootUv });
     const colour = this.panel.settings.colour;
-    this.viewer.set('hair', new HairMesh(result.strands, hairstyle.offsets, colour));
+    this.viewer.set('hair', this.hairMesh(result.strands, hairstyle.offsets));
     this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
     this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
     const meshes = performance.now() - start;
@@ -182,7 +182,7 @@ export class App {
       note = `${name} (opened; fitted onto the scalp: up ${fit.up}, front ${fit.front}, scale ${fit.scale.toPrecision(3)}, `
         + `roots ${fit.rootMedianMm.toFixed(1)} mm from the skin before snapping)`;
     }
-    this.viewer.set('hair', new HairMesh(hairstyle.points, hairstyle.offsets, this.panel.settings.colour));
+    this.viewer.set('hair', this.hairMesh(hairstyle.points, hairstyle.offsets));
     this.viewer.set('guides', null);
     this.viewer.set('copy', null);
     this.shown = { hairstyle, recipe: null, name: name.replace(/\.[^.]*$/, ''), hasCopy: false, note };
@@ -205,6 +205,13 @@ export class App {
     publish({ state: 'ready', strands, points, recipe: shown.recipe, timings });
   }
 
+  /** The dense strands' mesh, faint in the overlay view (HairMesh.setOverlay). */
+  private hairMesh(points: Float32Array, offsets: Uint32Array): HairMesh {
+    const mesh = new HairMesh(points, offsets, this.panel.settings.colour);
+    mesh.setOverlay(this.panel.settings.view === 'overlay');
+    return mesh;
+  }
+
   private recolour(): void {
     for (const part of ['hair', 'copy']) {
       const mesh = this.viewer.get(part);
@@ -216,6 +223,8 @@ export class App {
   private changeView(): void {
     const mode = this.panel.settings.view;
     this.viewer.setViews(viewsOf(mode));
+    const hair = this.viewer.get('hair');
+    if (hair instanceof HairMesh) hair.setOverlay(mode === 'overlay');
     // The copy baseline is computed on demand: ask for it with the hairstyle on its way.
     if (needsCopy(mode) && this.shown !== null && this.shown.recipe !== null && !this.shown.hasCopy) {
       this.request('recompose', this.requested);

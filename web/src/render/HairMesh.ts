@@ -29,6 +29,7 @@ const fragmentShader = /* glsl */ `
 #include <common>
 #include <lights_pars_begin>
 uniform vec3 diffuse;
+uniform float opacity;
 in vec3 vTangent;
 in vec3 vRadial;
 in vec3 vView;
@@ -57,11 +58,13 @@ void main() {
     colour += directionalLights[i].color * side * (base * kkDiffuse + highlight * rootToTip);
   }
 #endif
-  gl_FragColor = vec4(colour, 1.0);
+  gl_FragColor = vec4(colour, opacity);
   #include <tonemapping_fragment>
   #include <colorspace_fragment>
 }
 `;
+
+const OVERLAY_OPACITY = 0.3;
 
 export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.ShaderMaterial> {
   /** Strands in the hairstyle. */
@@ -76,7 +79,7 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
       lights: true,
       uniforms: THREE.UniformsUtils.merge([
         THREE.UniformsLib.lights,
-        { diffuse: { value: new THREE.Color() }, centre: { value: HEAD_CENTRE.clone() } },
+        { diffuse: { value: new THREE.Color() }, centre: { value: HEAD_CENTRE.clone() }, opacity: { value: 1.0 } },
       ]),
       vertexShader,
       fragmentShader,
@@ -85,6 +88,17 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
     this.setColour(colour);
     // Hair around the head is always in view; culling would cost a pass over every point.
     this.frustumCulled = false;
+  }
+
+  /**
+   * Overlay (guides drawn inside the hair): the strands go faint and stop writing depth, so the
+   * guides within the hair volume show through them while the head still hides what is behind it.
+   */
+  setOverlay(on: boolean): void {
+    this.material.uniforms.opacity.value = on ? OVERLAY_OPACITY : 1.0;
+    this.material.transparent = on;
+    this.material.depthWrite = !on;
+    this.material.needsUpdate = true;
   }
 
   setColour(colour: THREE.ColorRepresentation): void {

@@ -10,8 +10,8 @@ const LAYOUTS: Record<ViewMode, readonly View[]> = {
   guides: [{ parts: ['head', 'guides'] }],
   overlay: [{ parts: ['head', 'hair', 'guides'] }],
   'side by side': [
-    { parts: ['head', 'hair'], label: 'dense strands' },
     { parts: ['head', 'guides'], label: 'guides' },
+    { parts: ['head', 'hair'], label: 'dense strands' },
   ],
   'learned vs nearest-guide copy': [
     { parts: ['head', 'hair'], label: 'learned densification' },
