@@ -68,6 +68,8 @@ export class Viewer {
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
     this.resize();
+    // The benchmark's frame time (ui/pageState.ts): frames are drawn on demand, so it asks.
+    window.__tressFrameTime = (frames) => this.frameTime(frames);
   }
 
   /** Puts `part` under `name`, freeing the part it replaces; null removes it. */
@@ -118,7 +120,26 @@ export class Viewer {
     });
   }
 
+  /**
+   * Mean milliseconds per frame over `frames` frames of what is set now, drawn back to back, each
+   * finished before the next (a one-pixel read back waits for the GPU). One frame first, not
+   * counted, so uploads and shader compiles are not frame time.
+   */
+  frameTime(frames: number): number {
+    const gl = this.renderer.getContext();
+    const pixel = new Uint8Array(4);
+    const frame = () => {
+      this.draw();
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+    };
+    frame();
+    const start = performance.now();
+    for (let i = 0; i < frames; i++) frame();
+    return (performance.now() - start) / Math.max(frames, 1);
+  }
+
   dispose(): void {
+    if (window.__tressFrameTime !== undefined) delete window.__tressFrameTime;
     cancelAnimationFrame(this.frame);
     this.resizeObserver.disconnect();
     this.controls.dispose();

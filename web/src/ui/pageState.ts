@@ -20,6 +20,12 @@ export interface PageStatus {
 declare global {
   interface Window {
     __tress: PageStatus;
+    /**
+     * For the benchmark (tests/e2e/bench.mjs) only: draws `frames` frames of what is on screen
+     * back to back, each waited for, and returns the mean milliseconds per frame. The viewer
+     * sets it; the page itself never calls it.
+     */
+    __tressFrameTime?: (frames: number) => number;
   }
 }
 
