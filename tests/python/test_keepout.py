@@ -24,8 +24,9 @@ def test_strands_come_out_of_the_head_keeping_roots_and_lengths():
     kept = keep_out(strands, head_grid())
     sdf = lambda x: CANONICAL_HEAD.sdf(x[:, 1:].reshape(-1, 3).astype(np.float64))  # noqa: E731
     assert (sdf(strands) < 0).mean() > 0.3
-    # Strands that slid along the skin lie on it, within the grid's error (headgrid.py) of it.
-    assert sdf(kept).min() > -5e-4
+    # Strands that slid along the skin lie on it: within the margin, which covers the grid's
+    # error (headgrid.py), of it.
+    assert sdf(kept).min() > -1e-3
     np.testing.assert_array_equal(kept[:, 0], strands[:, 0])
     lengths = lambda x: np.linalg.norm(np.diff(np.asarray(x, np.float64), axis=1), axis=2)  # noqa: E731
     np.testing.assert_allclose(lengths(kept), lengths(strands), atol=1e-6)

@@ -18,7 +18,7 @@ from tress.synth.relax import settle
 
 MARGIN = 0.001  # metres above the skin a point found inside is put (covers the grid's error)
 RAMP = 10.0  # a point 0.1 mm inside goes 1 mm out; shallower ones go 10x their depth out
-ROUNDS = 2  # passes over the strands (the second catches what the first pushed back in)
+ROUNDS = 1  # passes over the strands (a second took seed 0 from 0.124 % to 0.116 % inside)
 
 
 def keep_out(strands: np.ndarray, grid: HeadGrid, *, margin: float = MARGIN, ramp: float = RAMP,

@@ -54,10 +54,13 @@ class HeadGrid:
         Off the true distance by at most step * sqrt(3) / 2 (the sdf is 1-Lipschitz) plus the
         node error.
         """
-        shape = np.array(self.values.shape)
-        idx = np.rint((np.asarray(points, np.float32) - self.lo.astype(np.float32))
-                      / np.float32(self.step)).astype(np.int64)
-        idx = np.clip(idx, 0, shape - 1)
+        shape = np.array(self.values.shape, np.int32)
+        # In place and in int32: this runs over every point of a hairstyle (1M for 10,000 strands).
+        g = np.asarray(points, np.float32) - self.lo.astype(np.float32)
+        g /= np.float32(self.step)
+        idx = np.rint(g, out=g).astype(np.int32)
+        np.minimum(idx, shape - 1, out=idx)
+        np.maximum(idx, 0, out=idx)
         return self.values.ravel()[(idx[:, 0] * shape[1] + idx[:, 1]) * shape[2] + idx[:, 2]]
 
     # -- as a file of the model package (docs/export.md), read by the browser's keep-out stage
