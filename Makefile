@@ -6,7 +6,12 @@ STAMP  := $(VENV)/.installed
 
 NODE_STAMP := node_modules/.installed
 
-.PHONY: test test-python test-web bench demo clean
+# The browser of the end-to-end tests and the web benchmark (Debian's package; playwright-core
+# drives it). The harness reads CHROMIUM too.
+export CHROMIUM ?= /usr/bin/chromium
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: test test-python test-web test-e2e chromium bench bench-web demo clean
 
 $(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
@@ -19,7 +24,8 @@ $(NODE_STAMP): package.json package-lock.json
 	npm ci --no-audit --no-fund
 	touch $(NODE_STAMP)
 
-test: test-python test-web
+# In this order: one e2e test reads a saved file with the Python reader in $(VENV).
+test: test-python test-web test-e2e
 
 test-python: $(STAMP)
 	$(PY) -m pytest
@@ -28,9 +34,27 @@ test-python: $(STAMP)
 test-web: $(NODE_STAMP)
 	npx vitest run
 
+# End-to-end: build the app, serve dist/ and drive chromium through it (vitest.e2e.config.ts,
+# tests/e2e/*.test.ts); screenshots and saved files land in test-artifacts/e2e/.
+test-e2e: $(NODE_STAMP) $(STAMP) chromium
+	npm run build
+	npx tsc -p tests/e2e
+	npx vitest run -c vitest.e2e.config.ts
+
+# Installs Debian's chromium when it is missing (a CHROMIUM of your own is left to you).
+chromium:
+	@[ -x "$(CHROMIUM)" ] || [ "$(CHROMIUM)" != /usr/bin/chromium ] || \
+		{ $(SUDO) apt-get update && $(SUDO) apt-get install -y chromium; }
+
 # Speed and memory of the representation on a 10,000-strand, 100-point hairstyle.
+# The web app's (page load, generation stages, frame time in chromium): make bench-web.
 bench: $(STAMP)
 	$(PY) -m tress.bench
+	@echo "The web app's benchmark (chromium, WASM): make bench-web"
+
+bench-web: $(NODE_STAMP) chromium
+	npm run build
+	npm run bench
 
 # The web demo: build the app with the shipped model package and serve it on localhost.
 demo: $(NODE_STAMP)
@@ -39,4 +63,4 @@ demo: $(NODE_STAMP)
 	npx vite preview --port 4173 --strictPort
 
 clean:
-	rm -rf $(VENV) node_modules *.egg-info training/*.egg-info export/*.egg-info
+	rm -rf $(VENV) node_modules test-artifacts *.egg-info training/*.egg-info export/*.egg-info

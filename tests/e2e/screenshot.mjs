@@ -31,7 +31,9 @@ try {
   await page.goto(`${server.origin}/${options.page}`);
   await settled(page);
   if (options.view !== undefined) {
-    await page.selectOption('.lil-gui select', options.view);
+    // The view folder's "show" select (the panel may have other selects).
+    await page.locator('.lil-controller').filter({ has: page.locator('.lil-name', { hasText: /^show$/ }) })
+      .locator('select').selectOption(options.view);
     await settled(page);
   }
   if (options.open !== undefined) {

@@ -1,0 +1,266 @@
+// The app in chromium on WASM: generating from a link, the panel's density and curliness, the side
+// by side view, files out (read by TypeScript and by Python) and in (malformed ones refused), share
+// links. One browser and one page for the file, in order: each test starts from the hairstyle the
+// one before left on screen and says what it needs of it.
+import { execFileSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
+import type { Browser, Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, inject, test } from 'vitest';
+import { strandCount } from '../../web/src/io/hairstyle';
+import {
+  decodePng, download, launchBrowser, luminance, meanDifference, newPage, nextFrames, pageStatus, waitForHairstyle,
+} from './harness.mjs';
+import {
+  expectDrawn, keep, link, MAX_BACKGROUND, maxDifference, middle, MIN_VARIANCE, parse, screenshot,
+} from './support';
+
+const origin = inject('origin');
+const PYTHON = '.venv/bin/python';
+const FIRST = { seed: 3, strands: 1500, guides: 256 };
+
+let browser: Browser;
+let page: Page;
+const log: string[] = [];
+
+beforeAll(async () => {
+  browser = await launchBrowser();
+  page = await newPage(browser, (line) => log.push(line));
+  await page.goto(origin + link(FIRST));
+  await waitForHairstyle(page, { strands: FIRST.strands });
+});
+
+afterAll(async () => {
+  await browser?.close();
+});
+
+/** The strand count in the density slider's label ("strands 1,500"). */
+async function densityLabel(): Promise<number> {
+  const text = await page.locator('.lil-controller.log-slider .lil-name').textContent();
+  const match = /^strands ([\d,]+)$/.exec(text ?? '');
+  if (match === null) throw new Error(`The density slider's label reads ${JSON.stringify(text)}`);
+  return Number(match[1].replaceAll(',', ''));
+}
+
+/** The panel's controller named `name` (exactly). */
+function controller(name: string) {
+  return page.locator('.lil-controller').filter({ has: page.locator('.lil-name', { hasText: new RegExp(`^${name}$`) }) });
+}
+
+/** Clicks a lil-gui slider at `fraction` of its width (lil-gui maps x linearly onto min..max). */
+async function clickSlider(slider: ReturnType<Page['locator']>, fraction: number): Promise<void> {
+  const box = await slider.boundingBox();
+  if (box === null) throw new Error('The slider is not visible');
+  await slider.click({ position: { x: fraction * box.width, y: box.height / 2 } });
+}
+
+async function saveHair(name?: string) {
+  const file = await download(page, 'save .hair');
+  if (name !== undefined) keep(name, file.bytes);
+  return file;
+}
+
+describe('the app on WASM', () => {
+  test('loads and generates from a link', async () => {
+    const status = await pageStatus(page);
+    expect(status.state).toBe('ready');
+    expect(status.backend).toBe('wasm');
+    expect(status.error).toBeNull();
+    expect(status.isolated).toBe(true);
+    expect(status.strands).toBe(FIRST.strands);
+    expect(status.points).toBe(FIRST.strands * 100);
+    expect(status.recipe).toMatchObject(FIRST);
+    expect(status.stats).toMatch(/^1,500 strands · 150,000 points · WASM, \d+ threads? · /);
+    // The page rewrites the link with the model it used.
+    expect(status.hash).toMatch(/&model=[0-9a-f]{16}$/);
+    expect(await densityLabel()).toBe(FIRST.strands);
+    const { image, view } = await screenshot(page, 'wasm-ready');
+    expectDrawn(image, view, 'the first hairstyle');
+    expect(log.filter((line) => line.startsWith('[page error]') && !line.includes('onnxruntime'))).toEqual([]);
+  });
+
+  test('the strand count is the density slider\'s, on the page and in a saved file', async () => {
+    // log10 slider 1,000..100,000: a fifth of the way is 10^3.4, shown as 2,500.
+    await clickSlider(page.locator('.lil-controller.log-slider .lil-slider'), 0.2);
+    const strands = await densityLabel();
+    expect(strands).not.toBe(FIRST.strands);
+    expect(strands).toBeGreaterThan(1000);
+    expect(strands).toBeLessThan(4000);
+    const status = await waitForHairstyle(page, { strands });
+    expect(status.recipe?.strands).toBe(strands);
+    expect(status.points).toBe(strands * 100);
+    expect(status.stats).toContain(`${strands.toLocaleString('en-US')} strands`);
+    expect(status.hash).toContain(`strands=${strands}&`);
+    const file = await saveHair();
+    expect(strandCount(parse(file.name, file.bytes))).toBe(strands);
+    const ply = await download(page, 'save .ply');
+    expect(strandCount(parse(ply.name, ply.bytes))).toBe(strands);
+  });
+
+  test('changing curliness moves the points but not the roots', async () => {
+    const before = await pageStatus(page);
+    const curliness = controller('curliness');
+    const beforeFile = await saveHair('curliness-before.hair');
+    // curliness 0..2: a quarter of the way is 0.5 (the link had 1).
+    await clickSlider(curliness.locator('.lil-slider'), 0.25);
+    const value = Number(await curliness.locator('input').inputValue());
+    expect(value).not.toBe(before.recipe?.curliness);
+    await waitForHairstyle(page, { strands: before.strands, recipe: { ...before.recipe, curliness: value } });
+    const afterFile = await saveHair('curliness-after.hair');
+    const a = parse(beforeFile.name, beforeFile.bytes);
+    const b = parse(afterFile.name, afterFile.bytes);
+    expect(b.offsets).toEqual(a.offsets);
+    let rootsMoved = 0;
+    let pointsMoved = 0;
+    let others = 0;
+    let largest = 0;
+    for (let s = 0; s + 1 < a.offsets.length; s++) {
+      for (let p = a.offsets[s]; p < a.offsets[s + 1]; p++) {
+        const d = Math.hypot(a.points[3 * p] - b.points[3 * p], a.points[3 * p + 1] - b.points[3 * p + 1],
+          a.points[3 * p + 2] - b.points[3 * p + 2]);
+        if (p === a.offsets[s]) {
+          if (d !== 0) rootsMoved++;
+        } else {
+          others++;
+          if (d > 1e-6) pointsMoved++;
+          largest = Math.max(largest, d);
+        }
+      }
+    }
+    expect(rootsMoved).toBe(0);
+    // Curls shape every strand; a point near the root may move by almost nothing. The shipped
+    // model's curls are small: halving the curliness moves points by a fraction of a millimetre.
+    expect(pointsMoved / others).toBeGreaterThan(0.9);
+    expect(largest).toBeGreaterThan(1e-5);
+  });
+
+  test('side by side shows two viewports, the dense strands and the guides', async () => {
+    await controller('show').locator('select').selectOption('side by side');
+    // Either way round (viewModes.ts decides).
+    await expect.poll(async () => (await page.locator('.view-labels > div').allTextContents()).sort())
+      .toEqual(['dense strands', 'guides']);
+    await nextFrames(page);
+    const { image, view } = await screenshot(page, 'side-by-side');
+    const half = Math.floor(view.width / 2);
+    const left = { x: view.x, y: view.y, width: half, height: view.height };
+    const right = { ...left, x: view.x + half };
+    expectDrawn(image, left, 'the left view');
+    expectDrawn(image, right, 'the right view');
+    // The same head in both halves, different hair: dense strands against a few hundred guides.
+    const difference = meanDifference(image, middle(left), middle(right));
+    expect(difference, `mean difference of the halves ${difference.toFixed(2)}`).toBeGreaterThan(2);
+    await controller('show').locator('select').selectOption('dense');
+    await expect.poll(() => page.locator('.view-labels > div').count()).toBe(1);
+    await nextFrames(page);
+    const single = await screenshot(page, 'dense');
+    expectDrawn(single.image, single.view, 'the single view');
+    expect((await pageStatus(page)).state).toBe('ready');
+  });
+
+  test('a saved .hair reads in Python with the same strands and points', async () => {
+    if (!existsSync(PYTHON)) throw new Error(`${PYTHON} is missing: \`make venv\` (make test-e2e does it) makes it`);
+    const status = await pageStatus(page);
+    const file = await saveHair('python.hair');
+    const path = keep(file.name, file.bytes);
+    const script = 'import json, sys; from tress import formats; h = formats.read(sys.argv[1]); '
+      + 'print(json.dumps({"strands": h.n_strands, "points": h.n_points, "root": h.points[0].tolist(), '
+      + '"tip": h.points[-1].tolist()}))';
+    const out = JSON.parse(execFileSync(PYTHON, ['-c', script, path], { encoding: 'utf8' })) as {
+      strands: number; points: number; root: number[]; tip: number[];
+    };
+    expect(out.strands).toBe(status.strands);
+    expect(out.points).toBe(status.points);
+    const h = parse(file.name, file.bytes);
+    // Both readers give the file's float32 values.
+    expect(out.root).toEqual([...h.points.subarray(0, 3)]);
+    expect(out.tip).toEqual([...h.points.subarray(h.points.length - 3)]);
+  });
+
+  test('a share link opened in a new page draws identical positions', async () => {
+    const context = page.context();
+    await context.grantPermissions(['clipboard-read', 'clipboard-write'], { origin });
+    await page.locator('.lil-controller.lil-function button', { hasText: 'copy share link' }).click();
+    const shared = await page.evaluate(() => navigator.clipboard.readText());
+    expect(shared).toBe(page.url());
+    const here = await pageStatus(page);
+    const mine = await saveHair('share-here.hair');
+
+    const other = await newPage(browser, (line) => log.push(`[share] ${line}`));
+    try {
+      await other.goto(shared);
+      const there = await waitForHairstyle(other, { recipe: here.recipe });
+      expect(there.strands).toBe(here.strands);
+      const theirs = await download(other, 'save .hair');
+      keep('share-there.hair', theirs.bytes);
+      expect(theirs.bytes.equals(mine.bytes)).toBe(true);
+      const { image, view } = await screenshot(other, 'share-link');
+      expectDrawn(image, view, 'the shared hairstyle');
+    } finally {
+      await other.close();
+    }
+  });
+
+  test('a malformed file shows an error and leaves the hairstyle as it was', async () => {
+    const before = await pageStatus(page);
+    const good = await saveHair();
+    const truncated = good.bytes.subarray(0, Math.floor(good.bytes.length / 2));
+    // Deterministic noise after a plausible start.
+    const garbage = Buffer.alloc(4096);
+    for (let i = 0, x = 12345; i < garbage.length; i++) {
+      x = (x * 1103515245 + 12345) >>> 0;
+      garbage[i] = x >>> 24;
+    }
+    Buffer.from('ply\nformat binary_little_endian 1.0\n').copy(garbage);
+    for (const [name, bytes] of [['truncated.hair', truncated], ['garbage.ply', garbage]] as const) {
+      await page.setInputFiles('input[type=file]', { name, mimeType: 'application/octet-stream', buffer: Buffer.from(bytes) });
+      await expect.poll(async () => (await pageStatus(page)).error, { timeout: 30_000 }).not.toBeNull();
+      const after = await pageStatus(page);
+      expect(after.error).toContain(name);
+      expect(after.state).toBe('ready');
+      expect(after.strands).toBe(before.strands);
+      expect(after.recipe).toEqual(before.recipe);
+      expect(after.hash).toBe(before.hash);
+      const { image, view } = await screenshot(page, `malformed-${name.replace('.', '-')}`);
+      expectDrawn(image, view, `the hairstyle after ${name}`);
+      const still = await saveHair();
+      expect(still.bytes.equals(good.bytes)).toBe(true);
+      await page.locator('#error button').click();
+      expect((await pageStatus(page)).error).toBeNull();
+    }
+  });
+
+  test('a saved .hair opens again as the same hairstyle', async () => {
+    const before = await pageStatus(page);
+    const saved = await saveHair();
+    await page.setInputFiles('input[type=file]', { name: 'again.hair', mimeType: 'application/octet-stream', buffer: saved.bytes });
+    const opened = await waitForHairstyle(page, { recipe: null, strands: before.strands });
+    expect(opened.error).toBeNull();
+    expect(opened.stats).toMatch(/^again(\.hair)? \(opened/);
+    // The link described the generated hairstyle, so the page drops it.
+    expect(opened.hash).toBe('');
+    const { image, view } = await screenshot(page, 'opened-hair');
+    expectDrawn(image, view, 'the opened hairstyle');
+    const resaved = await download(page, 'save .hair');
+    expect(resaved.name).toBe('again.hair');
+    // Not the same bytes: a read .hair has a width per strand (the default thickness), which the
+    // writer then stores. The same strands and points: its roots are on the scalp already, so the
+    // page does not fit it.
+    expect(maxDifference(parse(saved.name, saved.bytes), parse(resaved.name, resaved.bytes))).toBe(0);
+  });
+});
+
+describe('the blankness check', () => {
+  test('tells an empty view from a drawn one', async () => {
+    const empty = await newPage(browser);
+    try {
+      // The page's background colour and nothing else, as a view before its first frame looks.
+      await empty.setContent('<body style="margin:0;background:#1c1f26"><canvas id="c" style="width:100vw;height:100vh"></canvas></body>');
+      const png = await empty.screenshot();
+      const image = decodePng(png);
+      const stats = luminance(image, middle({ x: 0, y: 0, width: image.width, height: image.height }));
+      expect(stats.variance).toBeLessThan(MIN_VARIANCE);
+      expect(stats.background).toBeGreaterThanOrEqual(MAX_BACKGROUND);
+    } finally {
+      await empty.close();
+    }
+  });
+});
