@@ -16,7 +16,9 @@ export type Ort = typeof OrtModule;
 
 /** The build of onnxruntime-web for `backend`. */
 export async function loadOrt(backend: Backend): Promise<Ort> {
-  return backend === 'webgpu' ? import('onnxruntime-web/webgpu') : import('onnxruntime-web/wasm');
+  // The package root is the JSEP WebGPU build; its '/webgpu' export (the newer WebGPU EP on an
+  // asyncify build) ran 150 strands on SwiftShader in 80 s against the root's 22 s.
+  return backend === 'webgpu' ? import('onnxruntime-web') : import('onnxruntime-web/wasm');
 }
 
 /** Gives the bytes of a package file (a manifest `graphs.*.file` name). */
