@@ -32,3 +32,14 @@ def test_strands_come_out_of_the_head_keeping_roots_and_lengths():
     np.testing.assert_allclose(lengths(kept), lengths(strands), atol=1e-6)
     # The ones growing away from the head are left as they were, bit for bit.
     np.testing.assert_array_equal(kept[1::2], strands[1::2])
+
+
+def test_keep_out_has_no_jumps():
+    # Normals continuous across cell faces and pushes continuous in depth: strands that differ
+    # by rounding are not sent a margin (1 mm) or a way round the head apart. The walk does
+    # amplify (a strand aimed straight into the head turns on a short lever): 1e-7 m in, 1e-4 out.
+    strands = strands_through_the_head()
+    nudged = strands + np.float32(1e-7) * np.random.default_rng(1).normal(size=strands.shape).astype(np.float32)
+    nudged[:, 0] = strands[:, 0]
+    grid = head_grid()
+    assert np.abs(keep_out(nudged, grid) - keep_out(strands, grid)).max() < 5e-4

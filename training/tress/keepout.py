@@ -6,14 +6,15 @@ the skin (tress.synth.relax.settle, follow-the-leader with push-out): roots stay
 keeps its length. It reads the head as the model package's distance grid (head_grid.bin), as the
 browser does (web/src/hair/keepOut.ts repeats the arithmetic in numpy's order and precisions),
 and pushes a point d inside to
-min(MARGIN, RAMP d) above the skin rather than straight to MARGIN: a point a rounding error
-inside then moves by about that error, not by a millimetre.
+min(MARGIN, RAMP d) above the skin rather than straight to MARGIN, along the continuous normal of
+a SmoothHeadGrid: a point a rounding error inside, or near a cell face, then moves by about that
+error, not by a millimetre, and two runs that differ by rounding keep their strands together.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from tress.synth.headgrid import HeadGrid
+from tress.synth.headgrid import HeadGrid, SmoothHeadGrid
 from tress.synth.relax import settle
 
 MARGIN = 0.001  # metres above the skin a point found inside is put (covers the grid's error)
@@ -25,6 +26,8 @@ def keep_out(strands: np.ndarray, grid: HeadGrid, *, margin: float = MARGIN, ram
              rounds: int = ROUNDS) -> np.ndarray:
     """(N, P, 3) strands, metres -> (N, P, 3) float64 strands out of the head (a package's
     manifest names its margin, ramp and rounds)."""
+    if not isinstance(grid, SmoothHeadGrid):
+        grid = SmoothHeadGrid(grid.lo, grid.step, grid.values)
     x = np.array(strands, np.float64)  # a copy: settle works in place
     step = np.diff(x, axis=1)
     rest = np.sqrt(step[..., 0] * step[..., 0] + step[..., 1] * step[..., 1] + step[..., 2] * step[..., 2])

@@ -137,12 +137,12 @@ class ModelPackage:
 
     @property
     def head_grid(self):
-        """The head's distance grid (tress.synth.headgrid.HeadGrid) the keep-out stage uses."""
+        """The head's distance grid the keep-out stage uses (tress.synth.headgrid.SmoothHeadGrid)."""
         if self._head_grid is None:
-            from tress.synth.headgrid import HeadGrid
+            from tress.synth.headgrid import SmoothHeadGrid
 
             spec = self.manifest["head_grid"]
-            self._head_grid = HeadGrid.read(self.root / spec["file"], spec)
+            self._head_grid = SmoothHeadGrid.read(self.root / spec["file"], spec)
         return self._head_grid
 
 

@@ -114,6 +114,43 @@ class HeadGrid:
         return d, grad / np.float32(self.step)
 
 
+@dataclass(frozen=True)
+class SmoothHeadGrid(HeadGrid):
+    """A HeadGrid whose normals are continuous: the trilinear interpolation of the nodes' own
+    gradients (np.gradient: central differences, one-sided at the grid's faces) rather than the
+    gradient of the trilinear interpolant, which jumps across cell faces.
+
+    What generation's keep-out stage reads (tress.keepout): a point pushed out of the head then
+    moves continuously with where it was, so float differences between two runs (the browser's
+    WebGPU and WASM, Python and TypeScript) stay small instead of sending a strand round the head
+    another way.
+    """
+
+    def __post_init__(self) -> None:
+        gradient = np.stack(np.gradient(self.values, np.float32(self.step)), axis=-1)  # (nx, ny, nz, 3)
+        object.__setattr__(self, "node_gradient", gradient.astype(np.float32))
+
+    def distance_and_normal(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        d = self.distance(points)
+        shape = np.array(self.values.shape)
+        g = (np.asarray(points, np.float32) - self.lo.astype(np.float32)) / np.float32(self.step)
+        inside = np.clip(g, 0, shape - 1)
+        i = np.minimum(np.floor(inside), shape - 2).astype(np.int64)
+        f = inside - i  # (M, 3) float64
+        n = self.node_gradient
+        c = {(a, b, e): n[i[:, 0] + a, i[:, 1] + b, i[:, 2] + e]
+             for a in (0, 1) for b in (0, 1) for e in (0, 1)}  # (M, 3) corner gradients
+        fx, fy, fz = f[:, :1], f[:, 1:2], f[:, 2:]
+        z00 = c[0, 0, 0] + fz * (c[0, 0, 1] - c[0, 0, 0])
+        z01 = c[0, 1, 0] + fz * (c[0, 1, 1] - c[0, 1, 0])
+        z10 = c[1, 0, 0] + fz * (c[1, 0, 1] - c[1, 0, 0])
+        z11 = c[1, 1, 0] + fz * (c[1, 1, 1] - c[1, 1, 0])
+        y0, y1 = z00 + fy * (z01 - z00), z10 + fy * (z11 - z10)
+        grad = y0 + fx * (y1 - y0)  # (M, 3)
+        length = np.sqrt(grad[:, 0] * grad[:, 0] + grad[:, 1] * grad[:, 1] + grad[:, 2] * grad[:, 2])
+        return d, grad / np.maximum(length, 1e-12)[:, None]
+
+
 def build_grid(head: Head = CANONICAL_HEAD, step: float = STEP) -> HeadGrid:
     """Sample `head` over its bounds: field everywhere, exact sdf within BAND of the skin."""
     lo, hi = head.bounds

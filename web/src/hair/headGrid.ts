@@ -1,6 +1,8 @@
 // The head's signed distance on a regular grid (training/tress/synth/headgrid.py, the package's
-// head_grid.bin, docs/export.md): what the keep-out stage pushes strands out of. The arithmetic
-// is Python's HeadGrid, operation for operation and in the same precisions.
+// head_grid.bin, docs/export.md): what the keep-out stage pushes strands out of and opened files
+// are fitted to. Python's SmoothHeadGrid, operation for operation and in the same precisions: the
+// distance is trilinear, the normal the trilinear interpolation of the nodes' gradients (central
+// differences), which unlike the interpolant's own gradient does not jump across cell faces.
 
 /** The manifest's head_grid entry. */
 export interface HeadGridSpec {
@@ -21,6 +23,8 @@ export class HeadGrid {
   readonly spec: HeadGridSpec;
   /** nx * ny * nz float32 signed distances, [x][y][z] row-major, negative inside. */
   readonly values: Float32Array;
+  /** nx * ny * nz * 3 float32 node gradients (numpy.gradient: central, one-sided on the faces). */
+  readonly gradient: Float32Array;
 
   constructor(bytes: Uint8Array, spec: HeadGridSpec) {
     const [nx, ny, nz] = spec.shape;
@@ -35,6 +39,7 @@ export class HeadGrid {
     this.values = new Float32Array(nx * ny * nz);
     for (let k = 0; k < this.values.length; k++) this.values[k] = view.getFloat32(4 * k, true);
     this.spec = spec;
+    this.gradient = nodeGradient(this.values, spec.shape, spec.step);
   }
 
   /** Value of the node nearest to (x, y, z): one read, for culling far points. */
@@ -102,21 +107,55 @@ export class HeadGrid {
     const y0 = z00 + fy * (z01 - z00);
     const y1 = z10 + fy * (z11 - z10);
     if (normal !== undefined) {
-      const gz0 = dz00 + fy * f(dz01 - dz00);
-      const gz1 = dz10 + fy * f(dz11 - dz10);
-      const ax = (y1 - y0) / s;
-      const ay = ((z01 - z00) + fx * ((z11 - z10) - (z01 - z00))) / s;
-      const az = (gz0 + fx * (gz1 - gz0)) / s;
-      const length = Math.max(Math.sqrt(ax * ax + ay * ay + az * az), 1e-12);
-      normal[0] = ax / length;
-      normal[1] = ay / length;
-      normal[2] = az / length;
+      const g = this.gradient;
+      for (let a = 0; a < 3; a++) {
+        const n000 = g[3 * base + a]; const n001 = g[3 * (base + 1) + a];
+        const n010 = g[3 * (base + sy) + a]; const n011 = g[3 * (base + sy + 1) + a];
+        const n100 = g[3 * (base + sx) + a]; const n101 = g[3 * (base + sx + 1) + a];
+        const n110 = g[3 * (base + sx + sy) + a]; const n111 = g[3 * (base + sx + sy + 1) + a];
+        const m00 = n000 + fz * f(n001 - n000);
+        const m01 = n010 + fz * f(n011 - n010);
+        const m10 = n100 + fz * f(n101 - n100);
+        const m11 = n110 + fz * f(n111 - n110);
+        const m0 = m00 + fy * (m01 - m00);
+        const m1 = m10 + fy * (m11 - m10);
+        normal[a] = m0 + fx * (m1 - m0);
+      }
+      const length = Math.max(Math.sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]), 1e-12);
+      normal[0] /= length;
+      normal[1] /= length;
+      normal[2] /= length;
     }
     return y0 + fx * (y1 - y0) + beyond;
   }
 }
 
 const f = Math.fround;
+
+/** numpy.gradient(values, float32(step)) along x, y and z, interleaved per node, in float32. */
+function nodeGradient(values: Float32Array, shape: [number, number, number], step: number): Float32Array {
+  const [nx, ny, nz] = shape;
+  const s = f(step);
+  const out = new Float32Array(values.length * 3);
+  const strides = [ny * nz, nz, 1];
+  const sizes = [nx, ny, nz];
+  for (let i = 0; i < nx; i++) {
+    for (let j = 0; j < ny; j++) {
+      for (let k = 0; k < nz; k++) {
+        const node = (i * ny + j) * nz + k;
+        const at = [i, j, k];
+        for (let a = 0; a < 3; a++) {
+          const d = strides[a];
+          const last = sizes[a] - 1;
+          out[3 * node + a] = at[a] === 0 ? f(f(values[node + d] - values[node]) / s)
+            : at[a] === last ? f(f(values[node] - values[node - d]) / s)
+              : f(f(values[node + d] - values[node - d]) / f(2 * s));
+        }
+      }
+    }
+  }
+  return out;
+}
 
 function clamp(g: number, last: number): number {
   return Math.min(Math.max(g, 0), last);
