@@ -43,3 +43,9 @@ def test_keep_out_has_no_jumps():
     nudged[:, 0] = strands[:, 0]
     grid = head_grid()
     assert np.abs(keep_out(nudged, grid) - keep_out(strands, grid)).max() < 5e-4
+
+
+def test_strands_all_outside_or_none_come_back_as_they_are():
+    strands = strands_through_the_head()[1::2]  # all growing away from the head
+    np.testing.assert_array_equal(keep_out(strands, head_grid()), strands)
+    assert keep_out(np.zeros((0, 100, 3), np.float32), head_grid()).shape == (0, 100, 3)

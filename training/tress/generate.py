@@ -6,8 +6,8 @@ The path of docs/generation.md, the one the browser runs:
          -> guide roots (stream 2, guide map) -> UV table -> guide_curves
          -> dense roots (stream 3, dense map) -> UV table -> densify      (in chunks)
          -> z_curl (curl seed, stream 4) -> curl_field -> curl_curves       (in chunks)
-         -> compose(curliness) -> keep-out (head grid)                     (in chunks)
-         -> 100-point polylines
+         -> compose(curliness)                                             (in chunks)
+         -> keep-out (head grid) -> 100-point polylines
 
 A Recipe holds everything that decides the result; with the same model package it gives the
 same hairstyle here and in the browser.
@@ -202,9 +202,8 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     curl = package.run("curl_field", z_curl=z_curl, z=z)
     lap("curl_field")
     parts = _parts(recipe.strands, package.workers)
-    package.head_grid  # read once here, not by the chunks' threads at the same time
 
-    busy_stages = ("densify", "curl_curves", "compose", "keep_out")
+    busy_stages = ("densify", "curl_curves", "compose")
 
     def strands_of(part: slice) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[float]]:
         """One chunk of strands, every per-strand stage; returns low, high, strands, and the
@@ -223,16 +222,18 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
         # float32 before keep-out, as the browser's compose hands it over
         strands = compose(dense_root[part], low, high, curliness=recipe.curliness).astype(np.float32)
         times.append(time.perf_counter())
-        strands = package_keep_out(package, strands)
-        times.append(time.perf_counter())
-        return low, high, strands.astype(np.float32), np.diff(times).tolist()
+        return low, high, strands, np.diff(times).tolist()
 
     # Strands are independent: chunks run in parallel on one-threaded sessions (onnxruntime and
     # numpy release the GIL), which on small CPUs beats intra-op threading of each graph.
     with ThreadPoolExecutor(package.workers) as pool:
         results = list(pool.map(strands_of, parts))
     lap("strands")
-    dense_low, dense_high, strands = (np.concatenate([r[k] for r in results]) for k in range(3))
+    dense_low, dense_high, composed = (np.concatenate([r[k] for r in results]) for k in range(3))
+    # Once over all strands: its numpy calls are many and small, so chunks in threads would
+    # queue on the GIL (0.47 s busy against 0.17 s for 10,000 strands).
+    strands = package_keep_out(package, composed).astype(np.float32)
+    lap("keep_out")
     timings["total"] = sum(timings.values())
     # Summed over the parallel chunks: busy time, not wall time.
     timings.update({stage: sum(r[3][k] for r in results) for k, stage in enumerate(busy_stages)})

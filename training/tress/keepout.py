@@ -24,11 +24,23 @@ ROUNDS = 1  # passes over the strands (a second took seed 0 from 0.124 % to 0.11
 
 def keep_out(strands: np.ndarray, grid: HeadGrid, *, margin: float = MARGIN, ramp: float = RAMP,
              rounds: int = ROUNDS) -> np.ndarray:
-    """(N, P, 3) strands, metres -> (N, P, 3) float64 strands out of the head (a package's
+    """(N, P, 3) strands, metres -> (N, P, 3) float32 strands out of the head (a package's
     manifest names its margin, ramp and rounds)."""
     if not isinstance(grid, SmoothHeadGrid):
         grid = SmoothHeadGrid(grid.lo, grid.step, grid.values)
-    x = np.array(strands, np.float64)  # a copy: settle works in place
+    out = np.array(strands, np.float32)  # a copy
+    n, p, _ = out.shape
+    # settle's own cull, on the float32 strands and all their points at once (a view, no copy):
+    # most strands never reach into the head and stay as they are, without a float64 copy. At
+    # 100,000 strands the copies of every point were most of the time.
+    near = grid.nearest(out.reshape(-1, 3)).reshape(n, p)[:, 1:] < grid.step
+    inside = np.zeros_like(near)
+    inside[near] = grid.distance(out[:, 1:][near]) < 0
+    rows = np.flatnonzero(inside.any(axis=1))
+    if not len(rows):
+        return out
+    x = out[rows].astype(np.float64)  # (R, P, 3): settle works in place
     step = np.diff(x, axis=1)
     rest = np.sqrt(step[..., 0] * step[..., 0] + step[..., 1] * step[..., 1] + step[..., 2] * step[..., 2])
-    return settle(x, grid, rest, margin=margin, rounds=rounds, ramp=ramp)
+    out[rows] = settle(x, grid, rest, margin=margin, rounds=rounds, ramp=ramp)
+    return out
