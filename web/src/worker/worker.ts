@@ -78,8 +78,11 @@ async function init(request: InitRequest): Promise<void> {
   const head = new HeadGrid(downloads[1], manifest.head_grid);
 
   // Threads need SharedArrayBuffer, which only a cross-origin isolated page has.
+  // One core is left to the page and the browser's GPU process: on the 2-core test machine one
+  // WASM thread generated 10,000 strands in 3.1-3.5 s and two threads in 5.3-5.7 s (headless
+  // chromium, first run; web/README.md).
   const threads = !self.crossOriginIsolated ? 1
-    : request.engine.threads ?? Math.min(navigator.hardwareConcurrency || 1, MAX_THREADS);
+    : request.engine.threads ?? Math.max(1, Math.min((navigator.hardwareConcurrency || 1) - 1, MAX_THREADS));
   const load = async (file: string): Promise<Uint8Array> => {
     const graph = bytes.get(file);
     if (graph === undefined) throw new Error(`${file} is not one of the generation graphs this worker downloaded`);
