@@ -147,16 +147,34 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
   });
 
   it('reports every stage, and times it', () => {
-    expect(progress.map(([stage]) => stage)).toEqual(['guide_field', 'roots', 'guide_curves', 'curl_field', 'densify', 'curl_curves', 'compose', 'keep_out']);
-    expect(Object.keys(gen.timings).sort()).toEqual(['compose', 'curl_curves', 'curl_field', 'densify', 'guide_curves', 'guide_field', 'keep_out', 'roots', 'total']);
+    expect(progress.map(([stage]) => stage)).toEqual(['guide_field', 'roots', 'guide_curves', 'curl_field', 'strands', 'strands', 'compose', 'keep_out']);
+    expect(Object.keys(gen.timings).sort()).toEqual(['compose', 'curl_curves', 'curl_field', 'densify', 'guide_curves', 'guide_field', 'keep_out', 'roots', 'strands', 'total']);
     for (const ms of Object.values(gen.timings)) expect(ms).toBeGreaterThanOrEqual(0);
   });
 
   it('gives the same strands in chunks, with progress per chunk', async () => {
     const steps: [string, number][] = [];
     const chunked = await generate(runner, manifest, table, headGrid, goldenRecipe, { chunk: 4, onProgress: (s, f) => steps.push([s, f]) });
-    expect(steps.filter(([s]) => s === 'densify').map(([, f]) => f)).toEqual([4 / goldenRecipe.strands, 1]);
+    expect(steps.filter(([s]) => s === 'strands').map(([, f]) => f)).toEqual([4 / goldenRecipe.strands, 1, 1]);
     expect(maxAbsDiff(chunked.strands, gen.strands)).toBeLessThanOrEqual(1e-6);
+  });
+
+  it('gives the same strands when chunks run in lanes side by side', async () => {
+    // A runner of three lanes (StrandLanes in the browser): every lane gets chunks, and the
+    // strands do not depend on which lane ran which chunk.
+    const used = new Set<number>();
+    const laned: GraphRunner = {
+      lanes: 3,
+      run: (graph, feeds, lane) => {
+        if (lane !== undefined) used.add(lane);
+        return runner.run(graph, feeds);
+      },
+    };
+    const recipe = makeRecipe({ ...goldenRecipe, strands: 40 });
+    const sideBySide = await generate(laned, manifest, table, headGrid, recipe);
+    const inTurn = await generate(runner, manifest, table, headGrid, recipe);
+    expect([...used].sort()).toEqual([0, 1, 2]);
+    expect(sameBits(sideBySide.strands, inTurn.strands)).toBe(true);
   });
 
   it('keeps the first strands when asked for more', async () => {

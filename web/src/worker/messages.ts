@@ -3,6 +3,7 @@
 // slider dragged through ten values draws the last value, not ten hairstyles in turn.
 import type { HeadGridSpec } from '../hair/headGrid';
 import type { Recipe } from '../hair/recipe';
+import type { Float32Tensor } from './pipeline';
 
 export type Backend = 'webgpu' | 'wasm';
 /** 'auto' takes WebGPU when the browser gives an adapter, else WASM. */
@@ -101,3 +102,13 @@ export interface Failure {
 }
 
 export type WorkerReply = DownloadProgress | Ready | StageProgress | Result | Failure;
+
+// ---------------------------------------------------------------------- worker <-> strand lanes
+/** What the generation worker says to a strand lane (strandWorker.ts). */
+export type StrandLaneRequest =
+  | { type: 'init'; graphs: Record<string, { file: string; bytes: Uint8Array }> }
+  | { type: 'run'; id: number; graph: string; feeds: Record<string, Float32Tensor> };
+
+export type StrandLaneReply =
+  | { type: 'result'; id: number; outputs: Record<string, Float32Tensor> }
+  | { type: 'error'; id: number; message: string };

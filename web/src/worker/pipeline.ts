@@ -21,7 +21,10 @@ export interface Float32Tensor {
 
 /** Runs one graph of the package on named float32 inputs; returns its outputs by name. */
 export interface GraphRunner {
-  run(graph: string, feeds: Record<string, Float32Tensor>): Promise<Record<string, Float32Tensor>>;
+  /** `lane`: which of the `lanes` strand chunks running side by side asks (densify, curl_curves). */
+  run(graph: string, feeds: Record<string, Float32Tensor>, lane?: number): Promise<Record<string, Float32Tensor>>;
+  /** How many strand chunks it runs at once (default 1). */
+  readonly lanes?: number;
 }
 
 // ---------------------------------------------------------------------- the manifest
@@ -210,10 +213,12 @@ export async function generate(
   if (checked.guides < minGuides) {
     throw new RecipeError(`guides must be at least ${minGuides} for these models, got ${checked.guides}`);
   }
-  const chunk = options.chunk ?? CHUNK;
-  if (!Number.isInteger(chunk) || chunk < 1) throw new Error(`chunk must be a positive integer, got ${chunk}`);
   const G = checked.guides;
   const N = checked.strands;
+  const lanes = Math.max(1, runner.lanes ?? 1);
+  // At least one chunk a lane, as tress generate gives each worker thread its part.
+  const chunk = options.chunk ?? Math.min(CHUNK, Math.ceil(N / lanes));
+  if (!Number.isInteger(chunk) || chunk < 1) throw new Error(`chunk must be a positive integer, got ${chunk}`);
 
   const timings: Record<string, number> = {};
   let clock = performance.now();
@@ -261,28 +266,41 @@ export async function generate(
 
   const denseLow = new Float32Array(N * LOW_POINTS * 3);
   const denseHigh = new Float32Array(N * HIGH_COEFFS * 3);
-  for (let start = 0; start < N; start += chunk) {
-    const end = Math.min(start + chunk, N);
-    const n = end - start;
-    const partUv = tensor(denseUv.subarray(2 * start, 2 * end), [1, n, 2]);
-    const partRoot = tensor(denseRoot.subarray(3 * start, 3 * end), [1, n, 3]);
-    const dense = await runner.run('densify', {
-      grid, guide_uv: guideUvTensor, guide_features: guideFeatures, dense_uv: partUv, dense_root: partRoot,
-    });
-    denseLow.set(sized(output(dense, 'densify', 'dense_low'), 'densify', 'dense_low', n * LOW_POINTS * 3), start * LOW_POINTS * 3);
-    lap('densify', end / N);
-    const high = await runner.run('curl_curves', {
-      curl_grid: curlGrid, curl_context: curlContext, dense_uv: partUv, dense_root: partRoot,
-      dense_features: output(dense, 'densify', 'dense_features'),
-    });
-    denseHigh.set(sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), start * HIGH_COEFFS * 3);
-    lap('curl_curves', end / N);
-  }
+  const busy = { densify: 0, curl_curves: 0 };
+  let done = 0;
+  // Chunk k goes to lane k mod lanes; each lane runs its chunks one after the other.
+  const lane = async (index: number): Promise<void> => {
+    for (let start = index * chunk; start < N; start += lanes * chunk) {
+      const end = Math.min(start + chunk, N);
+      const n = end - start;
+      const partUv = tensor(denseUv.subarray(2 * start, 2 * end), [1, n, 2]);
+      const partRoot = tensor(denseRoot.subarray(3 * start, 3 * end), [1, n, 3]);
+      const began = performance.now();
+      const dense = await runner.run('densify', {
+        grid, guide_uv: guideUvTensor, guide_features: guideFeatures, dense_uv: partUv, dense_root: partRoot,
+      }, index);
+      denseLow.set(sized(output(dense, 'densify', 'dense_low'), 'densify', 'dense_low', n * LOW_POINTS * 3), start * LOW_POINTS * 3);
+      const middle = performance.now();
+      const high = await runner.run('curl_curves', {
+        curl_grid: curlGrid, curl_context: curlContext, dense_uv: partUv, dense_root: partRoot,
+        dense_features: output(dense, 'densify', 'dense_features'),
+      }, index);
+      denseHigh.set(sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), start * HIGH_COEFFS * 3);
+      busy.densify += middle - began;
+      busy.curl_curves += performance.now() - middle;
+      done += n;
+      options.onProgress?.('strands', done / N);
+    }
+  };
+  await Promise.all(Array.from({ length: lanes }, (_, index) => lane(index)));
+  lap('strands');
   const composed = compose(denseRoot, denseLow, denseHigh, checked.curliness);
   lap('compose');
   const strands = keepOut(composed, evenOffsets(N, N_POINTS), head);
   lap('keep_out');
   timings.total = Object.values(timings).reduce((a, b) => a + b, 0);
+  // Summed over the lanes: busy time, not wall time (that is `strands`), as tress generate reports.
+  Object.assign(timings, busy);
   return {
     recipe: makeRecipe({ ...checked, model_id: manifest.model_id }),
     guideUv, guideRoot, guideLow, denseUv, denseRoot, denseLow, denseHigh, strands, timings,

@@ -7,8 +7,9 @@ import { HeadGrid } from '../hair/headGrid';
 import { UVTable } from '../hair/uvtable';
 import type { Backend, BackendChoice, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
 import { loadOrt, OrtRunner } from './ortRunner';
+import { LANE_GRAPHS, StrandLanes } from './StrandLanes';
 import {
-  checkRecipeModel, generate, nearestGuideCopy, parseManifest, recompose, type Generation, type Manifest,
+  checkRecipeModel, generate, nearestGuideCopy, parseManifest, recompose, type Generation, type GraphRunner, type Manifest,
 } from './pipeline';
 
 const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
@@ -18,7 +19,7 @@ interface Package {
   manifest: Manifest;
   uv: UVTable;
   head: HeadGrid;
-  runner: OrtRunner;
+  runner: GraphRunner;
 }
 
 /** Thrown from a generation's progress callback once a newer request has arrived. */
@@ -106,10 +107,27 @@ async function init(request: InitRequest): Promise<void> {
     runner = await runnerFor(backend);
     await warmUp(runner, manifest);
   }
-  pkg = { manifest, uv, head, runner };
+  pkg = { manifest, uv, head, runner: backend === 'wasm' ? withLanes(runner, manifest, bytes) : runner };
   const headGrid = { bytes: downloads[1].slice(), spec: manifest.head_grid };
   reply({ type: 'ready', backend, adapter, threads, modelId: manifest.model_id, headFile: manifest.head.file, headGrid },
     [headGrid.bytes.buffer]);
+}
+
+/**
+ * On WASM, densify and curl_curves run in strand lanes, one a core (up to MAX_THREADS): on the
+ * 2-core machine this took 10,000 strands from 2.1 s to 1.1 s and 100,000 from 20.6 s to 9.4 s
+ * (headless chromium, web/README.md).
+ */
+function withLanes(runner: OrtRunner, manifest: Manifest, bytes: Map<string, Uint8Array>): GraphRunner {
+  const lanes = Math.min(navigator.hardwareConcurrency || 1, MAX_THREADS);
+  if (lanes < 2) return runner;
+  const graph = (name: (typeof LANE_GRAPHS)[number]) => {
+    const file = manifest.graphs[name].file;
+    const found = bytes.get(file);
+    if (found === undefined) throw new Error(`${file} was not downloaded`);
+    return { file, bytes: found };
+  };
+  return new StrandLanes(runner, lanes, { densify: graph('densify'), curl_curves: graph('curl_curves') });
 }
 
 /** What the worker needs of a WebGPU adapter; WebGPU's types are not in TypeScript's DOM library. */
