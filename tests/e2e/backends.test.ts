@@ -12,10 +12,11 @@ const origin = inject('origin');
 const TINY = { seed: 5, strands: 150, guides: 64, curliness: 1 };
 /** Metres: float32 kernels on two backends, summed in different orders; no point further apart. */
 const AGREEMENT = 1e-3;
-/** Metres: 99 % of the points are this close (measured 2.5e-6). A few points differ more: the
- * keep-out stage, pushing points out of the head, can turn a tiny difference into a larger one
- * (one strand's tip 0.64 mm apart, the rest under 0.1 mm). */
-const TYPICAL = 1e-5;
+/** Metres: 99 % of the points are this close. The graphs' outputs agree to ~1e-5 m; the keep-out
+ * stage re-routes strands that dive into the head along it and magnifies their differences
+ * (docs/generation.md "Keep-out"): with the shipped model the 99th percentile is 1.2e-5 m and one
+ * strand's tip 0.72 mm apart. */
+const TYPICAL = 5e-5;
 
 const browsers: Browser[] = [];
 afterAll(async () => {
