@@ -69,7 +69,7 @@ describe('the app on WASM', () => {
     expect(status.strands).toBe(FIRST.strands);
     expect(status.points).toBe(FIRST.strands * 100);
     expect(status.recipe).toMatchObject(FIRST);
-    expect(status.stats).toMatch(/^1,500 strands · 150,000 points · WASM, \d+ threads? · /);
+    expect(status.stats).toMatch(/^1,500 strands · 150,000 points · WASM, \d+ threads?( \+ \d+ strand lanes)? · /);
     // The page rewrites the link with the model it used.
     expect(status.hash).toMatch(/&model=[0-9a-f]{16}$/);
     expect(await densityLabel()).toBe(FIRST.strands);

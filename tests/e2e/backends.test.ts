@@ -76,7 +76,7 @@ describe('backends', () => {
     withAdapter ??= await browser(true);
     const { status } = await generate(withAdapter, link(TINY, null), 'auto-fallback-adapter');
     expect(status.backend).toBe('wasm');
-    expect(status.stats).toMatch(/ · WASM, \d+ threads? · /);
+    expect(status.stats).toMatch(/ · WASM, \d+ threads?( \+ \d+ strand lanes)? · /);
   });
 
   test('with no adapter at all, the page falls back to WASM and says so', async () => {
@@ -99,6 +99,6 @@ describe('backends', () => {
     const { status } = await generate(without, link(TINY, null), 'auto-no-adapter');
     expect(status.backend).toBe('wasm');
     expect(status.error).toBeNull();
-    expect(status.stats).toMatch(/ · WASM, \d+ threads? · /);
+    expect(status.stats).toMatch(/ · WASM, \d+ threads?( \+ \d+ strand lanes)? · /);
   });
 });

@@ -130,7 +130,7 @@ export class App {
   private ready(ready: Ready): void {
     this.backend = ready.backend === 'webgpu'
       ? `WebGPU${ready.adapter === '' ? '' : ` (${ready.adapter})`}`
-      : `WASM, ${ready.threads} thread${ready.threads === 1 ? '' : 's'}`;
+      : `WASM, ${ready.threads} thread${ready.threads === 1 ? '' : 's'}${ready.lanes > 1 ? ` + ${ready.lanes} strand lanes` : ''}`;
     publish({ backend: ready.backend });
     this.headGrid = new HeadGrid(ready.headGrid.bytes, ready.headGrid.spec);
     this.progress.show('Generating…', null);

@@ -60,6 +60,8 @@ export interface Ready {
   adapter: string;
   /** WASM threads (also used by WebGPU for the operators it leaves on the CPU). */
   threads: number;
+  /** Strand lanes (StrandLanes.ts) running densify and curl_curves side by side; 1 without. */
+  lanes: number;
   modelId: string;
   /** The package's head mesh file name, relative to the models folder. */
   headFile: string;

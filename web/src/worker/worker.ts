@@ -107,9 +107,10 @@ async function init(request: InitRequest): Promise<void> {
     runner = await runnerFor(backend);
     await warmUp(runner, manifest);
   }
-  pkg = { manifest, uv, head, runner: backend === 'wasm' ? withLanes(runner, manifest, bytes) : runner };
+  const strandRunner: GraphRunner = backend === 'wasm' ? withLanes(runner, manifest, bytes) : runner;
+  pkg = { manifest, uv, head, runner: strandRunner };
   const headGrid = { bytes: downloads[1].slice(), spec: manifest.head_grid };
-  reply({ type: 'ready', backend, adapter, threads, modelId: manifest.model_id, headFile: manifest.head.file, headGrid },
+  reply({ type: 'ready', backend, adapter, threads, lanes: strandRunner.lanes ?? 1, modelId: manifest.model_id, headFile: manifest.head.file, headGrid },
     [headGrid.bytes.buffer]);
 }
 
