@@ -17,11 +17,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import torch
 from torch import nn
 
 from tress.models.dual import Field
 from tress.models.hair import HairModel
+from tress.models.sample import root_weights
 
 
 class GuideField(nn.Module):
@@ -31,8 +31,8 @@ class GuideField(nn.Module):
 
     def forward(self, z):
         field, density = self.model.decode(z)  # (B, C, H, W), (B, C_g), (B, 2, H, W) logits
-        density = torch.softmax(density.flatten(2), -1).view_as(density)  # cell probabilities
-        return field.grid, field.context, density
+        # cell probabilities x each cell's share of scalp (a constant of the graph)
+        return field.grid, field.context, root_weights(density)
 
 
 class GuideCurves(nn.Module):

@@ -53,6 +53,7 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
     """The ONNX generator against HairModel's own pieces on the same latents and roots."""
     from tress import sampler
     from tress.generate import package_keep_out
+    from tress.models.sample import root_weights
     from tress.spectral import compose
 
     model, _ = load_model(tiny_checkpoint)
@@ -63,7 +64,7 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
     with torch.no_grad():
         z = t(sampler.latent(4, model.cfg.latent))
         field, density = model.decode(z)
-        probs = torch.softmax(density.flatten(2), -1).view_as(density)
+        probs = root_weights(density)  # what guide_field outputs
         uv = sampler.roots(probs[0, 1].numpy(), 4, 300, sampler.STREAM_DENSE_ROOTS)
         np.testing.assert_array_equal(uv, gen.dense_uv)  # same map -> same roots
         guide_roots = model.roots(t(gen.guide_uv), t(gen.guide_root))
@@ -213,9 +214,14 @@ def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_pa
     size = lambda p: sum(f["bytes"] for n, f in p.manifest["files"].items() if n.endswith(".onnx"))  # noqa: E731
     assert size(half) < 0.6 * size(full)
     recipe = Recipe(seed=1, strands=200, guides=32)
-    # Before keep-out, which can reroute a strand through the head the other way round.
+    # Before keep-out, which can reroute a strand through the head the other way round, and on
+    # the strands whose root stayed in its cell (a root drawn near a cell's edge of the
+    # cumulative weights can move to the next cell: docs/export.md).
     composed = lambda g: compose(g.dense_root, g.dense_low, g.dense_high, curliness=g.recipe.curliness)  # noqa: E731
-    error = np.abs(composed(generate(half, recipe)) - composed(generate(full, recipe))).max()
+    a, b = generate(half, recipe), generate(full, recipe)
+    same = (a.dense_uv == b.dense_uv).all(axis=1)
+    assert same.mean() > 0.8
+    error = np.abs(composed(a) - composed(b))[same].max()
     assert error < 5e-3  # the figure is measured on the shipped model in docs/export.md
 
 

@@ -272,3 +272,20 @@ def test_scalp_region(scalp):
     inner = scalp.origin + 0.99 * (line - scalp.origin)
     outer = scalp.origin + 1.01 * (line - scalp.origin)
     assert scalp.is_scalp(inner).all() and not scalp.is_scalp(outer).any()
+
+
+def test_root_weights_draw_no_root_outside_the_hairline():
+    import torch
+
+    from tress.head import canonical_scalp
+    from tress.models.sample import root_weights, sample_roots
+
+    scalp = canonical_scalp()
+    coverage = scalp.coverage(32)
+    assert 0.65 < coverage.mean() < 0.75  # the scalp fills 71 % of the uv square
+    assert (coverage == 0).any() and (coverage == 1).any()
+    weights = root_weights(torch.zeros(1, 2, 32, 32))  # uniform logits
+    np.testing.assert_allclose(weights[0, 0].numpy() * 1024, coverage, rtol=1e-5)
+    uv = sample_roots(weights[:, 1], 4000, generator=torch.Generator().manual_seed(0))[0].double().numpy()
+    # Off the scalp only in the part of a boundary cell outside the hairline: a few percent.
+    assert (~scalp.is_scalp(uv)).mean() < 0.05

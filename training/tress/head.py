@@ -497,6 +497,15 @@ class ScalpMap:
         j0, j1, t = self._phi_weights(phi)
         return q <= (1 - t) * self._hairline_q[j0] + t * self._hairline_q[j1]
 
+    def coverage(self, size: int, sub: int = 8) -> np.ndarray:
+        """(size, size) float32 share of each uv cell inside the hairline, rows v and columns u
+        (the density maps' layout), from sub x sub points a cell: the weight generation puts on a
+        cell's root density, so roots land on the scalp."""
+        t = (np.arange(size * sub) + 0.5) / (size * sub)
+        u, v = np.meshgrid(t, t)  # (S sub, S sub): rows v, columns u
+        inside = self.is_scalp(np.stack([u.ravel(), v.ravel()], 1)).reshape(size, sub, size, sub)
+        return inside.mean(axis=(1, 3)).astype(np.float32)
+
     def hairline_uv(self) -> np.ndarray:
         """(n_phi + 1, 2) float64 closed polyline of the hairline in uv."""
         rho = np.sqrt(np.append(self._hairline_q, self._hairline_q[0]))

@@ -72,6 +72,18 @@ class Generated:
     dense_high: torch.Tensor  # (B, n_dense, 32, 3) curl DCT coefficients
 
 
+def root_weights(density: torch.Tensor) -> torch.Tensor:
+    """(B, 2, H, W) density logits -> the cell weights roots are drawn from: the softmax over the
+    cells times each cell's share of scalp (ScalpMap.coverage), so no root is drawn from a cell
+    outside the hairline and few from the part of a cell outside it. The exported guide_field
+    graph outputs the same (tress_export.graphs)."""
+    from tress.head import canonical_scalp
+
+    probs = torch.softmax(density.flatten(2), -1).view_as(density)
+    coverage = torch.from_numpy(canonical_scalp().coverage(density.shape[-1])).to(density)
+    return probs * coverage
+
+
 @torch.no_grad()
 def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
              generator: torch.Generator | None = None, *, z_curl: torch.Tensor | None = None,
@@ -83,7 +95,7 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
     the generator's draws where given.
     """
     field, density = model.decode(z)
-    probs = torch.softmax(density.flatten(2), -1).view_as(density)  # (B, 2, H, W)
+    probs = root_weights(density)  # (B, 2, H, W)
     guide_uv = sample_roots(probs[:, 0], n_guides, generator=generator, uniform=guide_uniform)
     dense_uv = sample_roots(probs[:, 1], n_dense, generator=generator, uniform=dense_uniform)
     guide_root, dense_root = scalp_points(guide_uv, scalp), scalp_points(dense_uv, scalp)
