@@ -48,9 +48,9 @@ export class HeadGrid {
     const s = f(step);
     // Math.round rounds halves up, numpy's rint to even: a point exactly between two nodes may
     // read the other one, which only decides whether it is looked at more closely.
-    const i = clampIndex(Math.round(f(f(f(x) - f(lo[0])) / s)), shape[0] - 1);
-    const j = clampIndex(Math.round(f(f(f(y) - f(lo[1])) / s)), shape[1] - 1);
-    const k = clampIndex(Math.round(f(f(f(z) - f(lo[2])) / s)), shape[2] - 1);
+    const i = clamp(Math.round(f(f(f(x) - f(lo[0])) / s)), shape[0] - 1);
+    const j = clamp(Math.round(f(f(f(y) - f(lo[1])) / s)), shape[1] - 1);
+    const k = clamp(Math.round(f(f(f(z) - f(lo[2])) / s)), shape[2] - 1);
     return this.values[(i * shape[1] + j) * shape[2] + k];
   }
 
@@ -159,8 +159,4 @@ function nodeGradient(values: Float32Array, shape: [number, number, number], ste
 
 function clamp(g: number, last: number): number {
   return Math.min(Math.max(g, 0), last);
-}
-
-function clampIndex(i: number, last: number): number {
-  return Math.min(Math.max(i, 0), last);
 }

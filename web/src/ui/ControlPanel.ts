@@ -67,22 +67,14 @@ export class ControlPanel {
     this.nameDensity();
     // Seeds get number fields, not sliders: 2^32 values do not fit a slider; makeRecipe checks the range.
     hairstyle.add(s, 'seed').min(0).step(1).name('hairstyle seed').onFinishChange(() => actions.generate());
-    hairstyle.add({ roll: () => {
-      s.seed = randomSeed();
-      this.refresh();
-      actions.generate();
-    } }, 'roll').name('new hairstyle');
+    this.addReroll(hairstyle, 'seed', 'new hairstyle', actions);
     hairstyle.add(s, 'temperature', 0, 2, 0.01).onFinishChange(() => actions.generate());
     hairstyle.add(s, 'guides', MIN_GUIDES, MAX_GUIDES, 1).name('guide count').onFinishChange(() => actions.generate());
 
     const curls = this.gui.addFolder('curls');
     curls.add(s, 'curliness', 0, 2, 0.01).onChange(() => actions.recompose());
     curls.add(s, 'curl_seed').min(0).step(1).name('curl seed').onFinishChange(() => actions.generate());
-    curls.add({ roll: () => {
-      s.curl_seed = randomSeed();
-      this.refresh();
-      actions.generate();
-    } }, 'roll').name('re-roll curls');
+    this.addReroll(curls, 'curl_seed', 're-roll curls', actions);
 
     const look = this.gui.addFolder('view');
     look.addColor(s, 'colour').name('hair colour').onChange(() => actions.colour());
@@ -121,6 +113,15 @@ export class ControlPanel {
 
   dispose(): void {
     this.gui.destroy();
+  }
+
+  /** A button that draws a new random `key` seed and generates. */
+  private addReroll(folder: GUI, key: 'seed' | 'curl_seed', name: string, actions: PanelActions): void {
+    folder.add({ roll: () => {
+      this.settings[key] = randomSeed();
+      this.refresh();
+      actions.generate();
+    } }, 'roll').name(name);
   }
 
   private refresh(): void {
