@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from tress.synth.headgrid import HeadGrid, SmoothHeadGrid
-from tress.synth.relax import settle
+from tress.synth.relax import reaching_in, settle
 
 MARGIN = 0.001  # metres above the skin a point found inside is put (covers the grid's error)
 RAMP = 10.0  # a point 0.1 mm inside goes 1 mm out; shallower ones go 10x their depth out
@@ -29,14 +29,10 @@ def keep_out(strands: np.ndarray, grid: HeadGrid, *, margin: float = MARGIN, ram
     if not isinstance(grid, SmoothHeadGrid):
         grid = SmoothHeadGrid(grid.lo, grid.step, grid.values)
     out = np.array(strands, np.float32)  # a copy
-    n, p, _ = out.shape
-    # settle's own cull, on the float32 strands and all their points at once (a view, no copy):
-    # most strands never reach into the head and stay as they are, without a float64 copy. At
-    # 100,000 strands the copies of every point were most of the time.
-    near = grid.nearest(out.reshape(-1, 3)).reshape(n, p)[:, 1:] < grid.step
-    inside = np.zeros_like(near)
-    inside[near] = grid.distance(out[:, 1:][near]) < 0
-    rows = np.flatnonzero(inside.any(axis=1))
+    # settle's own cull, on the float32 strands: most strands never reach into the head and stay
+    # as they are, without a float64 copy. At 100,000 strands the copies of every point were
+    # most of the time.
+    rows = reaching_in(out, grid)
     if not len(rows):
         return out
     x = out[rows].astype(np.float64)  # (R, P, 3): settle works in place

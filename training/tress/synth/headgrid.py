@@ -85,24 +85,22 @@ class HeadGrid:
         values = np.frombuffer(data, "<f4").reshape(shape).astype(np.float32)
         return cls(np.asarray(spec["lo"], np.float64), float(spec["step"]), values)
 
-    def _interpolate(self, points, gradient: bool):
+    def _cell(self, points) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M, 3) points -> the corner of their cell (M, 3) int, their place in it (M, 3) float64
+        and how far past the grid they are (M,) float32 (0 inside it)."""
         shape = np.array(self.values.shape)
         g = (np.asarray(points, np.float32) - self.lo.astype(np.float32)) / np.float32(self.step)
         inside = np.clip(g, 0, shape - 1)
-        beyond = np.float32(self.step) * np.linalg.norm(g - inside, axis=1)  # (M,) past the grid
-        i = np.minimum(np.floor(inside), shape - 2).astype(np.int64)  # (M, 3) cell corner
-        fx, fy, fz = (inside - i).T  # (M,) each: position inside the cell
-        sy, sx = shape[2], shape[1] * shape[2]
-        base = (i[:, 0] * shape[1] + i[:, 1]) * shape[2] + i[:, 2]
-        v = self.values.ravel()
-        c = {(a, b, e): v[base + a * sx + b * sy + e]
-             for a in (0, 1) for b in (0, 1) for e in (0, 1)}  # the cell's 8 corner values
+        beyond = np.float32(self.step) * np.linalg.norm(g - inside, axis=1)
+        i = np.minimum(np.floor(inside), shape - 2).astype(np.int64)
+        return i, inside - i, beyond
+
+    def _interpolate(self, points, gradient: bool):
+        i, f, beyond = self._cell(points)
+        fx, fy, fz = f.T  # (M,) each
+        c = _corners(self.values, i)  # the cell's 8 corner values
         # Along z, then y, then x; the gradient differentiates the same trilinear form.
-        z00 = c[0, 0, 0] + fz * (c[0, 0, 1] - c[0, 0, 0])
-        z01 = c[0, 1, 0] + fz * (c[0, 1, 1] - c[0, 1, 0])
-        z10 = c[1, 0, 0] + fz * (c[1, 0, 1] - c[1, 0, 0])
-        z11 = c[1, 1, 0] + fz * (c[1, 1, 1] - c[1, 1, 0])
-        y0, y1 = z00 + fy * (z01 - z00), z10 + fy * (z11 - z10)
+        z00, z01, z10, z11, y0, y1 = _along_z_then_y(c, fy, fz)
         d = y0 + fx * (y1 - y0) + beyond
         if not gradient:
             return d, None
@@ -112,6 +110,21 @@ class HeadGrid:
         grad = np.column_stack([y1 - y0, (z01 - z00) + fx * ((z11 - z10) - (z01 - z00)),
                                 gz0 + fx * (gz1 - gz0)])
         return d, grad / np.float32(self.step)
+
+
+def _corners(table: np.ndarray, i: np.ndarray) -> dict:
+    """The 8 corners (a, b, e) of cells i (M, 3) of an (nx, ny, nz, ...) table."""
+    return {(a, b, e): table[i[:, 0] + a, i[:, 1] + b, i[:, 2] + e]
+            for a in (0, 1) for b in (0, 1) for e in (0, 1)}
+
+
+def _along_z_then_y(c: dict, fy: np.ndarray, fz: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The first two passes of the trilinear form: z00, z01, z10, z11 (along z), y0, y1 (along y)."""
+    z00 = c[0, 0, 0] + fz * (c[0, 0, 1] - c[0, 0, 0])
+    z01 = c[0, 1, 0] + fz * (c[0, 1, 1] - c[0, 1, 0])
+    z10 = c[1, 0, 0] + fz * (c[1, 0, 1] - c[1, 0, 0])
+    z11 = c[1, 1, 0] + fz * (c[1, 1, 1] - c[1, 1, 0])
+    return z00, z01, z10, z11, z00 + fy * (z01 - z00), z10 + fy * (z11 - z10)
 
 
 @dataclass(frozen=True)
@@ -132,20 +145,9 @@ class SmoothHeadGrid(HeadGrid):
 
     def distance_and_normal(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         d = self.distance(points)
-        shape = np.array(self.values.shape)
-        g = (np.asarray(points, np.float32) - self.lo.astype(np.float32)) / np.float32(self.step)
-        inside = np.clip(g, 0, shape - 1)
-        i = np.minimum(np.floor(inside), shape - 2).astype(np.int64)
-        f = inside - i  # (M, 3) float64
-        n = self.node_gradient
-        c = {(a, b, e): n[i[:, 0] + a, i[:, 1] + b, i[:, 2] + e]
-             for a in (0, 1) for b in (0, 1) for e in (0, 1)}  # (M, 3) corner gradients
-        fx, fy, fz = f[:, :1], f[:, 1:2], f[:, 2:]
-        z00 = c[0, 0, 0] + fz * (c[0, 0, 1] - c[0, 0, 0])
-        z01 = c[0, 1, 0] + fz * (c[0, 1, 1] - c[0, 1, 0])
-        z10 = c[1, 0, 0] + fz * (c[1, 0, 1] - c[1, 0, 0])
-        z11 = c[1, 1, 0] + fz * (c[1, 1, 1] - c[1, 1, 0])
-        y0, y1 = z00 + fy * (z01 - z00), z10 + fy * (z11 - z10)
+        i, f, _ = self._cell(points)
+        fx, fy, fz = f[:, :1], f[:, 1:2], f[:, 2:]  # (M, 1) each
+        *_, y0, y1 = _along_z_then_y(_corners(self.node_gradient, i), fy, fz)  # (M, 3) corner gradients
         grad = y0 + fx * (y1 - y0)  # (M, 3)
         length = np.sqrt(grad[:, 0] * grad[:, 0] + grad[:, 1] * grad[:, 1] + grad[:, 2] * grad[:, 2])
         return d, grad / np.maximum(length, 1e-12)[:, None]

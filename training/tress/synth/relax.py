@@ -44,6 +44,17 @@ def place(prev: np.ndarray, q: np.ndarray, rest: np.ndarray, grid: HeadGrid, cle
     return q
 
 
+def reaching_in(x: np.ndarray, grid: HeadGrid) -> np.ndarray:
+    """Indices of the (N, P, 3) strands with a point past the root inside the head. The
+    nearest-node distance culls every point farther than one grid cell first; it reads all the
+    points at once (a view of x, no copy) and drops the roots after."""
+    n, p, _ = x.shape
+    near = grid.nearest(x.reshape(-1, 3)).reshape(n, p)[:, 1:] < grid.step
+    inside = np.zeros(near.shape, bool)
+    inside[near] = grid.distance(x[:, 1:][near]) < 0
+    return np.flatnonzero(inside.any(axis=1))
+
+
 def settle(x: np.ndarray, grid: HeadGrid, rest: np.ndarray, *, margin: float = MARGIN,
            rounds: int = 2, ramp: float = 0.0) -> np.ndarray:
     """Take (N, P, 3) strands out of the head, keeping their segment lengths rest, (N,) one a
@@ -59,10 +70,7 @@ def settle(x: np.ndarray, grid: HeadGrid, rest: np.ndarray, *, margin: float = M
     rest = np.asarray(rest)
     rest = rest[:, None] if rest.ndim == 1 else rest  # (N, 1) or (N, P - 1)
     for _ in range(rounds):
-        near = grid.nearest(x[:, 1:].reshape(-1, 3)).reshape(len(x), -1) < grid.step
-        inside = np.zeros(near.shape, bool)
-        inside[near] = grid.distance(x[:, 1:][near]) < 0
-        rows = np.flatnonzero(inside.any(axis=1))
+        rows = reaching_in(x, grid)
         if not len(rows):
             break
         sub = x[rows]  # (R, P, 3): the strands with a point inside the head
