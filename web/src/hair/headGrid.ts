@@ -23,8 +23,7 @@ export class HeadGrid {
   readonly spec: HeadGridSpec;
   /** nx * ny * nz float32 signed distances, [x][y][z] row-major, negative inside. */
   readonly values: Float32Array;
-  /** nx * ny * nz * 3 float32 node gradients (numpy.gradient: central, one-sided on the faces). */
-  readonly gradient: Float32Array;
+  private nodeGradients: Float32Array | null = null;
 
   constructor(bytes: Uint8Array, spec: HeadGridSpec) {
     const [nx, ny, nz] = spec.shape;
@@ -39,7 +38,15 @@ export class HeadGrid {
     this.values = new Float32Array(nx * ny * nz);
     for (let k = 0; k < this.values.length; k++) this.values[k] = view.getFloat32(4 * k, true);
     this.spec = spec;
-    this.gradient = nodeGradient(this.values, spec.shape, spec.step);
+  }
+
+  /**
+   * nx * ny * nz * 3 float32 node gradients (numpy.gradient: central, one-sided on the faces),
+   * computed on the first normal asked for: the page's grid serves only opened files.
+   */
+  gradient(): Float32Array {
+    this.nodeGradients ??= nodeGradient(this.values, this.spec.shape, this.spec.step);
+    return this.nodeGradients;
   }
 
   /** Value of the node nearest to (x, y, z): one read, for culling far points. */
@@ -107,7 +114,7 @@ export class HeadGrid {
     const y0 = z00 + fy * (z01 - z00);
     const y1 = z10 + fy * (z11 - z10);
     if (normal !== undefined) {
-      const g = this.gradient;
+      const g = this.gradient();
       for (let a = 0; a < 3; a++) {
         const n000 = g[3 * base + a]; const n001 = g[3 * (base + 1) + a];
         const n010 = g[3 * (base + sy) + a]; const n011 = g[3 * (base + sy + 1) + a];
