@@ -125,7 +125,7 @@ def graphs(model: HairModel) -> list[Graph]:
     guide_uv, guide_root = t("guide_uv", ("B", "G", 2)), t("guide_root", ("B", "G", 3))
     dense_uv, dense_root = t("dense_uv", ("B", "N", 2)), t("dense_root", ("B", "N", 3))
     guide_features, dense_features = t("guide_features", ("B", "G", f)), t("dense_features", ("B", "N", f))
-    z, z_curl = t("z", ("B", c.latent)), t("z_curl", ("B", c.curl_latent))
+    z, z_curl = t("z", ("B", c.latent)), t("z_curl", ("B", c.curl_latent_size))
     return [
         Graph("guide_field", GuideField, (z,),
               (t("grid", grid), t("context", context), t("density", ("B", 2, c.grid, c.grid)))),
@@ -144,5 +144,5 @@ def graphs(model: HairModel) -> list[Graph]:
               (t("mu", ("B", c.latent)), t("logvar", ("B", c.latent)))),
         Graph("curl_encoder", CurlEncoder,
               (t("dense_high", ("B", "N", c.high_coeffs, 3)), dense_uv, dense_root, dense_features, z),
-              (t("curl_mu", ("B", c.curl_latent)), t("curl_logvar", ("B", c.curl_latent)))),
+              (t("curl_mu", ("B", c.curl_latent_size)), t("curl_logvar", ("B", c.curl_latent_size)))),
     ]

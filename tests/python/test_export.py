@@ -71,7 +71,7 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
         dense_roots = model.roots(t(gen.dense_uv), t(gen.dense_root))
         gf = model.guide_features(field, guide_roots)
         df = model.dense_features(field, dense_roots, t(gen.guide_uv), gf)
-        z_curl = t(sampler.latent(9, model.cfg.curl_latent, sampler.STREAM_CURL))
+        z_curl = t(sampler.latent(9, model.cfg.curl_latent_size, sampler.STREAM_CURL))
         high = model.curl_decode(z_curl, z, dense_roots, df)[0].numpy()
         low = model.curves(df)[0].numpy()
     assert np.abs(model.curves(gf)[0].detach().numpy() - gen.guide_low).max() <= TOLERANCE

@@ -95,7 +95,7 @@ def test_densifier_and_curl_vae_shapes(batch, model):
     roots = model.roots(batch["dense_uv"], batch["dense_root"])
     local, z = torch.randn(2, D, cfg.local_features), torch.randn(2, cfg.latent)
     mu, logvar = curls.encode(batch["dense_high"], roots, local, z)
-    assert mu.shape == logvar.shape == (2, cfg.curl_latent)
+    assert mu.shape == logvar.shape == (2, cfg.curl_latent_size)
     assert curls.decode(mu, z, roots, local).shape == (2, D, 32, 3)
 
 
@@ -105,7 +105,7 @@ def test_hair_model_forward_shapes_and_losses(batch, model):
     assert recon.guide_low.shape == (2, G, 16, 3) and recon.dense_low.shape == (2, D, 16, 3)
     assert recon.dense_high.shape == (2, D, 32, 3)
     assert recon.density.shape == (2, 2, SMALL.grid, SMALL.grid)
-    assert recon.mu.shape == (2, SMALL.latent) and recon.curl_mu.shape == (2, SMALL.curl_latent)
+    assert recon.mu.shape == (2, SMALL.latent) and recon.curl_mu.shape == (2, SMALL.curl_latent_size)
     terms = losses.floats()
     assert set(terms) == {"guide_curve", "guide_derivative", "guide_density", "guide_kl",
                           "dense_curve", "dense_derivative", "dense_density", "curl_l1", "curl_kl",

@@ -181,7 +181,7 @@ def _dataset_build(args):
 
 
 TRAIN_OPTIONS = ("config", "steps", "batch", "lr", "final_lr", "guides", "dense", "seed",
-                 "checkpoint_every", "log_every")
+                 "checkpoint_every", "log_every", "init")
 
 
 def _train(args):
@@ -480,6 +480,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--stop-at", type=int, metavar="STEP",
                    help="stop (with a checkpoint) at this step of the --steps schedule; "
                         "--resume goes on from there")
+    p.add_argument("--init", help="start from this checkpoint's weights (fine-tuning: matching "
+                   "parameters copied, new ones initialised, a fresh optimiser and schedule)")
     p.add_argument("--threads", type=int, help="torch CPU threads (default: torch's)")
     p.add_argument("--device", help="cpu, cuda, cuda:1 (default: the local GPU if any)")
 

@@ -65,7 +65,7 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
                            "high_cut": DEFAULT.high_cut, "low_points": cfg.low_points,
                            "high_coeffs": cfg.high_coeffs},
         "model": {"grid": cfg.grid, "curl_grid": cfg.curl_grid, "latent": cfg.latent,
-                  "curl_latent": cfg.curl_latent, "local_features": cfg.local_features,
+                  "curl_latent": cfg.curl_latent_size, "local_features": cfg.local_features,
                   "neighbours": cfg.neighbours, "guides": ckpt["train"]["guides"],
                   "min_guides": cfg.neighbours, "config": asdict(cfg)},
         "sampler": {"spec": "docs/sampler.md", "generator": "pcg32",

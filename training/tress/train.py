@@ -22,6 +22,7 @@ import math
 import os
 import signal
 import subprocess
+import sys
 import time
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
@@ -60,6 +61,9 @@ class TrainConfig:
     seed: int = 0  # model initialisation, data order, draws, reparameterisation
     checkpoint_every: int = 500  # steps between checkpoints (and validation, plot)
     log_every: int = 10  # steps between log lines
+    init: str = ""  # a checkpoint to start from (fine-tuning): its weights of the same name and
+    #   shape are copied in, parts it lacks (a changed module) keep their seeded initialisation;
+    #   the optimiser and the schedule start fresh. "" starts from scratch.
 
     def __post_init__(self) -> None:
         get_config(self.config)
@@ -182,6 +186,8 @@ class Trainer:
         self.step, self.seconds, self.saved_step = 0, 0.0, None
         if ckpt is not None:
             self._restore(ckpt)
+        elif self.cfg.init:
+            self.initialise(self.cfg.init)
         self._stop = False
 
     # -- data: a pure function of (seed, step)
@@ -304,6 +310,18 @@ class Trainer:
         self.saved_step = self.step
         if self.dist.world > 1:
             torch.distributed.barrier()
+
+    def initialise(self, path) -> list[str]:
+        """Copy a checkpoint's weights of matching name and shape into the model; returns the
+        names left at their initialisation (also printed, so a fine-tune says what is new)."""
+        source = load_checkpoint(path, self.dist.device)["model"]
+        own = self.model.state_dict()
+        fresh = [k for k, v in own.items() if k not in source or source[k].shape != v.shape]
+        own.update({k: v for k, v in source.items() if k in own and k not in fresh})
+        self.model.load_state_dict(own)
+        if self.dist.main and fresh:
+            print(f"initialised from {path}; new: {', '.join(fresh)}", file=sys.stderr)
+        return fresh
 
     def _restore(self, ckpt: dict) -> None:
         if TrainConfig(**ckpt["train"]).config != self.cfg.config:

@@ -35,6 +35,9 @@ class ModelConfig:
     neighbours: int = 8  # nearest guides in uv a query gathers
     message_width: int = 32  # hidden width of the two-layer message MLP
     distance_eps: float = 1e-6  # uv distance added before 1/d: a query on a guide gets ~all weight
+    neighbour_attention: bool = False  # learned logits added to log(1/d) before normalising the
+    #   weights (softmax), so a query can pick its own clump's guide instead of blending across
+    #   clumps; False is the paper's fixed inverse-distance weights (docs/model.md)
 
     # -- curl VAE (section 3.3): the guide VAE's architecture on l~^H, conditioned
     curl_grid: int = 64
@@ -42,6 +45,9 @@ class ModelConfig:
     curl_point_widths: tuple[int, ...] = (32, 32, 64, 128)
     curl_latent: int = 256  # the paper gives no size; curl detail is mostly local (carried by the
     #   dense strands' features), so a latent a quarter of the guide latent's is ample
+    curl_spatial: int = 0  # cells per side of a spatial curl latent next to the global one (0: none,
+    #   the paper's): a curl's phase is drawn per clump, which no global vector can carry
+    curl_spatial_channels: int = 2  # latent channels per cell (a phase needs two)
 
     # -- units: the networks see numbers of order 1, inputs and outputs stay in metres
     low_scale: float = 10.0  # low curves in decimetres (std ~0.07 m in the synthetic set -> ~0.7)
@@ -64,8 +70,17 @@ class ModelConfig:
         widths = (self.strand_channels, self.strand_code, self.curl_channels, self.curl_code,
                   self.message_width, *self.conv_widths, *self.point_widths,
                   *self.curl_conv_widths, *self.curl_point_widths)
+        if self.curl_spatial and (self.curl_grid % self.curl_spatial
+                                  or (self.curl_grid // self.curl_spatial) & (self.curl_grid // self.curl_spatial - 1)):
+            raise ValueError(f"curl_spatial={self.curl_spatial} must divide curl_grid={self.curl_grid} "
+                             "by a power of two")
         if any(w % GROUPS for w in widths):
             raise ValueError(f"Every width must be a multiple of {GROUPS} (GroupNorm groups)")
+
+    @property
+    def curl_latent_size(self) -> int:
+        """Length of z_curl: the global curl latent, then the spatial one (C, S, S) flattened."""
+        return self.curl_latent + self.curl_spatial_channels * self.curl_spatial ** 2
 
     @property
     def local_features(self) -> int:
@@ -79,9 +94,16 @@ PAPER = ModelConfig()
 # model's compute and parameters); 2 x 2 x 64 = 256 latent. Codecs, point branches and the
 # message MLP keep the paper's widths: they are cheap, and point-wise GroupNorm needs at least
 # 4 channels a group to keep the features' shape.
+#
+# Two departures from the paper, both measured on our data (docs/model.md): learned neighbour
+# attention in densification (our clumped hair is ill served by blending neighbours), and a
+# 16 x 16 x 2 spatial curl latent beside the global one, with a KL weight small enough that
+# encoding a phase per clump pays (at 1e-4 the curl latent collapsed to the prior: curl KL 0.0007
+# nats, curl MAE equal to predicting zero).
 SMALL = ModelConfig(
     grid=32, conv_widths=(16, 32, 64, 64), latent=256,
     curl_grid=32, curl_conv_widths=(16, 32, 64, 64), curl_latent=64,
+    neighbour_attention=True, curl_spatial=16, curl_spatial_channels=2, curl_kl_weight=1e-6,
 )
 
 # The paper's Table 2 baseline: strands on the scalp uv grid, 2D convolutions only. `small` with

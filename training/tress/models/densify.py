@@ -7,7 +7,12 @@ message-passing step,
     w_j = (1 / (|r_j - r_i| + eps)) / sum_j' (1 / (|r_j' - r_i| + eps)),
 
 with a two-layer MLP. Next to the bilinear grid feature at r_i this is the query's local feature,
-which the guide VAE's strand decoder turns into a curve. Each query is computed on its own, so
+which the guide VAE's strand decoder turns into a curve.
+
+With attention (ModelConfig.neighbour_attention) the weights are a softmax over the neighbours
+of log(1 / (|r_j - r_i| + eps)) + s_j, s_j a second two-layer MLP of the message's inputs whose
+last layer starts at zero: it starts as the paper's inverse-distance weights and can learn to
+give a query to one guide (its clump's) instead of averaging across a clump boundary. Each query is computed on its own, so
 any number of strands at any density. Also here: the nearest-guide copy baseline (Table 3).
 """
 from __future__ import annotations
@@ -40,20 +45,29 @@ def _gather(values: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
 class Densifier(nn.Module):
     """(query uv, guide uv, guide point features) -> query point features (B, Q, C_p)."""
 
-    def __init__(self, point_features: int, width: int, neighbours: int, eps: float) -> None:
+    def __init__(self, point_features: int, width: int, neighbours: int, eps: float,
+                 attention: bool = False) -> None:
         super().__init__()
         self.neighbours, self.eps = neighbours, eps
         self.message = MLP([2 + 2 + point_features, width, point_features])
+        self.score = MLP([2 + 2 + point_features, width, 1]) if attention else None
+        if self.score is not None:
+            last = self.score.layers[-1]
+            nn.init.zeros_(last.weight), nn.init.zeros_(last.bias)
 
     def forward(self, query_uv: torch.Tensor, guide_uv: torch.Tensor,
                 guide_points: torch.Tensor) -> torch.Tensor:
         dist, near = nearest_guides(query_uv, guide_uv, self.neighbours)  # (B, Q, K)
         h = _gather(guide_points, near)  # (B, Q, K, C_p)
         offset = _gather(guide_uv, near) - query_uv[:, :, None]  # (B, Q, K, 2), r_j - r_i
-        inverse = 1.0 / (dist + self.eps)
-        w = inverse / inverse.sum(-1, keepdim=True)  # (B, Q, K)
         r_i = query_uv[:, :, None].expand_as(offset)
-        messages = self.message(torch.cat([r_i, offset, h], -1)) + h  # (B, Q, K, C_p)
+        inputs = torch.cat([r_i, offset, h], -1)  # (B, Q, K, 4 + C_p)
+        if self.score is None:
+            inverse = 1.0 / (dist + self.eps)
+            w = inverse / inverse.sum(-1, keepdim=True)  # (B, Q, K)
+        else:
+            w = (self.score(inputs)[..., 0] - (dist + self.eps).log()).softmax(-1)  # (B, Q, K)
+        messages = self.message(inputs) + h  # (B, Q, K, C_p)
         return (w[..., None] * messages).sum(2) / near.shape[-1]
 
 

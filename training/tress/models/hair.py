@@ -61,8 +61,8 @@ class HairModel(nn.Module):
         # The grid baseline has no point features to pass along: its dense strands are decoded
         # from the grid feature at their roots alone.
         self.densifier = Densifier(self.cfg.point_widths[0], self.cfg.message_width,
-                                   self.cfg.neighbours, self.cfg.distance_eps
-                                   ) if self.cfg.point_widths else None
+                                   self.cfg.neighbours, self.cfg.distance_eps,
+                                   self.cfg.neighbour_attention) if self.cfg.point_widths else None
         self.curls = CurlVAE(self.cfg)
         self.register_buffer("root_centre", torch.tensor(self.cfg.root_centre), persistent=False)
 

@@ -104,7 +104,7 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
     guide_features = model.guide_features(field, guide_roots)
     dense_features = model.dense_features(field, dense_roots, guide_uv, guide_features)
     if z_curl is None:
-        z_curl = torch.randn(z.shape[0], model.cfg.curl_latent, generator=generator, device=z.device)
+        z_curl = torch.randn(z.shape[0], model.cfg.curl_latent_size, generator=generator, device=z.device)
     dense_high = model.curl_decode(z_curl, z, dense_roots, dense_features)
     return Generated(guide_uv, guide_root, model.curves(guide_features), dense_uv, dense_root,
                      model.curves(dense_features), dense_high)
