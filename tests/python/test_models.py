@@ -99,6 +99,41 @@ def test_densifier_and_curl_vae_shapes(batch, model):
     assert curls.decode(mu, z, roots, local).shape == (2, D, 32, 3)
 
 
+def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
+    cfg = SMALL
+    torch.manual_seed(0)
+    paper = Densifier(cfg.point_widths[0], cfg.message_width, cfg.neighbours, cfg.distance_eps)
+    learned = Densifier(cfg.point_widths[0], cfg.message_width, cfg.neighbours, cfg.distance_eps,
+                        attention=True)
+    learned.message.load_state_dict(paper.message.state_dict())
+    points = torch.randn(2, G, cfg.point_widths[0])
+    a = paper(batch["dense_uv"], batch["guide_uv"], points)
+    b = learned(batch["dense_uv"], batch["guide_uv"], points)
+    torch.testing.assert_close(b, a, rtol=1e-5, atol=1e-6)
+    # Starting at zero does not stall it: the scores' last layer gets a gradient.
+    (b ** 2).sum().backward()
+    assert learned.score.layers[-1].weight.grad.abs().sum() > 0
+
+
+def test_spatial_curl_latent_is_local(batch, model):
+    """A cell of the spatial curl latent changes the curls of strands rooted near it only: the
+    latent carries per-clump detail (a curl's phase) that the global latent cannot."""
+    cfg = SMALL
+    assert cfg.curl_latent_size == cfg.curl_latent + cfg.curl_spatial_channels * cfg.curl_spatial ** 2
+    curls: CurlVAE = model.curls
+    s = cfg.curl_spatial
+    uv = torch.tensor([[[0.5 / s + 7 / s, 0.5 / s + 7 / s], [0.9, 0.1]]])  # in cell (7, 7); far
+    roots = model.roots(uv, torch.zeros(1, 2, 3))
+    local, z = torch.randn(1, 2, cfg.local_features), torch.randn(1, cfg.latent)
+    z_curl = torch.randn(1, cfg.curl_latent_size)
+    moved = z_curl.clone()
+    moved[0, cfg.curl_latent + 7 * s + 7] += 3.0  # channel 0, row 7, column 7
+    with torch.no_grad():
+        a, b = curls.decode(z_curl, z, roots, local), curls.decode(moved, z, roots, local)
+    assert not torch.allclose(a[0, 0], b[0, 0])
+    assert torch.equal(a[0, 1], b[0, 1])
+
+
 def test_hair_model_forward_shapes_and_losses(batch, model):
     out = model(batch)
     recon, losses = out.recon, out.losses

@@ -26,6 +26,9 @@ from tress.models.layers import resolution_stack, scatter_mean
 from tress.models.strand import StrandDecoder, StrandEncoder
 
 
+LOGVAR_START = -6.0  # initial log-variance of the spatial curl posterior
+
+
 class SpatialLatent(nn.Module):
     """A (C, S, S) latent over the scalp uv. Posterior: the curl codes scattered on the curl grid,
     halved down to S x S, a 1x1 conv to mean and log-variance per cell. Decoding: bilinear
@@ -39,6 +42,12 @@ class SpatialLatent(nn.Module):
         halvings = int(math.log2(grid // cells))
         self.down = resolution_stack(2, code + 1, [width] * halvings, "down")  # + occupancy
         self.head = nn.Conv2d(width if halvings else code + 1, 2 * channels, 1)
+        # The posterior starts nearly deterministic (sigma ~0.05): with the prior's sigma = 1 the
+        # decoder first meets the latent as noise, learns to ignore it, and it never carries a
+        # phase (measured: curl KL ~1 nat of 512 dims after 2,000 steps, curl MAE unchanged).
+        with torch.no_grad():
+            self.head.weight[channels:].zero_()
+            self.head.bias[channels:].fill_(LOGVAR_START)
         self.project = nn.Conv2d(channels, out_channels, 1)
 
     def encode(self, codes: torch.Tensor, uv: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
