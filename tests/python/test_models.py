@@ -221,6 +221,13 @@ def test_kl_is_zero_at_the_prior_and_positive_elsewhere():
     zeros = torch.zeros(3, 16)
     assert kl_divergence(zeros, zeros) == 0
     assert kl_divergence(zeros + 0.5, zeros) > 0 and kl_divergence(zeros, zeros - 1) > 0
+    # Free bits: a dimension below the floor counts as the floor and gets no gradient.
+    mu = torch.zeros_like(zeros).requires_grad_()
+    floored = kl_divergence(mu + 0.1, zeros, free_bits=1.0)
+    assert floored.item() == pytest.approx(zeros.shape[-1])
+    floored.backward()
+    assert mu.grad.abs().sum() == 0
+    assert kl_divergence(zeros + 3.0, zeros, free_bits=1.0) == pytest.approx(kl_divergence(zeros + 3.0, zeros))
 
 
 def test_density_loss_is_zero_for_the_true_histogram(batch):

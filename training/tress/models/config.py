@@ -58,6 +58,8 @@ class ModelConfig:
     # -- loss weights (appendix D; KL weights are ours, see docs/model.md)
     kl_weight: float = 1e-4  # on the guide KL, summed over the latent, mean over the batch
     curl_kl_weight: float = 1e-4  # the same for the curl latent
+    curl_free_bits: float = 0.0  # nats per curl-latent dimension the KL does not pull on
+    #   (losses.kl_divergence); 0: none, the plain KL
     dense_weight: float = 0.1  # "a discounting weight of 0.1" on the densification terms
     density_weight: float = 1.0  # on both root-density terms (the dense one also x dense_weight)
 
@@ -97,13 +99,14 @@ PAPER = ModelConfig()
 #
 # Two departures from the paper, both measured on our data (docs/model.md): learned neighbour
 # attention in densification (our clumped hair is ill served by blending neighbours), and a
-# 16 x 16 x 2 spatial curl latent beside the global one, with a KL weight small enough that
-# encoding a phase per clump pays (at 1e-4 the curl latent collapsed to the prior: curl KL 0.0007
-# nats, curl MAE equal to predicting zero).
+# 16 x 16 x 2 spatial curl latent beside the global one, with one free nat per dimension and a
+# tenth of the KL weight, so encoding a phase per clump pays (with the plain KL at 1e-4, and even
+# at 1e-6, the curl latent collapsed to the prior: curl MAE equal to predicting zero).
 SMALL = ModelConfig(
     grid=32, conv_widths=(16, 32, 64, 64), latent=256,
     curl_grid=32, curl_conv_widths=(16, 32, 64, 64), curl_latent=64,
-    neighbour_attention=True, curl_spatial=16, curl_spatial_channels=2, curl_kl_weight=1e-6,
+    neighbour_attention=True, curl_spatial=16, curl_spatial_channels=2, curl_kl_weight=1e-5,
+    curl_free_bits=1.0,
 )
 
 # The paper's Table 2 baseline: strands on the scalp uv grid, 2D convolutions only. `small` with

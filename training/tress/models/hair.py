@@ -151,7 +151,7 @@ class HairModel(nn.Module):
             dense_curve=dense_curve, dense_derivative=dense_derivative,
             dense_density=density_loss(density[:, 1], batch["dense_uv"]),
             curl_l1=(dense_high * t - batch["dense_high"] * t).abs().mean(),
-            curl_kl=kl_divergence(curl_mu, curl_logvar),
+            curl_kl=kl_divergence(curl_mu, curl_logvar, cfg.curl_free_bits),
         )
         losses = weighted_total(terms, kl_weight=cfg.kl_weight, curl_kl_weight=cfg.curl_kl_weight,
                                 dense_weight=cfg.dense_weight, density_weight=cfg.density_weight)

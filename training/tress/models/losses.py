@@ -40,9 +40,16 @@ def density_loss(logits: torch.Tensor, uv: torch.Tensor) -> torch.Tensor:
     return (torch.special.xlogy(p, p) - p * log_q).sum(-1).mean()
 
 
-def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
-    """KL(N(mu, exp(logvar)) || N(0, I)) of (B, Z) posteriors: summed over Z, mean over B."""
-    return (-0.5 * (1 + logvar - mu ** 2 - logvar.exp()).sum(-1)).mean()
+def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor, free_bits: float = 0.0) -> torch.Tensor:
+    """KL(N(mu, exp(logvar)) || N(0, I)) of (B, Z) posteriors: mean over B, summed over Z.
+
+    free_bits: nats per dimension (batch mean) below which a dimension's KL is held at that
+    floor, with no gradient ("free bits", Kingma et al. 2016): Adam scales even a tiny KL weight's
+    gradient up to full steps, so without a floor a latent the decoder does not use yet is pushed
+    back to the prior before it can be.
+    """
+    per_dim = (-0.5 * (1 + logvar - mu ** 2 - logvar.exp())).mean(0)  # (Z,)
+    return per_dim.clamp(min=free_bits).sum() if free_bits else per_dim.sum()
 
 
 @dataclass
