@@ -135,6 +135,12 @@ def test_init_copies_matching_weights_and_keeps_new_parts_fresh(tiny_dataset, tm
     assert all(torch.equal(mine[k], v) for k, v in trimmed.items())
     assert not all(torch.equal(mine[k], old[k]) for k in fresh)  # seed 1's initialisation
     assert tuned.step == 0
+    # init_fresh: a module retrained from scratch though the checkpoint has it.
+    again = Trainer(tiny_dataset, tmp_path / "again", replace(QUICK, seed=1, init=str(tmp_path / "old.pt"),
+                                                              init_fresh="curls"), progress=False)
+    fresh = again.initialise(tmp_path / "old.pt")
+    assert {k for k in trimmed if k.startswith("curls.")} <= set(fresh)
+    assert not any(k.startswith("guides.") for k in fresh)
 
 
 def test_learning_rate_decays_exponentially_to_the_final_rate():

@@ -181,7 +181,7 @@ def _dataset_build(args):
 
 
 TRAIN_OPTIONS = ("config", "steps", "batch", "lr", "final_lr", "guides", "dense", "seed",
-                 "checkpoint_every", "log_every", "init")
+                 "checkpoint_every", "log_every", "init", "init_fresh")
 
 
 def _train(args):
@@ -482,6 +482,8 @@ def _parser() -> argparse.ArgumentParser:
                         "--resume goes on from there")
     p.add_argument("--init", help="start from this checkpoint's weights (fine-tuning: matching "
                    "parameters copied, new ones initialised, a fresh optimiser and schedule)")
+    p.add_argument("--init-fresh", metavar="MODULES",
+                   help="with --init: modules that start from scratch anyway, e.g. curls")
     p.add_argument("--threads", type=int, help="torch CPU threads (default: torch's)")
     p.add_argument("--device", help="cpu, cuda, cuda:1 (default: the local GPU if any)")
 

@@ -64,6 +64,8 @@ class TrainConfig:
     init: str = ""  # a checkpoint to start from (fine-tuning): its weights of the same name and
     #   shape are copied in, parts it lacks (a changed module) keep their seeded initialisation;
     #   the optimiser and the schedule start fresh. "" starts from scratch.
+    init_fresh: str = ""  # with init: comma-separated modules (e.g. "curls") that keep their seeded
+    #   initialisation all the same, to retrain a part from scratch while the rest fine-tunes
 
     def __post_init__(self) -> None:
         get_config(self.config)
@@ -316,7 +318,9 @@ class Trainer:
         names left at their initialisation (also printed, so a fine-tune says what is new)."""
         source = load_checkpoint(path, self.dist.device)["model"]
         own = self.model.state_dict()
-        fresh = [k for k, v in own.items() if k not in source or source[k].shape != v.shape]
+        prefixes = tuple(f"{m.strip()}." for m in self.cfg.init_fresh.split(",") if m.strip())
+        fresh = [k for k, v in own.items() if k not in source or source[k].shape != v.shape
+                 or k.startswith(prefixes)]
         own.update({k: v for k, v in source.items() if k in own and k not in fresh})
         self.model.load_state_dict(own)
         if self.dist.main and fresh:
