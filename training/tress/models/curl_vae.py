@@ -42,9 +42,11 @@ class SpatialLatent(nn.Module):
         halvings = int(math.log2(grid // cells))
         self.down = resolution_stack(2, code + 1, [width] * halvings, "down")  # + occupancy
         self.head = nn.Conv2d(width if halvings else code + 1, 2 * channels, 1)
-        # The posterior starts nearly deterministic (sigma ~0.05): with the prior's sigma = 1 the
-        # decoder first meets the latent as noise, learns to ignore it, and it never carries a
-        # phase (measured: curl KL ~1 nat of 512 dims after 2,000 steps, curl MAE unchanged).
+        # The posterior starts nearly deterministic (sigma ~0.05), so the decoder does not first
+        # meet the latent as prior-sized noise (from sigma = 1 the curl KL was ~1 nat of 512
+        # dims after 2,000 steps). Not enough on its own: without free bits the KL still pushed
+        # it back to the prior, and even with them the decoder of the shipped model ignores it
+        # (docs/model-card.md, "No curls").
         with torch.no_grad():
             self.head.weight[channels:].zero_()
             self.head.bias[channels:].fill_(LOGVAR_START)

@@ -12,8 +12,10 @@ which the guide VAE's strand decoder turns into a curve.
 With attention (ModelConfig.neighbour_attention) the weights are a softmax over the neighbours
 of log(1 / (|r_j - r_i| + eps)) + s_j, s_j a second two-layer MLP of the message's inputs whose
 last layer starts at zero: it starts as the paper's inverse-distance weights and can learn to
-give a query to one guide (its clump's) instead of averaging across a clump boundary. Each query is computed on its own, so
-any number of strands at any density. Also here: the nearest-guide copy baseline (Table 3).
+give a query to one guide (its clump's) instead of averaging across a clump boundary.
+
+Each query is computed on its own, so any number of strands at any density. Also here: the
+nearest-guide copy baseline (Table 3).
 """
 from __future__ import annotations
 
