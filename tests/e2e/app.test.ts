@@ -3,9 +3,10 @@
 // links. One browser and one page for the file, in order: each test starts from the hairstyle the
 // one before left on screen and says what it needs of it.
 import { execFileSync } from 'node:child_process';
-import { existsSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, inject, test } from 'vitest';
+import { recipeToJson, type Recipe } from '../../web/src/hair/recipe';
 import { strandCount } from '../../web/src/io/hairstyle';
 import {
   decodePng, download, launchBrowser, luminance, meanDifference, newPage, nextFrames, pageStatus, waitForHairstyle,
@@ -173,6 +174,32 @@ describe('the app on WASM', () => {
     // Both readers give the file's float32 values.
     expect(out.root).toEqual([...h.points.subarray(0, 3)]);
     expect(out.tip).toEqual([...h.points.subarray(h.points.length - 3)]);
+  });
+
+  test("the page's recipe equals `tress generate --recipe` within docs/generation.md's bound", async () => {
+    if (!existsSync(PYTHON)) throw new Error(`${PYTHON} is missing: \`make venv\` (make test-e2e does it) makes it`);
+    const status = await pageStatus(page);
+    const mine = parse('page.hair', (await saveHair('recipe-page.hair')).bytes);
+    const recipe = keep('page.recipe.json', new TextEncoder().encode(JSON.stringify(recipeToJson(status.recipe as Recipe))));
+    const theirs = keep('recipe-python.hair', new Uint8Array());
+    execFileSync('.venv/bin/tress', ['generate', '--recipe', recipe, '--out', theirs], { encoding: 'utf8' });
+    const python = parse('python.hair', new Uint8Array(readFileSync(theirs)));
+    // Roots exactly (the sampler and the UV table are bit-exact); curves within the graphs'
+    // float32 differences (onnxruntime-web's WASM kernels against native ones) for the strands
+    // keep-out leaves alone, and within 2 mm for the few it re-places, whose walk along the skin
+    // magnifies them (docs/generation.md, "What a recipe reproduces").
+    expect(python.offsets).toEqual(mine.offsets);
+    const differences: number[] = [];
+    for (let s = 0; s + 1 < mine.offsets.length; s++) {
+      const root = 3 * mine.offsets[s];
+      expect([...mine.points.subarray(root, root + 3)], `root of strand ${s}`).toEqual([...python.points.subarray(root, root + 3)]);
+      let max = 0;
+      for (let q = root; q < 3 * mine.offsets[s + 1]; q++) max = Math.max(max, Math.abs(mine.points[q] - python.points[q]));
+      differences.push(max);
+    }
+    differences.sort((a, b) => a - b);
+    expect(differences[Math.floor(0.9 * differences.length)], '90th percentile strand').toBeLessThanOrEqual(1e-5);
+    expect(differences[differences.length - 1], 'worst strand').toBeLessThanOrEqual(2e-3);
   });
 
   test('a share link opened in a new page draws identical positions', async () => {

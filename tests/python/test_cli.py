@@ -56,10 +56,14 @@ def test_bench_spectrum_table_and_plot(tmp_path, capsys):
     report = _json(capsys, ["bench", "spectrum", str(FIXTURES / "hairutil" / "Curly_100.ply"),
                             "--plot", str(plot)])
     assert report["cuts"] == [4, 6, 8, 10, 12, 16, 20, 32]
-    errors = report["mean_point_error_m"]
+    errors = report["mean_point_error"]
     assert set(errors) == {"dct-derivative", "dct-position", "dft-derivative", "dft-position"}
     assert np.all(np.diff(errors["dct-derivative"]) < 0)  # more coefficients, less error
     assert plot.stat().st_size > 10_000
+    assert report["unit"] == "file units"  # a scan in millimetres, in its own frame
+    canonical = tmp_path / "canonical.hair"
+    formats.write(canonical, sample_hairstyle(200, seed=1))
+    assert _json(capsys, ["bench", "spectrum", str(canonical)])["unit"] == "m"
 
 
 def test_bad_input_fails_with_a_message_and_no_output(tmp_path, capsys):

@@ -30,7 +30,7 @@ def _hairstyle(seed: int = 0, n: int = 12, extras: bool = True) -> Hairstyle:
     points = rng.normal(size=(counts.sum(), 3)).astype(np.float32) * np.float32(0.1)
     more = dict(root_uv=rng.random((n, 2)), guide=rng.random(n) < 0.3,
                 width=rng.random(n) * 1e-4 + 1e-5) if extras else {}
-    return Hairstyle.from_counts(points, counts, drop_single=False, **more)
+    return Hairstyle.from_counts(points, counts, drop_empty=False, **more)
 
 
 def _raises(path: Path, **options) -> FormatError:
@@ -236,13 +236,18 @@ def test_data_drops_single_point_strands(tmp_path):
     np.testing.assert_array_equal(hairstyle.strand(1), np.eye(3)[:2] * 2)
 
 
-def test_zero_length_strand_is_named(tmp_path):
-    strands = [np.eye(3), np.ones((4, 3))]
-    error = _raises(_write(tmp_path / "flat.data", _data_file(strands)))
-    assert error.offset == 4 + 4 + 36 and "strand 1 has zero length" in error.reason
+def test_zero_length_strands_are_dropped_and_counted(tmp_path):
+    # Root-only strands of USC-HairSalon-derived files: all points equal, as single-point ones.
+    strands = [np.eye(3), np.ones((4, 3)), np.zeros((1, 3)), np.eye(3)[:2] * 2]
+    hairstyle = formats.read(_write(tmp_path / "flat.data", _data_file(strands)))
+    assert hairstyle.dropped == 2 and hairstyle.counts.tolist() == [3, 2]
+    np.testing.assert_array_equal(hairstyle.strand(1), np.eye(3)[:2] * 2)
     obj = b"v 0 0 0\nv 1 0 0\nv 5 5 5\nl 1 2\nl 3 3\n"
-    error = _raises(_write(tmp_path / "flat.obj", obj))
-    assert (error.offset, error.unit) == (5, "line") and "strand 1" in error.reason
+    hairstyle = formats.read(_write(tmp_path / "flat.obj", obj))
+    assert (hairstyle.n_strands, hairstyle.dropped) == (1, 1)
+    error = _raises(_write(tmp_path / "none.data", _data_file([np.ones((4, 3)), np.zeros((1, 3))])))
+    assert error.offset is None and error.reason == ("no strands of nonzero length (2 strands in "
+                                                     "the file, 2 of them single-point or zero-length)")
 
 
 def test_hair_with_all_five_arrays(tmp_path):

@@ -10,6 +10,16 @@ from tress_export.vectors import decode
 
 VECTORS = Path(__file__).resolve().parents[1] / "vectors"
 
+# onnxruntime's float32 kernels (MLAS) pick SIMD paths by CPU, so graph outputs are promised only
+# to a bound relative to each output's scale (docs/generation.md, "What a recipe reproduces").
+# Measured: the vectors written on an Intel Xeon, run on an AMD EPYC, differ by at most 7.3e-7 x
+# max|output| (the conv grids; the MLP outputs were bit-equal), so 1e-5 leaves a 14x margin.
+GRAPH_RELATIVE = 1e-5
+# Strands keep-out leaves alone differ as the graphs do (measured Xeon vs EPYC: 1.2e-7 m); the
+# few it re-places walk along the skin and magnify that, to 1.1 mm between the page's WASM
+# kernels and native ones (tests/e2e/app.test.ts), so 2 mm bounds every strand.
+STRANDS_ATOL = 2e-3
+
 
 def test_the_shipped_package_verifies_and_fits_the_budget():
     package = ModelPackage(default_models_dir())  # checks every sha256
@@ -25,6 +35,12 @@ def test_golden_vectors_belong_to_the_shipped_models_and_reproduce():
     for name, graph in golden["graphs"].items():
         outputs = package.run(name, **{k: decode(v) for k, v in graph["inputs"].items()})
         for key, entry in graph["outputs"].items():
-            np.testing.assert_allclose(outputs[key], decode(entry), atol=1e-6, err_msg=f"{name}.{key}")
+            expected = decode(entry)
+            np.testing.assert_allclose(outputs[key], expected, rtol=0,
+                                       atol=GRAPH_RELATIVE * np.abs(expected).max(), err_msg=f"{name}.{key}")
     gen = generate(package, Recipe.from_json(golden["recipe"]))
-    np.testing.assert_allclose(gen.strands, decode(golden["strands"]), atol=1e-6)
+    # Roots are exact: the sampler is, and a cell boundary within rounding of a root's target
+    # is a one-in-millions event (docs/generation.md).
+    np.testing.assert_array_equal(gen.guide_uv, decode(golden["guide_uv"]))
+    np.testing.assert_array_equal(gen.dense_uv, decode(golden["dense_uv"]))
+    np.testing.assert_allclose(gen.strands, decode(golden["strands"]), rtol=0, atol=STRANDS_ATOL)

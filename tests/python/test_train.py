@@ -143,6 +143,18 @@ def test_init_copies_matching_weights_and_keeps_new_parts_fresh(tiny_dataset, tm
     assert not any(k.startswith("guides.") for k in fresh)
 
 
+def test_train_only_moves_the_named_module_and_freezes_the_rest(tiny_dataset, tmp_path):
+    trainer = Trainer(tiny_dataset, tmp_path, replace(QUICK, train_only="curls"), progress=False)
+    before = _weights(trainer)
+    trainer.train_step(trainer.batch(0))
+    after = trainer.model.state_dict()
+    moved = {k.split(".")[0] for k in before if not torch.equal(before[k], after[k])}
+    assert moved == {"curls"}
+    assert not any(p.requires_grad for p in trainer.model.guides.parameters())
+    with pytest.raises(TrainingError, match=r"train_only names \['hair'\], not modules"):
+        Trainer(tiny_dataset, tmp_path / "bad", replace(QUICK, train_only="curls, hair"), progress=False)
+
+
 def test_learning_rate_decays_exponentially_to_the_final_rate():
     cfg = TrainConfig(steps=101)
     assert cfg.lr_at(0) == pytest.approx(3e-4)

@@ -407,7 +407,6 @@ describe('malformed files', () => {
       ['v 0 0 0\nv 1 inf 0\nl 1 2\n', 'line 2: coordinate inf (axis y) is not a finite float32'],
       ['v 0 0 0\nv 1 1e39 0\nl 1 2\n', 'line 2: coordinate 1e+39 (axis y) is not a finite float32'],
       ['v 0 0 0\nv 1 0 0\n', 'line 3: no `l` line elements by the end of the file: not an OBJ polyline file'],
-      ['v 0 0 0\nv 1 0 0\nv 5 5 5\nl 1 2\nl 3 3\n', 'line 5: strand 1 has zero length (its 2 points coincide)'],
       ['v 0 0 0\nv 1\t0 0\x85\nl 1 2\nl 2 99\n', 'line 4: vertex index 99 but the file has 2 vertices'],
       // A BOM is kept, as Python's utf-8 decoding keeps it, so the first `v` is not one.
       ['\ufeffv 0 0 0\nv 1 0 0\nl 1 2\n', 'line 3: vertex index 2 but the file has 1 vertices'],
@@ -443,11 +442,14 @@ describe('malformed files', () => {
     const roots = readHairstyle('roots.data', dataFile([eye, [[0, 0, 0]], [], [[2, 0, 0], [0, 2, 0]]]));
     expect([roots.dropped, Array.from(roots.offsets)]).toEqual([2, [0, 3, 5]]);
     expect(Array.from(roots.points.subarray(9))).toEqual([2, 0, 0, 0, 2, 0]);
-    expect(readError('flat.data', dataFile([eye, [[1, 1, 1], [1, 1, 1], [1, 1, 1], [1, 1, 1]]])).message)
-      .toBe('flat.data: byte 44: strand 1 has zero length (its 4 points coincide)');
-    const single = readError('single.data', dataFile([[[1, 0, 0]], [[1, 0, 0]]]));
+    // Root-only strands (all points equal) are dropped and counted as single-point ones are.
+    const flat = readHairstyle('flat.data', dataFile([eye, [[1, 1, 1], [1, 1, 1], [1, 1, 1], [1, 1, 1]], [[2, 0, 0], [0, 2, 0]]]));
+    expect([flat.dropped, Array.from(flat.offsets)]).toEqual([1, [0, 3, 5]]);
+    const obj = readHairstyle('flat.obj', ascii('v 0 0 0\nv 1 0 0\nv 5 5 5\nl 1 2\nl 3 3\n'));
+    expect([obj.dropped, obj.offsets.length - 1]).toEqual([1, 1]);
+    const single = readError('single.data', dataFile([[[1, 0, 0]], [[1, 1, 1], [1, 1, 1]]]));
     expect([single.offset, single.message]).toEqual([null,
-      'single.data: no strands of 2 or more points (2 strands in the file, 2 of them single-point)']);
+      'single.data: no strands of nonzero length (2 strands in the file, 2 of them single-point or zero-length)']);
     const ply = reference('.ply').slice();
     const body = text(ply).indexOf('end_header\n') + 11;
     new DataView(ply.buffer).setInt32(body + 12 * 40 + 8 * 3 + 4, 40, true);

@@ -130,9 +130,12 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
       expect(Object.keys(fed[graph]).sort(), graph).toEqual(Object.keys(inputs).sort());
       for (const [name, entry] of Object.entries(inputs)) {
         expect(fed[graph][name].dims, `${graph}.${name}`).toEqual(entry.shape);
-        // Latents within docs/sampler.md's 1e-6 for float32 latents; model outputs within the vectors' tolerance.
-        const tol = name === 'z' || name === 'z_curl' ? 1e-6 : golden.tolerance;
-        expect(maxAbsDiff(fed[graph][name].data, f32(entry)), `${graph}.${name}`).toBeLessThanOrEqual(tol);
+        // Latents exactly (docs/sampler.md); model outputs within the vectors' tolerance.
+        if (name === 'z' || name === 'z_curl') {
+          expect(sameBits(fed[graph][name].data as Float32Array, f32(entry)), `${graph}.${name}`).toBe(true);
+        } else {
+          expect(maxAbsDiff(fed[graph][name].data, f32(entry)), `${graph}.${name}`).toBeLessThanOrEqual(golden.tolerance);
+        }
       }
     }
   });

@@ -1,5 +1,5 @@
 // The TypeScript sampler against the vectors Python wrote (tests/vectors/sampler.json,
-// docs/sampler.md): words, uniforms and roots bit for bit, normals to the last bits of log/cos/sin.
+// docs/sampler.md): words, uniforms, normals, latents and roots bit for bit.
 import { describe, expect, it } from 'vitest';
 import {
   latent, MAX_SEED, PCG32, roots, sampleRoots, STREAM_GUIDE_ROOTS, STREAM_Z,
@@ -43,10 +43,10 @@ describe('PCG32', () => {
         expect(Array.from(new PCG32(c.seed, STREAM_Z).uniforms(16))).toEqual(Array.from(decode(c.uniforms_stream_1)));
       });
 
-      it('normals match Python within 1e-12', () => {
+      it('normals and latents equal Python exactly', () => {
         const expected = decode(c.normals_stream_1);
-        expect(maxAbsDiff(new PCG32(c.seed, STREAM_Z).normals(expected.length), expected)).toBeLessThanOrEqual(1e-12);
-        expect(maxAbsDiff(latent(c.seed, expected.length), Float32Array.from(expected))).toBeLessThanOrEqual(1e-6);
+        expect(Array.from(new PCG32(c.seed, STREAM_Z).normals(expected.length))).toEqual(Array.from(expected));
+        expect(Array.from(latent(c.seed, expected.length))).toEqual(Array.from(Float32Array.from(expected)));
       });
 
       it('an odd count of normals is the even count less its last sine', () => {

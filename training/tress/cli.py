@@ -44,7 +44,7 @@ def _inspect(args):
     lo, hi = stats.bbox_min, stats.bbox_max
     text = "\n".join([
         f"{args.file}",
-        f"  strands        {stats.n_strands}" + (f" ({stats.dropped_strands} single-point dropped)"
+        f"  strands        {stats.n_strands}" + (f" ({stats.dropped_strands} without length dropped)"
                                                  if stats.dropped_strands else ""),
         f"  points/strand  {stats.min_points}..{stats.max_points}",
         f"  points         {stats.n_points}",
@@ -115,16 +115,18 @@ def _bench_guides(args):
 def _bench_spectrum(args):
     from tress.spectral import DEFAULT, lowpass_error
 
-    strands = _resampled(formats.read(args.input), DEFAULT.n_points).dense()
+    hair = formats.read(args.input)
+    unit = "m" if _on_canonical_scalp(hair) else "file units"
+    strands = _resampled(hair, DEFAULT.n_points).dense()
     filters = [(t, d) for t in ("dct", "dft") for d in ("derivative", "position")]
     errors = {f"{t}-{d}": [lowpass_error(strands, cut, t, d) for cut in args.cuts] for t, d in filters}
     if args.plot:
-        _plot_spectrum(args.plot, args.cuts, errors)
-    lines = [f"mean point error of the low-pass strands (file units), {len(strands)} strands",
+        _plot_spectrum(args.plot, args.cuts, errors, unit)
+    lines = [f"mean point error of the low-pass strands ({unit}), {len(strands)} strands",
              f"{'cut-off':<18}" + "".join(f"{c:>10}" for c in args.cuts)]
     lines += [f"{name:<18}" + "".join(f"{e:>10.4g}" for e in errs) for name, errs in errors.items()]
     data = {"input": str(args.input), "strands": len(strands), "cuts": list(args.cuts),
-            "mean_point_error_m": errors}
+            "unit": unit, "mean_point_error": errors}
     return data, "\n".join(lines)
 
 
@@ -181,7 +183,7 @@ def _dataset_build(args):
 
 
 TRAIN_OPTIONS = ("config", "steps", "batch", "lr", "final_lr", "guides", "dense", "seed",
-                 "checkpoint_every", "log_every", "init", "init_fresh")
+                 "checkpoint_every", "log_every", "init", "init_fresh", "train_only")
 
 
 def _train(args):
@@ -320,10 +322,21 @@ def _spectrum(hair: Hairstyle):
     return decompose(hair)
 
 
-def _warn_if_off_scalp(hair: Hairstyle) -> None:
+def _scalp_offset(hair: Hairstyle) -> float:
+    """Median distance of the roots from the canonical scalp, in the file's units."""
     from tress.head import CANONICAL_HEAD
 
-    off = np.median(np.abs(CANONICAL_HEAD.sdf(hair.roots.astype(np.float64))))
+    return float(np.median(np.abs(CANONICAL_HEAD.sdf(hair.roots.astype(np.float64)))))
+
+
+def _on_canonical_scalp(hair: Hairstyle) -> bool:
+    """Whether the file is in Tress's frame (metres, roots on the scalp): only then are its
+    distances known to be metres."""
+    return _scalp_offset(hair) <= 0.01
+
+
+def _warn_if_off_scalp(hair: Hairstyle) -> None:
+    off = _scalp_offset(hair)
     if off > 0.01:
         print(f"warning: roots lie a median {off * 1e3:.0f} mm from the canonical scalp; "
               "scalp uv (and grid guides) are meaningful after `tress align`", file=sys.stderr)
@@ -370,13 +383,13 @@ def _plot_guides(path, features, chosen) -> None:
     _save(fig, path)
 
 
-def _plot_spectrum(path, cuts, errors) -> None:
+def _plot_spectrum(path, cuts, errors, unit: str) -> None:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 3.6), dpi=120)
     for name, errs in errors.items():
         transform, domain = name.split("-")
         ax.plot(cuts, errs, marker="o", label=f"{transform.upper()} on {domain}s")
-    ax.set(xlabel="low-pass cut-off (coefficients)", ylabel="mean point error (file units)", yscale="log",
+    ax.set(xlabel="low-pass cut-off (coefficients)", ylabel=f"mean point error ({unit})", yscale="log",
            title="Low-pass reconstruction error (paper Fig. 6)")
     ax.grid(alpha=0.3)
     ax.legend()
@@ -484,6 +497,8 @@ def _parser() -> argparse.ArgumentParser:
                    "parameters copied, new ones initialised, a fresh optimiser and schedule)")
     p.add_argument("--init-fresh", metavar="MODULES",
                    help="with --init: modules that start from scratch anyway, e.g. curls")
+    p.add_argument("--train-only", metavar="MODULES",
+                   help="train only these modules (e.g. curls); the rest stays frozen")
     p.add_argument("--threads", type=int, help="torch CPU threads (default: torch's)")
     p.add_argument("--device", help="cpu, cuda, cuda:1 (default: the local GPU if any)")
 

@@ -43,7 +43,8 @@ class Hairstyle:
     root_uv: optional (N, 2) float32 scalp uv of each root (see tress.head.ScalpMap).
     guide:   optional (N,) bool, True where the strand is a guide strand.
     width:   optional (N,) float32 strand width in the file's units.
-    dropped: how many single-point ("empty root") strands the reader dropped.
+    dropped: how many strands without length (single-point "empty roots", or all points
+             coinciding) the reader dropped.
     """
 
     points: np.ndarray
@@ -71,12 +72,13 @@ class Hairstyle:
 
     # ------------------------------------------------------------------ construction
     @classmethod
-    def from_counts(cls, points, counts, *, drop_single: bool = True, **extras) -> Hairstyle:
+    def from_counts(cls, points, counts, *, drop_empty: bool = True, **extras) -> Hairstyle:
         """Build from points and per-strand point counts.
 
-        With drop_single, strands of fewer than two points (the "empty roots" USC-HairSalon files
-        hold for bald scalp cells) are dropped, together with their extras, and counted in
-        `dropped`.
+        With drop_empty, strands without length are dropped, together with their extras, and
+        counted in `dropped`: those of fewer than two points (the "empty roots" USC-HairSalon
+        files hold for bald scalp cells) and those whose points all coincide (root-only strands
+        of files derived from them).
         """
         points = np.asarray(points, dtype=np.float32).reshape(-1, 3)
         counts = np.asarray(counts, dtype=np.int64)
@@ -85,8 +87,8 @@ class Hairstyle:
                 f"Strand counts sum to {counts.sum()} but there are {len(points)} points"
             )
         dropped = 0
-        if drop_single:
-            keep = counts >= 2
+        if drop_empty:
+            keep = (counts >= 2) & ~zero_length(points, counts)
             dropped = int((~keep).sum())
             if dropped:
                 point_keep = np.repeat(keep, counts)
@@ -101,7 +103,7 @@ class Hairstyle:
         strands = [np.asarray(s, dtype=np.float32).reshape(-1, 3) for s in strands]
         counts = [len(s) for s in strands]
         points = np.concatenate(strands) if strands else np.zeros((0, 3), np.float32)
-        return cls.from_counts(points, counts, drop_single=False, **extras)
+        return cls.from_counts(points, counts, drop_empty=False, **extras)
 
     @classmethod
     def from_dense(cls, strands: np.ndarray, **extras) -> Hairstyle:
@@ -242,6 +244,14 @@ class Hairstyle:
         c = self.counts
         span = f"{c.min()}..{c.max()}" if len(c) else "0"
         return f"Hairstyle(strands={self.n_strands}, points={self.n_points}, points/strand={span})"
+
+
+def zero_length(points: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """(N,) bool: strands of 2+ points whose points all coincide. points (P, 3), counts (N,)."""
+    strand = np.repeat(np.arange(len(counts)), counts)  # (P,) strand of each point
+    first = np.concatenate([[0], np.cumsum(counts)[:-1]])[strand]  # (P,) its strand's root
+    moves = np.any(points != points[first], axis=1)
+    return (counts >= 2) & (np.bincount(strand, weights=moves, minlength=len(counts)) == 0)
 
 
 def _optional(value, dtype, shape, name):

@@ -66,6 +66,9 @@ class TrainConfig:
     #   the optimiser and the schedule start fresh. "" starts from scratch.
     init_fresh: str = ""  # with init: comma-separated modules (e.g. "curls") that keep their seeded
     #   initialisation all the same, to retrain a part from scratch while the rest fine-tunes
+    train_only: str = ""  # comma-separated modules (e.g. "curls") the optimiser moves; the rest is
+    #   frozen and runs without autograd, so a stage trains on its own on the frozen stages'
+    #   outputs (the paper trains the curl model apart). "" trains everything
 
     def __post_init__(self) -> None:
         get_config(self.config)
@@ -172,7 +175,7 @@ class Trainer:
 
         torch.manual_seed(self.cfg.seed)
         self.model = HairModel(self.cfg.config).to(self.dist.device)
-        self.optimizer = torch.optim.AdamW(self.model.parameters(), lr=self.cfg.lr,
+        self.optimizer = torch.optim.AdamW(self._trained_parameters(), lr=self.cfg.lr,
                                            weight_decay=self.cfg.weight_decay)
         self.net = self.model
         if self.dist.world > 1:
@@ -191,6 +194,20 @@ class Trainer:
         elif self.cfg.init:
             self.initialise(self.cfg.init)
         self._stop = False
+
+    def _trained_parameters(self) -> list[torch.nn.Parameter]:
+        """The parameters train_only names (all without it); the others stop requiring grad."""
+        modules = [m.strip() for m in self.cfg.train_only.split(",") if m.strip()]
+        known = {name for name, _ in self.model.named_children()}
+        if unknown := sorted(set(modules) - known):
+            raise TrainingError(f"train_only names {unknown}, not modules of the model "
+                                f"({', '.join(sorted(known))})")
+        trained = []
+        for name, parameter in self.model.named_parameters():
+            parameter.requires_grad_(not modules or name.split(".")[0] in modules)
+            if parameter.requires_grad:
+                trained.append(parameter)
+        return trained
 
     # -- data: a pure function of (seed, step)
     def batch_indices(self, step: int) -> list[int]:
@@ -216,7 +233,8 @@ class Trainer:
         self._check_finite(losses)
         self.optimizer.zero_grad(set_to_none=True)
         losses.total.backward()
-        grad_norm = torch.nn.utils.clip_grad_norm_(self.model.parameters(), self.cfg.clip)
+        grad_norm = torch.nn.utils.clip_grad_norm_(
+            [p for p in self.model.parameters() if p.requires_grad], self.cfg.clip)
         self.optimizer.step()
         self.step += 1
         return losses, float(grad_norm)

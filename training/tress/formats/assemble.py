@@ -23,42 +23,20 @@ def first_nonfinite(values: np.ndarray) -> tuple[int, ...] | None:
     return tuple(int(i) for i in np.unravel_index(np.argmax(bad), bad.shape))
 
 
-def first_zero_length(points: np.ndarray, counts: np.ndarray) -> int | None:
-    """Index of the first strand of 2+ points whose points all coincide, or None.
+def assemble(path, points: np.ndarray, counts: np.ndarray, unit: str = "byte", **extras) -> Hairstyle:
+    """Hairstyle from (P, 3) points and (N,) counts; strands without length (single-point, or
+    all points coinciding) are dropped and counted.
 
-    points: (P, 3); counts: (N,) points per strand, summing to P. Single-point strands are not
-    reported: readers drop them as "empty roots".
-    """
-    offsets = np.concatenate([[0], np.cumsum(counts)])
-    multi = np.flatnonzero(counts >= 2)
-    if len(multi) == 0:
-        return None
-    moves = np.any(points[1:] != points[:-1], axis=1)           # (P - 1,) segment has length
-    moved = np.concatenate([[0], np.cumsum(moves)])             # (P,) moving segments before
-    # Strand i's segments are offsets[i] .. offsets[i + 1] - 2.
-    still = moved[offsets[multi + 1] - 1] == moved[offsets[multi]]
-    return int(multi[np.argmax(still)]) if still.any() else None
-
-
-def assemble(path, points: np.ndarray, counts: np.ndarray, locations: np.ndarray,
-             unit: str = "byte", **extras) -> Hairstyle:
-    """Hairstyle from (P, 3) points and (N,) counts; single-point strands are dropped and counted.
-
-    locations: (N,) where each strand starts in the file (byte offset or line, per `unit`), for
-    errors. extras: per-strand root_uv / guide / width, indexed like counts.
-    Raises FormatError for a zero-length strand, a file without strands, or anything
-    Hairstyle.validate rejects.
+    extras: per-strand root_uv / guide / width, indexed like counts. Raises FormatError for a
+    file without strands of nonzero length, or anything Hairstyle.validate rejects.
     """
     counts = np.asarray(counts, np.int64)
-    zero = first_zero_length(points, counts)
-    if zero is not None:
-        raise FormatError(path, locations[zero], f"strand {zero} has zero length (its "
-                          f"{counts[zero]} points coincide)", unit)
     with format_errors(path, unit):
-        hairstyle = Hairstyle.from_counts(points, counts, drop_single=True, **extras)
+        hairstyle = Hairstyle.from_counts(points, counts, drop_empty=True, **extras)
         if hairstyle.n_strands == 0:
-            raise FormatError(path, None, f"no strands of 2 or more points ({len(counts)} strands "
-                              f"in the file, {hairstyle.dropped} of them single-point)", unit)
+            raise FormatError(path, None, f"no strands of nonzero length ({len(counts)} strands "
+                              f"in the file, {hairstyle.dropped} of them single-point or "
+                              "zero-length)", unit)
         return hairstyle.validate()
 
 

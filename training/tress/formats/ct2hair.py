@@ -12,4 +12,4 @@ from tress.hairstyle import Hairstyle
 
 def read(data: bytes, path) -> Hairstyle:
     strands = read_counted_strands(data, path, floats_per_point=7)
-    return assemble(path, strands.points, strands.counts, strands.starts)
+    return assemble(path, strands.points, strands.counts)

@@ -82,7 +82,7 @@ def read(data: bytes, path) -> Hairstyle:
             reader.fail(f"non-finite default thickness {default_thickness}", 20)
         width = np.full(n, default_thickness, np.float32)
     # Transparency and colour are not kept; their sizes were checked with the header.
-    return assemble(path, points, counts, points_at + 12 * offsets[:-1], width=width)
+    return assemble(path, points, counts, width=width)
 
 
 def write(f: BinaryIO, hairstyle: Hairstyle, path) -> None:

@@ -9,7 +9,6 @@ import numpy as np
 class Chains(NamedTuple):
     index: np.ndarray       # (P,) vertex index of every strand point, strand after strand
     counts: np.ndarray      # (N,) points per strand
-    first_edge: np.ndarray  # (N,) index of each strand's first edge
 
 
 def chain_edges(a: np.ndarray, b: np.ndarray) -> Chains:
@@ -26,4 +25,4 @@ def chain_edges(a: np.ndarray, b: np.ndarray) -> Chains:
     first = np.flatnonzero(starts)
     index = np.insert(b, first, a[first])                 # each strand: a[first], b[first:end]
     counts = np.diff(np.append(first, len(a))) + 1
-    return Chains(index, counts, first)
+    return Chains(index, counts)

@@ -60,10 +60,8 @@ def read(data: bytes, path) -> Hairstyle:
                               f"{len(points)} vertices", "line")
     a = np.concatenate([e[:-1] for e in elements])
     b = np.concatenate([e[1:] for e in elements])
-    edge_lines = np.repeat(element_lines, [len(e) - 1 for e in elements])
     chains = chain_edges(a, b)
-    return assemble(path, points[chains.index], chains.counts, edge_lines[chains.first_edge],
-                    "line")
+    return assemble(path, points[chains.index], chains.counts, "line")
 
 
 def _resolve(tokens: list[str], n_vertices: int, path, line_no: int) -> list[int]:

@@ -89,13 +89,13 @@ def read(data: bytes, path, points_per_strand: int | None = None) -> Hairstyle:
                           f"(vertex {bad[0]}, axis {'xyz'[bad[1]]}) is not a finite float32", unit)
     xyz = xyz.astype(np.float32)
     if "strand" in tables:
-        return _strands_from_nsegs(path, xyz, vertex, tables["strand"], unit)
+        return _strands_from_nsegs(path, xyz, tables["strand"], unit)
     if "edge" in tables:
         return _strands_from_edges(path, xyz, tables["edge"], unit)
     return _strands_fixed(path, xyz, vertex, points_per_strand, unit)
 
 
-def _strands_from_nsegs(path, xyz, vertex: _Table, strand: _Table, unit) -> Hairstyle:
+def _strands_from_nsegs(path, xyz, strand: _Table, unit) -> Hairstyle:
     if "nsegs" not in strand.columns:
         raise FormatError(path, strand.base, "the strand element has no nsegs property", unit)
     nsegs = strand.columns["nsegs"]
@@ -108,9 +108,7 @@ def _strands_from_nsegs(path, xyz, vertex: _Table, strand: _Table, unit) -> Hair
     if counts.sum() != len(xyz):
         raise FormatError(path, strand.base, f"{len(counts)} strands of nsegs + 1 points hold "
                           f"{counts.sum()} points but there are {len(xyz)} vertices", unit)
-    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
-    locations = vertex.base + vertex.row_size * starts
-    return assemble(path, xyz, counts, locations, unit)
+    return assemble(path, xyz, counts, unit)
 
 
 def _strands_from_edges(path, xyz, edge: _Table, unit) -> Hairstyle:
@@ -124,8 +122,7 @@ def _strands_from_edges(path, xyz, edge: _Table, unit) -> Hairstyle:
             raise FormatError(path, edge.location(row, name), f"edge {row}: {name} "
                               f"{column[row]} but there are {len(xyz)} vertices", unit)
     chains = chain_edges(edge.columns["vertex1"], edge.columns["vertex2"])
-    locations = edge.base + edge.row_size * chains.first_edge
-    return assemble(path, xyz[chains.index], chains.counts, locations, unit)
+    return assemble(path, xyz[chains.index], chains.counts, unit)
 
 
 def _strands_fixed(path, xyz, vertex: _Table, points_per_strand, unit) -> Hairstyle:
@@ -140,8 +137,7 @@ def _strands_fixed(path, xyz, vertex: _Table, points_per_strand, unit) -> Hairst
         raise FormatError(path, vertex.base, f"vertex-only PLY with {len(xyz)} vertices cannot "
                           f"hold strands of {k} points", unit)
     n = len(xyz) // k
-    return assemble(path, xyz, np.full(n, k), vertex.base + vertex.row_size * k * np.arange(n),
-                    unit)
+    return assemble(path, xyz, np.full(n, k), unit)
 
 
 # ---------------------------------------------------------------------------------- header

@@ -44,4 +44,4 @@ def read(data: bytes, path) -> Hairstyle:
     if bad is not None:
         reader.fail(f"non-finite coordinate {xyz[bad]} (vertex {bad[0]}, axis {'xyz'[bad[1]]})",
                     at + 16 * bad[0] + 4 * bad[1])
-    return assemble(path, xyz, np.full(n, k), at + 16 * k * np.arange(n))
+    return assemble(path, xyz, np.full(n, k))

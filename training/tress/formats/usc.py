@@ -17,7 +17,7 @@ from tress.hairstyle import Hairstyle
 
 def read(data: bytes, path) -> Hairstyle:
     strands = read_counted_strands(data, path, floats_per_point=3)
-    return assemble(path, strands.points, strands.counts, strands.starts)
+    return assemble(path, strands.points, strands.counts)
 
 
 def write(f: BinaryIO, hairstyle: Hairstyle, path) -> None:

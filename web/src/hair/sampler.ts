@@ -21,6 +21,60 @@ const MUL_LO_LO16 = MUL_LO & 0xffff;
 const TWO_32 = 2 ** 32;
 const TWO_NEG_24 = 2 ** -24;
 
+// Box-Muller's log, cos and sin by fixed sequences of + - * / (never Math.log/cos/sin, whose last
+// bits are the engine's own), with the constants and series of sampler.py, so the normals equal
+// Python's bit for bit on every machine (docs/sampler.md "Uniforms and normals").
+const LN2 = 0.6931471805599453;
+const SQRT2 = 1.4142135623730951;
+const HALF_PI = 1.5707963267948966;
+const LOG_TERMS = 12;
+const TRIG_TERMS = 10;
+const ATANH_SERIES = Array.from({ length: LOG_TERMS }, (_, i) => 1 / (2 * i + 1));
+const SIN_SERIES = [1];
+const COS_SERIES = [1];
+for (let i = 1; i < TRIG_TERMS; i++) {
+  SIN_SERIES.push(SIN_SERIES[i - 1] / -((2 * i) * (2 * i + 1)));
+  COS_SERIES.push(COS_SERIES[i - 1] / -((2 * i - 1) * (2 * i)));
+}
+
+/** ln(k 2^-24) for an integer k in 1..2^24: k = m 2^e, m in [0.707, 1.414], ln m = 2 atanh(s). */
+export function logOfU1(k: number): number {
+  let e = 31 - Math.clz32(k); // k = m 2^e with m in [1, 2); the division below is exact
+  let m = k / 2 ** e;
+  if (m > SQRT2) {
+    m *= 0.5;
+    e += 1;
+  }
+  const s = (m - 1) / (m + 1);
+  const s2 = s * s;
+  let series = ATANH_SERIES[LOG_TERMS - 1];
+  for (let i = LOG_TERMS - 2; i >= 0; i--) series = series * s2 + ATANH_SERIES[i];
+  return (e - 24) * LN2 + (2 * s) * series;
+}
+
+/** [cos(2 pi t), sin(2 pi t)] for t in [0, 1) a multiple of 2^-24: quadrant, fold, Taylor. */
+export function cosSinTurns(t: number): [number, number] {
+  const x = t * 4;
+  const q = Math.floor(x);
+  const f = x - q;
+  const swap = f > 0.5;
+  const a = (swap ? 1 - f : f) * HALF_PI;
+  const a2 = a * a;
+  let sinSeries = SIN_SERIES[TRIG_TERMS - 1];
+  let cosSeries = COS_SERIES[TRIG_TERMS - 1];
+  for (let i = TRIG_TERMS - 2; i >= 0; i--) {
+    sinSeries = sinSeries * a2 + SIN_SERIES[i];
+    cosSeries = cosSeries * a2 + COS_SERIES[i];
+  }
+  const sinA = a * sinSeries;
+  const cosF = swap ? sinA : cosSeries;
+  const sinF = swap ? cosSeries : sinA;
+  if (q === 0) return [cosF, sinF];
+  if (q === 1) return [-sinF, cosF];
+  if (q === 2) return [-cosF, -sinF];
+  return [sinF, -cosF];
+}
+
 /** Throws unless `value` is an integer in 0..MAX_SEED; returns it. */
 export function checkSeed(value: number, name = 'seed'): number {
   if (typeof value !== 'number' || !Number.isInteger(value) || value < 0 || value > MAX_SEED) {
@@ -108,12 +162,12 @@ export class PCG32 {
   normals(n: number): Float64Array {
     const out = new Float64Array(checkCount(n));
     for (let i = 0; i < n; i += 2) {
-      const u1 = ((this.next() >>> 8) + 1) * TWO_NEG_24;
-      const u2 = (this.next() >>> 8) * TWO_NEG_24;
-      const r = Math.sqrt(-2 * Math.log(u1));
-      const angle = 2 * Math.PI * u2;
-      out[i] = r * Math.cos(angle);
-      if (i + 1 < n) out[i + 1] = r * Math.sin(angle);
+      const k = (this.next() >>> 8) + 1; // u1 = k 2^-24
+      const t = (this.next() >>> 8) * TWO_NEG_24; // u2
+      const r = Math.sqrt(-2 * logOfU1(k));
+      const [cos, sin] = cosSinTurns(t);
+      out[i] = r * cos;
+      if (i + 1 < n) out[i + 1] = r * sin;
     }
     return out;
   }

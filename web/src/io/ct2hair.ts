@@ -10,5 +10,5 @@ import type { Hairstyle } from './hairstyle';
 /** The hairstyle in a .bin file's bytes; `file` only names it in errors. */
 export function readCt2Hair(bytes: Uint8Array, file: string): Hairstyle {
   const strands = readCountedStrands(bytes, file, 7);
-  return assemble(file, strands.points, strands.counts, (s) => strands.starts[s]);
+  return assemble(file, strands.points, strands.counts);
 }

@@ -82,7 +82,7 @@ export function readCyHair(bytes: Uint8Array, file: string): Hairstyle {
     width.fill(defaultThickness);
   }
   // Transparency and colour are not kept; their sizes were checked with the header.
-  return assemble(file, points, counts, (s) => pointsAt + 12 * offsets[s], 'byte', { width });
+  return assemble(file, points, counts, 'byte', { width });
 }
 
 /** The .hair bytes of a valid hairstyle: segments, points, and thickness (width repeated over

@@ -1,11 +1,10 @@
 // Strands from polyline edges, shared by the OBJ and PLY readers.
 
 /** Edges joined into strands: index (P) vertex of every strand point, strand after strand;
- * counts (N) points per strand; firstEdge (N) index of each strand's first edge. */
+ * counts (N) points per strand. */
 export interface Chains {
   index: Uint32Array;
   counts: Uint32Array;
-  firstEdge: Uint32Array;
 }
 
 /** Join edges a[i] -> b[i] (vertex indices), in file order, into strands.
@@ -25,5 +24,5 @@ export function chainEdges(a: ArrayLike<number>, b: ArrayLike<number>): Chains {
     for (let i = start; i < end; i++) index[at++] = b[i];
     counts[s] = end - start + 1;
   });
-  return { index, counts, firstEdge: Uint32Array.from(first) };
+  return { index, counts };
 }

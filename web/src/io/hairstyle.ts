@@ -10,7 +10,8 @@
  * rootUv:  optional (N * 2) scalp uv of each root.
  * guide:   optional (N) 1 where the strand is a guide strand, else 0.
  * width:   optional (N) strand width in the file's units.
- * dropped: how many single-point ("empty root") strands the reader dropped. */
+ * dropped: how many strands without length (single-point "empty roots", or all points
+ *          coinciding) the reader dropped. */
 export interface Hairstyle {
   points: Float32Array;
   offsets: Uint32Array;
@@ -50,19 +51,30 @@ export function fromDense(n: number, p: number, points: Float32Array, extras: Ex
   return { points, offsets, ...extras, dropped: 0 };
 }
 
+/** Whether points [start, end) hold one that differs from the first (a strand of nonzero length). */
+function hasLength(points: Float32Array, start: number, end: number): boolean {
+  for (let q = 3 * (start + 1); q < 3 * end; q++) if (points[q] !== points[3 * start + (q % 3)]) return true;
+  return false;
+}
+
 /** Hairstyle from points (P * 3) and per-strand point counts (N) summing to P.
  *
- * With dropSingle, strands of fewer than two points (the "empty roots" USC-HairSalon files hold
- * for bald scalp cells) are dropped with their extras and counted in `dropped`. */
+ * With dropEmpty, strands without length are dropped with their extras and counted in `dropped`:
+ * those of fewer than two points (the "empty roots" USC-HairSalon files hold for bald scalp
+ * cells) and those whose points all coincide (root-only strands of files derived from them). */
 export function fromCounts(points: Float32Array, counts: ArrayLike<number>, extras: Extras = {},
-  dropSingle = true): Hairstyle {
+  dropEmpty = true): Hairstyle {
   let total = 0;
   for (let i = 0; i < counts.length; i++) total += counts[i];
   if (total * 3 !== points.length) {
     throw new HairstyleError(`Strand counts sum to ${total} but there are ${points.length / 3} points`);
   }
   const keep: number[] = [];
-  for (let i = 0; i < counts.length; i++) if (!dropSingle || counts[i] >= 2) keep.push(i);
+  let start = 0;
+  for (let i = 0; i < counts.length; i++) {
+    if (!dropEmpty || hasLength(points, start, start + counts[i])) keep.push(i);
+    start += counts[i];
+  }
   const offsets = new Uint32Array(keep.length + 1);
   keep.forEach((s, j) => { offsets[j + 1] = offsets[j] + counts[s]; });
   const out: Hairstyle = { points, offsets, dropped: counts.length - keep.length };

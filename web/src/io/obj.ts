@@ -61,18 +61,16 @@ export function readObj(bytes: Uint8Array, file: string): Hairstyle {
   });
   const a: number[] = [];
   const b: number[] = [];
-  const edgeLines: number[] = [];
-  elements.forEach((element, i) => {
+  elements.forEach((element) => {
     for (let j = 1; j < element.length; j++) {
       a.push(element[j - 1]);
       b.push(element[j]);
-      edgeLines.push(elementLines[i]);
     }
   });
   const chains = chainEdges(a, b);
   const strandPoints = new Float32Array(3 * chains.index.length);
   chains.index.forEach((v, j) => strandPoints.set(points.subarray(3 * v, 3 * v + 3), 3 * j));
-  return assemble(file, strandPoints, chains.counts, (s) => edgeLines[chains.firstEdge[s]], 'line');
+  return assemble(file, strandPoints, chains.counts, 'line');
 }
 
 /** 0-based vertex indices of an `l` element's tokens ("i", "-i" or "i/vt"). */

@@ -120,9 +120,7 @@ function strandsFromNsegs(file: string, xyz: Float32Array, vertex: Table, strand
     throw new FormatError(file, strand.base, `${counts.length} strands of nsegs + 1 points hold ${total} points `
       + `but there are ${xyz.length / 3} vertices`, unit);
   }
-  const starts = new Float64Array(counts.length);
-  for (let s = 1; s < counts.length; s++) starts[s] = starts[s - 1] + counts[s - 1];
-  return assemble(file, xyz, counts, (s) => vertex.base + vertex.rowSize * starts[s], unit);
+  return assemble(file, xyz, counts, unit);
 }
 
 function strandsFromEdges(file: string, xyz: Float32Array, edge: Table, unit: Unit): Hairstyle {
@@ -141,7 +139,7 @@ function strandsFromEdges(file: string, xyz: Float32Array, edge: Table, unit: Un
   const chains = chainEdges(ends[0], ends[1]);
   const points = new Float32Array(3 * chains.index.length);
   chains.index.forEach((v, j) => points.set(xyz.subarray(3 * v, 3 * v + 3), 3 * j));
-  return assemble(file, points, chains.counts, (s) => edge.base + edge.rowSize * chains.firstEdge[s], unit);
+  return assemble(file, points, chains.counts, unit);
 }
 
 function strandsFixed(file: string, xyz: Float32Array, vertex: Table, pointsPerStrand: number | undefined,
@@ -158,7 +156,7 @@ function strandsFixed(file: string, xyz: Float32Array, vertex: Table, pointsPerS
       + `${k} points`, unit);
   }
   const counts = new Float64Array(nVertices / k).fill(k);
-  return assemble(file, xyz, counts, (s) => vertex.base + vertex.rowSize * k * s, unit);
+  return assemble(file, xyz, counts, unit);
 }
 
 /** A column value as Python prints it in a reason: a numpy integer, or a float as float64. */

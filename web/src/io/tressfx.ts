@@ -44,5 +44,5 @@ export function readTressFx(bytes: Uint8Array, file: string): Hairstyle {
       }
     }
   }
-  return assemble(file, xyz, new Uint32Array(n).fill(k), (s) => at + 16 * k * s);
+  return assemble(file, xyz, new Uint32Array(n).fill(k));
 }

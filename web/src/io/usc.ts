@@ -11,7 +11,7 @@ import { type Hairstyle, pointCount, strandCount } from './hairstyle';
 /** The hairstyle in a .data file's bytes; `file` only names it in errors. */
 export function readUsc(bytes: Uint8Array, file: string): Hairstyle {
   const strands = readCountedStrands(bytes, file, 3);
-  return assemble(file, strands.points, strands.counts, (s) => strands.starts[s]);
+  return assemble(file, strands.points, strands.counts);
 }
 
 /** The .data bytes of a valid hairstyle. */
