@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from tress.cli import main
-from tress.evaluate import EvalConfig, evaluate, generation_scores, markdown
+from tress.evaluate import TABLE_ROWS, EvalConfig, clump_similarity, evaluate, generation_scores, markdown
 from tress.train import TrainConfig, Trainer
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")
@@ -45,8 +45,25 @@ def test_evaluate_reports_every_table(trained, tiny_dataset):
     for key in ("inside_head", "inside_head_1mm", "inside_head_raw", "roots_off_scalp", "cov", "one_nna"):
         assert 0 <= gen[key] <= 1, key
     assert gen["inside_head"] <= gen["inside_head_raw"]
+    for key in ("clump_similarity", "clump_similarity_data"):
+        assert -1 <= gen[key] <= 1, key
+    for key in ("curly_share", "curly_share_data"):
+        assert 0 <= gen[key] <= 1, key
     table = markdown({"small": report})
-    assert "Table 3: densified CD" in table and table.count("\n") == 17
+    assert "Table 3: densified CD" in table and table.count("\n") == 2 + len(TABLE_ROWS)
+
+
+def test_clump_similarity_tells_shared_phases_from_strand_by_strand_ones():
+    rng = np.random.default_rng(0)
+    root = rng.uniform(0, 1, (400, 3))
+    basis = rng.normal(size=(2, 32, 3))
+    shared = np.floor(root[:, 0] * 4)  # four slabs, one phase each
+    phase = shared * 2.0
+    clumped = np.cos(phase)[:, None, None] * basis[0] + np.sin(phase)[:, None, None] * basis[1]
+    own = rng.uniform(0, 2 * np.pi, 400)
+    loose = np.cos(own)[:, None, None] * basis[0] + np.sin(own)[:, None, None] * basis[1]
+    assert clump_similarity(clumped, root) > 0.7
+    assert abs(clump_similarity(loose, root)) < 0.2
 
 
 def test_eval_command_writes_json_and_markdown(trained, tiny_dataset, tmp_path, capsys):

@@ -71,8 +71,9 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
         dense_roots = model.roots(t(gen.dense_uv), t(gen.dense_root))
         gf = model.guide_features(field, guide_roots)
         df = model.dense_features(field, dense_roots, t(gen.guide_uv), gf)
-        z_curl = t(sampler.latent(9, model.cfg.curl_latent_size, sampler.STREAM_CURL))
-        high = model.curl_decode(z_curl, z, dense_roots, df)[0].numpy()
+        z_curl = t(sampler.latent(9, model.cfg.curl_latent, sampler.STREAM_CURL))
+        codes = t(sampler.guide_codes(9, 64, model.cfg.curl_guide_code))
+        high = model.curl_decode(z_curl, z, dense_roots, df, codes, t(gen.guide_uv))[0].numpy()
         low = model.curves(df)[0].numpy()
     assert np.abs(model.curves(gf)[0].detach().numpy() - gen.guide_low).max() <= TOLERANCE
     assert np.abs(low - gen.dense_low).max() <= TOLERANCE
@@ -99,10 +100,19 @@ def test_encoders_match_on_a_test_split_hairstyle(tiny_checkpoint, tiny_package,
     got = package.run("guide_encoder", **{k: item[k].numpy() for k in
                                           ("guide_uv", "guide_root", "guide_low", "dense_uv", "dense_low")})
     assert np.abs(got["mu"] - mu.numpy()).max() <= 1e-3
-    field = package.run("guide_field", z=got["mu"])
+    field = package.run("guide_field", z=mu.numpy())  # the decoders from the same z
     curves = package.run("guide_curves", grid=field["grid"], context=field["context"],
                          guide_uv=item["guide_uv"].numpy(), guide_root=item["guide_root"].numpy())
     assert np.abs(curves["guide_low"] - out.guide_low.numpy()).max() <= TOLERANCE
+    dense = package.run("densify", grid=field["grid"], guide_uv=item["guide_uv"].numpy(),
+                        guide_features=curves["guide_features"], dense_uv=item["dense_uv"].numpy(),
+                        dense_root=item["dense_root"].numpy())
+    curl = package.run("curl_encoder", dense_high=item["dense_high"].numpy(), dense_uv=item["dense_uv"].numpy(),
+                       dense_root=item["dense_root"].numpy(), dense_features=dense["dense_features"],
+                       z=mu.numpy(), guide_high=item["guide_high"].numpy(),
+                       guide_features=curves["guide_features"])
+    assert np.abs(curl["curl_mu"] - out.curl_mu.numpy()).max() <= 1e-3
+    assert np.abs(curl["code_mu"] - out.code_mu.numpy()).max() <= 1e-3
 
 
 def test_manifest_lists_every_file_with_its_hash(tiny_package):

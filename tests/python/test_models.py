@@ -95,8 +95,10 @@ def test_densifier_and_curl_vae_shapes(batch, model):
     roots = model.roots(batch["dense_uv"], batch["dense_root"])
     local, z = torch.randn(2, D, cfg.local_features), torch.randn(2, cfg.latent)
     mu, logvar = curls.encode(batch["dense_high"], roots, local, z)
-    assert mu.shape == logvar.shape == (2, cfg.curl_latent_size)
-    assert curls.decode(mu, z, roots, local).shape == (2, D, 32, 3)
+    assert mu.shape == logvar.shape == (2, cfg.curl_latent)
+    code_mu, code_logvar = curls.encode_codes(batch["guide_high"], torch.randn(2, G, cfg.local_features))
+    assert code_mu.shape == code_logvar.shape == (2, G, cfg.curl_guide_code)
+    assert curls.decode(mu, z, roots, local, code_mu, batch["guide_uv"]).shape == (2, D, 32, 3)
 
 
 def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
@@ -115,23 +117,22 @@ def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
     assert learned.score.layers[-1].weight.grad.abs().sum() > 0
 
 
-def test_spatial_curl_latent_is_local(batch, model):
-    """A cell of the spatial curl latent changes the curls of strands rooted near it only: the
-    latent carries per-clump detail (a curl's phase) that the global latent cannot."""
+def test_a_guide_curl_code_reaches_only_the_strands_nearest_that_guide(model):
+    """Each dense strand reads its nearest guide's curl code: a clump shares its curl phase, and a
+    new code for one guide re-curls its own strands and no others."""
     cfg = SMALL
-    assert cfg.curl_latent_size == cfg.curl_latent + cfg.curl_spatial_channels * cfg.curl_spatial ** 2
-    curls: CurlVAE = model.curls
-    s = cfg.curl_spatial
-    uv = torch.tensor([[[0.5 / s + 7 / s, 0.5 / s + 7 / s], [0.9, 0.1]]])  # in cell (7, 7); far
-    roots = model.roots(uv, torch.zeros(1, 2, 3))
-    local, z = torch.randn(1, 2, cfg.local_features), torch.randn(1, cfg.latent)
-    z_curl = torch.randn(1, cfg.curl_latent_size)
-    moved = z_curl.clone()
-    moved[0, cfg.curl_latent + 7 * s + 7] += 3.0  # channel 0, row 7, column 7
+    guide_uv = torch.tensor([[[0.3, 0.3], [0.7, 0.7]]])
+    uv = torch.tensor([[[0.31, 0.29], [0.28, 0.33], [0.69, 0.72]]])  # two near guide 0, one near 1
+    roots = model.roots(uv, torch.zeros(1, 3, 3))
+    local, z = torch.randn(1, 3, cfg.local_features), torch.randn(1, cfg.latent)
+    z_curl, codes = torch.randn(1, cfg.curl_latent), torch.randn(1, 2, cfg.curl_guide_code)
+    moved = codes.clone()
+    moved[0, 0] += 2.0
     with torch.no_grad():
-        a, b = curls.decode(z_curl, z, roots, local), curls.decode(moved, z, roots, local)
-    assert not torch.allclose(a[0, 0], b[0, 0])
-    assert torch.equal(a[0, 1], b[0, 1])
+        a = model.curls.decode(z_curl, z, roots, local, codes, guide_uv)
+        b = model.curls.decode(z_curl, z, roots, local, moved, guide_uv)
+    assert not torch.allclose(a[0, 0], b[0, 0]) and not torch.allclose(a[0, 1], b[0, 1])
+    assert torch.equal(a[0, 2], b[0, 2])
 
 
 def test_hair_model_forward_shapes_and_losses(batch, model):
@@ -140,11 +141,12 @@ def test_hair_model_forward_shapes_and_losses(batch, model):
     assert recon.guide_low.shape == (2, G, 16, 3) and recon.dense_low.shape == (2, D, 16, 3)
     assert recon.dense_high.shape == (2, D, 32, 3)
     assert recon.density.shape == (2, 2, SMALL.grid, SMALL.grid)
-    assert recon.mu.shape == (2, SMALL.latent) and recon.curl_mu.shape == (2, SMALL.curl_latent_size)
+    assert recon.mu.shape == (2, SMALL.latent) and recon.curl_mu.shape == (2, SMALL.curl_latent)
+    assert recon.code_mu.shape == (2, G, SMALL.curl_guide_code)
     terms = losses.floats()
     assert set(terms) == {"guide_curve", "guide_derivative", "guide_density", "guide_kl",
                           "dense_curve", "dense_derivative", "dense_density", "curl_l1", "curl_kl",
-                          "total"}
+                          "curl_code_kl", "total"}
     assert all(math.isfinite(v) for v in terms.values())
     assert all(p.dtype == torch.float32 for p in model.parameters())
 

@@ -19,7 +19,10 @@ reported x 1e-4 m^2 as in the paper.
   nearest sample), COV (fraction of references that are some sample's nearest), 1-NNA (leave-one-
   out 1-nearest-neighbour accuracy of telling samples from references; 50 % is ideal), as in
   point-cloud generation papers; plus the fraction of generated points inside the head (curled,
-  100-point strands, roots excluded) and of roots off the scalp (outside the hairline).
+  100-point strands, roots excluded) and of roots off the scalp (outside the hairline); and the
+  curls of the samples against the test hairstyles': how alike neighbouring strands curl (a clump
+  shares its phase) and how many hairstyles are curly (the median strand's share of energy in the
+  curl band above 0.3).
 """
 from __future__ import annotations
 
@@ -79,11 +82,37 @@ def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict[str,
         add("dense_nearest_true_guide", chamfer(world(item["dense_root"], copied_true), true_dense) / UNIT)
 
         scale = model.cfg.high_scale
-        add("curl_mae", float((recon.dense_high - item["dense_high"]).abs().mean()) * scale)
-        add("curl_mae_zero", float(item["dense_high"].abs().mean()) * scale)
-        # How much curl survives: 1 reproduces the data's amplitude, 0 is the low-pass hair.
-        add("curl_amplitude_ratio", float(recon.dense_high.abs().mean() / item["dense_high"].abs().mean()))
+        style = data.styles[int(item["style"])]
+        for key in ("", f"_{style}") if style in CURLY_STYLES else ("",):
+            add(f"curl_mae{key}", float((recon.dense_high - item["dense_high"]).abs().mean()) * scale)
+            add(f"curl_mae_zero{key}", float(item["dense_high"].abs().mean()) * scale)
+            # How much curl survives: 1 reproduces the data's amplitude, 0 is the low-pass hair.
+            add(f"curl_amplitude_ratio{key}",
+                float(recon.dense_high.abs().mean() / item["dense_high"].abs().mean()))
     return {k: _summary(v) for k, v in rows.items()}
+
+
+CURLY_STYLES = ("wavy", "curly", "coily")  # the groomer's styles with a high band (Table 5 by style)
+CURLY_SHARE = 0.3  # a hairstyle whose median strand has this share of its energy in the curl band
+
+
+def clump_similarity(high: np.ndarray, root: np.ndarray) -> float:
+    """Mean cosine similarity of each strand's curl coefficients (N, 32, 3) with those of the
+    strand whose root (N, 3) is nearest its own: near 1 where clumps share a curl phase, near 0
+    for phases drawn strand by strand."""
+    from scipy.spatial import cKDTree
+
+    flat = high.reshape(len(high), -1).astype(np.float64)
+    _, near = cKDTree(root).query(root, k=2)
+    a, b = flat, flat[near[:, 1]]
+    return float(((a * b).sum(1) / np.maximum(np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1), 1e-30)).mean())
+
+
+def curl_share(strands: np.ndarray) -> float:
+    """The median strand's share of energy in the curl band, of one (N, 100, 3) hairstyle."""
+    from tress.synth.measure import curl_energy
+
+    return float(np.median(curl_energy(strands)))
 
 
 def _summary(values: list[float]) -> dict[str, float]:
@@ -170,8 +199,33 @@ def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig()) -> dict:
     samples = list(world(gen.dense_root, gen.dense_low).reshape(count, -1, 16, 3))
     report["generation"] = {"samples": count,
                             **generation_scores(set_distances(samples + references), count),
-                            **plausibility(gen)}
+                            **plausibility(gen), **curl_statistics(gen, test, cfg, rng)}
     return report
+
+
+def curl_statistics(gen, test: HairDataset, cfg: EvalConfig, rng: np.random.Generator) -> dict:
+    """Curls of prior samples against the test hairstyles: clump coherence (clump_similarity)
+    and the share of curly hairstyles (curl_share above CURLY_SHARE), each on sample_strands
+    strands of every hairstyle."""
+    from tress.spectral import compose
+
+    def measures(root, low, high):
+        return clump_similarity(high, root), curl_share(compose(root, low, high))
+
+    generated = [measures(gen.dense_root[i].numpy(), gen.dense_low[i].numpy(), gen.dense_high[i].numpy())
+                 for i in range(len(gen.dense_root))]
+    data = []
+    for i in range(len(test)):
+        shard = test.shard(i)
+        pick = rng.choice(len(shard), min(cfg.sample_strands, len(shard)), replace=False)
+        data.append(measures(shard.root[pick], shard.low[pick].astype(np.float32),
+                             shard.high[pick].astype(np.float32)))
+    generated, data = np.asarray(generated), np.asarray(data)
+    return {"clump_similarity": float(generated[:, 0].mean()),
+            "clump_similarity_data": float(data[:, 0].mean()),
+            "curly_share": float((generated[:, 1] > CURLY_SHARE).mean()),
+            "curly_share_data": float((data[:, 1] > CURLY_SHARE).mean()),
+            "curl_share_median": float(np.median(generated[:, 1]))}
 
 
 TABLE_ROWS = (  # (section, key, label)
@@ -183,6 +237,9 @@ TABLE_ROWS = (  # (section, key, label)
     ("reconstruction", "curl_mae", "Table 5: curl coefficient MAE (x100 units)"),
     ("reconstruction", "curl_mae_zero", "Table 5: ... predicting zero"),
     ("reconstruction", "curl_amplitude_ratio", "Curl amplitude, reconstructed / true"),
+    *(("reconstruction", f"{key}_{style}", f"Table 5, {style}: {label}") for style in CURLY_STYLES
+      for key, label in (("curl_mae", "curl MAE"), ("curl_mae_zero", "predicting zero"),
+                         ("curl_amplitude_ratio", "amplitude ratio"))),
     ("generation", "mmd", "Generation: MMD-CD (x1e-4)"),
     ("generation", "cov", "Generation: COV"),
     ("generation", "one_nna", "Generation: 1-NNA (0.5 ideal)"),
@@ -190,6 +247,10 @@ TABLE_ROWS = (  # (section, key, label)
     ("generation", "inside_head_1mm", "Generation: points > 1 mm inside"),
     ("generation", "inside_head_raw", "Generation: ... before keep-out"),
     ("generation", "roots_off_scalp", "Generation: roots off the scalp"),
+    ("generation", "clump_similarity", "Generation: curl similarity of nearest-root neighbours"),
+    ("generation", "clump_similarity_data", "... in the test hairstyles"),
+    ("generation", "curly_share", f"Generation: share of curly samples (curl band > {CURLY_SHARE})"),
+    ("generation", "curly_share_data", "... of curly test hairstyles"),
 )
 
 

@@ -45,9 +45,9 @@ class ModelConfig:
     curl_point_widths: tuple[int, ...] = (32, 32, 64, 128)
     curl_latent: int = 256  # the paper gives no size; curl detail is mostly local (carried by the
     #   dense strands' features), so a latent a quarter of the guide latent's is ample
-    curl_spatial: int = 0  # cells per side of a spatial curl latent next to the global one (0: none,
-    #   the paper's): a curl's phase is drawn per clump, which no global vector can carry
-    curl_spatial_channels: int = 2  # latent channels per cell (a phase needs two)
+    curl_guide_code: int = 0  # dimensions of a curl code per guide (0: none, the paper's): a
+    #   clump's curl phase lives with its guide, and each dense strand reads its nearest guide's
+    #   code, so a clump shares a phase and the next one draws its own (docs/model.md)
 
     # -- units: the networks see numbers of order 1, inputs and outputs stay in metres
     low_scale: float = 10.0  # low curves in decimetres (std ~0.07 m in the synthetic set -> ~0.7)
@@ -60,6 +60,9 @@ class ModelConfig:
     curl_kl_weight: float = 1e-4  # the same for the curl latent
     curl_free_bits: float = 0.0  # nats per curl-latent dimension the KL does not pull on
     #   (losses.kl_divergence); 0: none, the plain KL
+    curl_code_kl_weight: float = 2e-3  # on the guide curl codes' KL, in nats per guide (mean over
+    #   guides): a phase is ~2 nats a guide and saves ~0.1 of curl L1 on a curly hairstyle, so it
+    #   pays to encode, while the codes stay close enough to N(0, I) to be sampled from it
     dense_weight: float = 0.1  # "a discounting weight of 0.1" on the densification terms
     density_weight: float = 1.0  # on both root-density terms (the dense one also x dense_weight)
 
@@ -72,17 +75,12 @@ class ModelConfig:
         widths = (self.strand_channels, self.strand_code, self.curl_channels, self.curl_code,
                   self.message_width, *self.conv_widths, *self.point_widths,
                   *self.curl_conv_widths, *self.curl_point_widths)
-        if self.curl_spatial and (self.curl_grid % self.curl_spatial
-                                  or (self.curl_grid // self.curl_spatial) & (self.curl_grid // self.curl_spatial - 1)):
-            raise ValueError(f"curl_spatial={self.curl_spatial} must divide curl_grid={self.curl_grid} "
-                             "by a power of two")
         if any(w % GROUPS for w in widths):
             raise ValueError(f"Every width must be a multiple of {GROUPS} (GroupNorm groups)")
 
     @property
-    def curl_latent_size(self) -> int:
-        """Length of z_curl: the global curl latent, then the spatial one (C, S, S) flattened."""
-        return self.curl_latent + self.curl_spatial_channels * self.curl_spatial ** 2
+    def curl_codes(self) -> bool:
+        return self.curl_guide_code > 0
 
     @property
     def local_features(self) -> int:
@@ -99,14 +97,13 @@ PAPER = ModelConfig()
 #
 # Two departures from the paper, both measured on our data (docs/model.md): learned neighbour
 # attention in densification (our clumped hair is ill served by blending neighbours), and a
-# 16 x 16 x 2 spatial curl latent beside the global one, with one free nat per dimension and a
-# tenth of the KL weight, so encoding a phase per clump pays (with the plain KL at 1e-4, and even
-# at 1e-6, the curl latent collapsed to the prior: curl MAE equal to predicting zero).
+# 4-number curl code per guide beside the global curl latent (with only a global latent, or a
+# 16 x 16 spatial one next to it, the curl decoder learnt to predict ~zero: curl MAE equal to
+# predicting zero, since each clump's phase is its own).
 SMALL = ModelConfig(
     grid=32, conv_widths=(16, 32, 64, 64), latent=256,
     curl_grid=32, curl_conv_widths=(16, 32, 64, 64), curl_latent=64,
-    neighbour_attention=True, curl_spatial=16, curl_spatial_channels=2, curl_kl_weight=1e-5,
-    curl_free_bits=1.0,
+    neighbour_attention=True, curl_guide_code=4, curl_kl_weight=1e-5, curl_free_bits=1.0,
 )
 
 # The paper's Table 2 baseline: strands on the scalp uv grid, 2D convolutions only. `small` with

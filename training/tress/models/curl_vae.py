@@ -7,62 +7,50 @@ strand's local feature from the low-frequency model (its densification feature: 
 the curl code in the PointNet branch and to the point decoder's input). So several curl details
 can be drawn for one low-frequency hairstyle.
 
-With ModelConfig.curl_spatial the curl latent also has a spatial part (SpatialLatent): a curl's
-phase is shared by a clump and drawn anew for the next one, detail a global vector cannot hold
-for hundreds of clumps (with only the global latent the curl VAE learnt to predict ~zero curl).
-z_curl is then [global (Z_c) | spatial (C, S, S) flattened].
+With ModelConfig.curl_guide_code each guide also carries a small curl code of its own
+(GuideCodes), and every dense strand reads its nearest guide's: a curl's phase is shared by a
+clump and drawn anew for the next one, detail no global vector can hold for hundreds of clumps
+(with only the global latent, or a 16 x 16 spatial one beside it, the curl VAE learnt to predict
+~zero curl).
 """
 from __future__ import annotations
 
-import math
-
 import torch
-import torch.nn.functional as F
 from torch import nn
 
 from tress.models.config import ModelConfig
 from tress.models.dual import DualDecoder, DualEncoder, Field
-from tress.models.layers import resolution_stack, scatter_mean
+from tress.models.layers import MLP
 from tress.models.strand import StrandDecoder, StrandEncoder
 
 
-LOGVAR_START = -6.0  # initial log-variance of the spatial curl posterior
+class GuideCodes(nn.Module):
+    """A small curl code per guide (ModelConfig.curl_guide_code): the phase of a clump's curls.
 
+    Posterior q(c_g | guide): an MLP of the guide's own curl code (the strand encoder on its
+    coefficients; a guide is a k-medoids medoid, a member of its clump) and its local feature
+    from the low-frequency model -> mean and log-variance per guide. Prior: N(0, I) per guide.
+    A dense strand reads the code of its nearest guide in uv, so the strands of a clump share
+    one and the decoder cannot predict their curls without it (docs/model.md, "Curl codes").
+    """
 
-class SpatialLatent(nn.Module):
-    """A (C, S, S) latent over the scalp uv. Posterior: the curl codes scattered on the curl grid,
-    halved down to S x S, a 1x1 conv to mean and log-variance per cell. Decoding: bilinear
-    upsampling to the curl grid and a 1x1 conv, added to the decoder's feature grid, so a root's
-    feature carries the latent of the cells around it."""
-
-    def __init__(self, code: int, grid: int, cells: int, channels: int, width: int,
-                 out_channels: int) -> None:
+    def __init__(self, code: int, local: int, size: int, width: int) -> None:
         super().__init__()
-        self.grid, self.shape = grid, (channels, cells, cells)
-        halvings = int(math.log2(grid // cells))
-        self.down = resolution_stack(2, code + 1, [width] * halvings, "down")  # + occupancy
-        self.head = nn.Conv2d(width if halvings else code + 1, 2 * channels, 1)
-        # The posterior starts nearly deterministic (sigma ~0.05), so the decoder does not first
-        # meet the latent as prior-sized noise (from sigma = 1 the curl KL was ~1 nat of 512
-        # dims after 2,000 steps). Not enough on its own: without free bits the KL still pushed
-        # it back to the prior, and even with them the decoder of the shipped model ignores it
-        # (docs/model-card.md, "No curls").
-        with torch.no_grad():
-            self.head.weight[channels:].zero_()
-            self.head.bias[channels:].fill_(LOGVAR_START)
-        self.project = nn.Conv2d(channels, out_channels, 1)
+        self.size = size
+        self.posterior = MLP([code + local, width, 2 * size])
 
-    def encode(self, codes: torch.Tensor, uv: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(B, N, code) codes at (B, N, 2) uv -> mu, logvar (B, C S S)."""
-        x = self.head(self.down(scatter_mean(codes, uv, self.grid)))  # (B, 2 C, S, S)
-        mu, logvar = x.chunk(2, 1)
-        return mu.flatten(1), logvar.flatten(1)
+    def encode(self, guide_codes: torch.Tensor, guide_local: torch.Tensor
+               ) -> tuple[torch.Tensor, torch.Tensor]:
+        """(B, G, code) strand codes and (B, G, F) local features -> mu, logvar (B, G, size)."""
+        mu, logvar = self.posterior(torch.cat([guide_codes, guide_local], -1)).chunk(2, -1)
+        return mu, logvar
 
-    def decode(self, z: torch.Tensor) -> torch.Tensor:
-        """(B, C S S) -> (B, out_channels, grid, grid)."""
-        up = F.interpolate(z.view(-1, *self.shape), size=(self.grid, self.grid), mode="bilinear",
-                           align_corners=False)
-        return self.project(up)
+    @staticmethod
+    def read(codes: torch.Tensor, guide_uv: torch.Tensor, dense_uv: torch.Tensor) -> torch.Tensor:
+        """(B, G, size) guide codes -> (B, N, size): each strand its nearest guide's (uv)."""
+        diff = dense_uv[:, :, None, :] - guide_uv[:, None, :, :]  # (B, N, G, 2)
+        nearest = (diff * diff).sum(-1).argmin(-1)  # (B, N)
+        return torch.gather(codes, 1, nearest[..., None].expand(-1, -1, codes.shape[-1]))
 
 
 class CurlVAE(nn.Module):
@@ -73,40 +61,42 @@ class CurlVAE(nn.Module):
         self.encoder = DualEncoder(cfg.curl_code, cfg.curl_grid, cfg.curl_conv_widths,
                                    cfg.curl_code + local, cfg.curl_point_widths, cfg.curl_latent,
                                    condition=cfg.latent)
+        codes = cfg.curl_guide_code
         self.decoder = DualDecoder(cfg.curl_latent, cfg.curl_conv_widths, cfg.curl_point_widths,
-                                   condition=cfg.latent, point_condition=local)
+                                   condition=cfg.latent, point_condition=local + codes)
         self.strand_decoder = StrandDecoder(cfg.high_coeffs, cfg.curl_channels, cfg.curl_code,
                                             self.decoder.features)
-        self.global_size = cfg.curl_latent
-        self.spatial = SpatialLatent(cfg.curl_code, cfg.curl_grid, cfg.curl_spatial,
-                                     cfg.curl_spatial_channels, cfg.curl_conv_widths[0],
-                                     self.decoder.grid_features) if cfg.curl_spatial else None
+        self.codes = GuideCodes(cfg.curl_code, local, codes, cfg.message_width) if codes else None
 
     def encode(self, high: torch.Tensor, roots: torch.Tensor, local: torch.Tensor,
                z_guide: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(B, D, 32, 3) coefficients at (B, D, R) roots with (B, D, F) local features and the
         (B, Z) guide latent -> mu, logvar (B, |z_curl|)."""
         codes = self.strand_encoder(high)  # (B, D, code)
-        mu, logvar = self.encoder(codes, roots[..., :2], torch.cat([codes, local], -1), roots, z_guide)
-        if self.spatial is None:
-            return mu, logvar
-        mu_s, logvar_s = self.spatial.encode(codes, roots[..., :2])
-        return torch.cat([mu, mu_s], -1), torch.cat([logvar, logvar_s], -1)
+        return self.encoder(codes, roots[..., :2], torch.cat([codes, local], -1), roots, z_guide)
+
+    def encode_codes(self, guide_high: torch.Tensor, guide_local: torch.Tensor
+                     ) -> tuple[torch.Tensor, torch.Tensor]:
+        """(B, G, 32, 3) guide coefficients, (B, G, F) guide local features -> the guide curl
+        codes' mu, logvar (B, G, curl_guide_code)."""
+        return self.codes.encode(self.strand_encoder(guide_high), guide_local)
 
     def field(self, z: torch.Tensor, z_guide: torch.Tensor) -> Field:
         """(B, |z_curl|) curl latent and (B, Z) guide latent -> the curl feature field."""
-        field = self.decoder(z[:, :self.global_size], z_guide)
-        if self.spatial is None:
-            return field
-        return Field(field.grid + self.spatial.decode(z[:, self.global_size:]), field.context)
+        return self.decoder(z, z_guide)
 
-    def curves(self, field: Field, roots: torch.Tensor, local: torch.Tensor) -> torch.Tensor:
-        """The field at (B, D, R) roots with (B, D, F) local features -> (B, D, 32, 3)
-        coefficients; each strand on its own."""
+    def curves(self, field: Field, roots: torch.Tensor, local: torch.Tensor,
+               codes: torch.Tensor | None = None, guide_uv: torch.Tensor | None = None) -> torch.Tensor:
+        """The field at (B, D, R) roots with (B, D, F) local features (and, with guide codes, the
+        (B, G, size) codes at (B, G, 2) guide uv) -> (B, D, 32, 3) coefficients; each strand on
+        its own."""
+        if self.codes is not None:
+            local = torch.cat([local, self.codes.read(codes, guide_uv, roots[..., :2])], -1)
         return self.strand_decoder(self.decoder.local_features(field, roots, local))
 
     def decode(self, z: torch.Tensor, z_guide: torch.Tensor, roots: torch.Tensor,
-               local: torch.Tensor) -> torch.Tensor:
+               local: torch.Tensor, codes: torch.Tensor | None = None,
+               guide_uv: torch.Tensor | None = None) -> torch.Tensor:
         """(B, |z_curl|) curl latent, (B, Z) guide latent, (B, D, R) roots, (B, D, F) local features
-        -> (B, D, 32, 3) coefficients."""
-        return self.curves(self.field(z, z_guide), roots, local)
+        (and the guide codes) -> (B, D, 32, 3) coefficients."""
+        return self.curves(self.field(z, z_guide), roots, local, codes, guide_uv)

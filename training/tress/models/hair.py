@@ -42,6 +42,8 @@ class Reconstruction:
     logvar: torch.Tensor
     curl_mu: torch.Tensor  # (B, Z_c) curl posterior
     curl_logvar: torch.Tensor
+    code_mu: torch.Tensor | None  # (B, G, curl_guide_code) guide curl-code posterior, or None
+    code_logvar: torch.Tensor | None
 
 
 class Output(NamedTuple):
@@ -107,19 +109,28 @@ class HairModel(nn.Module):
         """(B, D, 32, 3) coefficients (dataset units) -> curl posterior mu, logvar (B, Z_c)."""
         return self.curls.encode(high * self.cfg.high_scale, roots, dense_features, z)
 
+    def curl_encode_codes(self, guide_high: torch.Tensor, guide_features: torch.Tensor
+                          ) -> tuple[torch.Tensor, torch.Tensor]:
+        """(B, G, 32, 3) guide coefficients (dataset units), (B, G, F) guide local features ->
+        the guide curl codes' posterior mu, logvar (B, G, curl_guide_code)."""
+        return self.curls.encode_codes(guide_high * self.cfg.high_scale, guide_features)
+
     def curl_field(self, z_curl: torch.Tensor, z: torch.Tensor) -> Field:
         """(B, Z_c) curl latent and (B, Z) guide latent -> the curl feature field."""
         return self.curls.field(z_curl, z)
 
-    def curl_curves(self, field: Field, roots: torch.Tensor, dense_features: torch.Tensor) -> torch.Tensor:
-        """The curl field at (B, D, R) roots with their (B, D, F) dense features -> (B, D, 32, 3)
-        curl coefficients in dataset units."""
-        return self.curls.curves(field, roots, dense_features) / self.cfg.high_scale
+    def curl_curves(self, field: Field, roots: torch.Tensor, dense_features: torch.Tensor,
+                    codes: torch.Tensor | None = None, guide_uv: torch.Tensor | None = None) -> torch.Tensor:
+        """The curl field at (B, D, R) roots with their (B, D, F) dense features (and the guides'
+        (B, G, curl_guide_code) codes at (B, G, 2) uv) -> (B, D, 32, 3) curl coefficients in
+        dataset units."""
+        return self.curls.curves(field, roots, dense_features, codes, guide_uv) / self.cfg.high_scale
 
     def curl_decode(self, z_curl: torch.Tensor, z: torch.Tensor, roots: torch.Tensor,
-                    dense_features: torch.Tensor) -> torch.Tensor:
+                    dense_features: torch.Tensor, codes: torch.Tensor | None = None,
+                    guide_uv: torch.Tensor | None = None) -> torch.Tensor:
         """-> (B, D, 32, 3) curl coefficients in dataset units."""
-        return self.curl_curves(self.curl_field(z_curl, z), roots, dense_features)
+        return self.curl_curves(self.curl_field(z_curl, z), roots, dense_features, codes, guide_uv)
 
     # -- training
     def forward(self, batch: dict[str, torch.Tensor]) -> Output:
@@ -139,7 +150,11 @@ class HairModel(nn.Module):
         condition, z_condition = dense_features.detach(), z.detach()  # see the module docstring
         curl_mu, curl_logvar = self.curl_encode(batch["dense_high"], dense_roots, condition, z_condition)
         z_curl = reparameterise(curl_mu, curl_logvar) if self.training else curl_mu
-        dense_high = self.curl_decode(z_curl, z_condition, dense_roots, condition)
+        code_mu = code_logvar = codes = None
+        if cfg.curl_codes:
+            code_mu, code_logvar = self.curl_encode_codes(batch["guide_high"], guide_features.detach())
+            codes = reparameterise(code_mu, code_logvar) if self.training else code_mu
+        dense_high = self.curl_decode(z_curl, z_condition, dense_roots, condition, codes, batch["guide_uv"])
 
         s, t = cfg.low_scale, cfg.high_scale
         guide_curve, guide_derivative = curve_losses(guide_low * s, batch["guide_low"] * s)
@@ -152,11 +167,15 @@ class HairModel(nn.Module):
             dense_density=density_loss(density[:, 1], batch["dense_uv"]),
             curl_l1=(dense_high * t - batch["dense_high"] * t).abs().mean(),
             curl_kl=kl_divergence(curl_mu, curl_logvar, cfg.curl_free_bits),
+            # nats per guide: the guides of a batch are its rows
+            curl_code_kl=kl_divergence(code_mu.flatten(0, 1), code_logvar.flatten(0, 1))
+            if cfg.curl_codes else dense_high.new_zeros(()),
         )
         losses = weighted_total(terms, kl_weight=cfg.kl_weight, curl_kl_weight=cfg.curl_kl_weight,
+                                curl_code_kl_weight=cfg.curl_code_kl_weight,
                                 dense_weight=cfg.dense_weight, density_weight=cfg.density_weight)
         recon = Reconstruction(guide_low, dense_low, dense_high, density, mu, logvar,
-                               curl_mu, curl_logvar)
+                               curl_mu, curl_logvar, code_mu, code_logvar)
         return Output(losses, recon)
 
 

@@ -2,7 +2,8 @@
 
 Guides: MSE on the low-pass curve and on its derivative along the P points, the root-density term
 and the KL of the guide latent. Densification, weighted 0.1: the same curve, derivative and density
-terms for the dense strands. Curls: L1 on the DCT coefficients and the KL of the curl latent.
+terms for the dense strands. Curls: L1 on the DCT coefficients and the KLs of the curl latent
+and of the guide curl codes.
 
 The density term compares the softmax over the H x W cells of a density map with the normalised
 histogram p of the true roots: the cross-entropy -sum p log q minus the histogram's own entropy,
@@ -65,6 +66,7 @@ class Losses:
     dense_density: torch.Tensor
     curl_l1: torch.Tensor
     curl_kl: torch.Tensor
+    curl_code_kl: torch.Tensor  # the guide curl codes' KL, nats per guide (0 without codes)
     total: torch.Tensor
 
     def floats(self) -> dict[str, float]:
@@ -73,11 +75,12 @@ class Losses:
 
 
 def weighted_total(terms: dict[str, torch.Tensor], *, kl_weight: float, curl_kl_weight: float,
-                   dense_weight: float, density_weight: float) -> Losses:
+                   curl_code_kl_weight: float, dense_weight: float, density_weight: float) -> Losses:
     """The terms above (all but `total`) -> Losses with the appendix-D weighting."""
     total = (terms["guide_curve"] + terms["guide_derivative"]
              + density_weight * terms["guide_density"] + kl_weight * terms["guide_kl"]
              + dense_weight * (terms["dense_curve"] + terms["dense_derivative"]
                                + density_weight * terms["dense_density"])
-             + terms["curl_l1"] + curl_kl_weight * terms["curl_kl"])
+             + terms["curl_l1"] + curl_kl_weight * terms["curl_kl"]
+             + curl_code_kl_weight * terms["curl_code_kl"])
     return Losses(**terms, total=total)
