@@ -6,8 +6,8 @@ Generation runs them in this order (docs/export.md has the contract):
     guide_curves  guide grid + context, guide roots -> guide features, guide low curves
     densify       guide grid, guides (uv, features), dense roots -> dense features, low curves
     curl_field    z_curl, z -> curl grid, curl context
-    curl_curves   curl grid + context, guides (uv, curl codes), dense roots + features
-                  -> curl coefficients
+    curl_curves   curl grid + context, dense roots + features (+ low curves, guide uv and
+                  curl codes, for helix curls) -> curl coefficients
 and, for import and edit, guide_encoder and curl_encoder.
 
 Roots enter as uv and metres; the graphs normalise them as HairModel.roots does. Curves and
@@ -73,11 +73,11 @@ class CurlCurves(nn.Module):
         super().__init__()
         self.model = model
 
-    def forward(self, curl_grid, curl_context, dense_uv, dense_root, dense_features, guide_uv=None,
-                guide_codes=None):
+    def forward(self, curl_grid, curl_context, dense_uv, dense_root, dense_features, dense_low=None,
+                guide_uv=None, guide_codes=None):
         return self.model.curl_curves(Field(curl_grid, curl_context),
                                       self.model.roots(dense_uv, dense_root), dense_features,
-                                      guide_codes, guide_uv)
+                                      dense_low, guide_codes, guide_uv)
 
 
 class GuideEncoder(nn.Module):
@@ -96,12 +96,12 @@ class CurlEncoder(nn.Module):
         self.model = model
 
     def forward(self, dense_high, dense_uv, dense_root, dense_features, z, guide_high=None,
-                guide_features=None):
+                guide_low=None):
         posterior = self.model.curl_encode(dense_high, self.model.roots(dense_uv, dense_root),
                                            dense_features, z)
         if guide_high is None:
             return posterior
-        return *posterior, *self.model.curl_encode_codes(guide_high, guide_features)
+        return *posterior, self.model.curl_encode_codes(guide_high, guide_low)
 
 
 @dataclass(frozen=True)
@@ -134,10 +134,11 @@ def graphs(model: HairModel) -> list[Graph]:
     guide_features, dense_features = t("guide_features", ("B", "G", f)), t("dense_features", ("B", "N", f))
     z, z_curl = t("z", ("B", c.latent)), t("z_curl", ("B", c.curl_latent))
     # With guide curl codes, curl_curves reads them and curl_encoder also encodes them.
-    codes_in = (guide_uv, t("guide_codes", ("B", "G", c.curl_guide_code))) if c.curl_codes else ()
-    codes_enc = (t("guide_high", ("B", "G", c.high_coeffs, 3)), guide_features) if c.curl_codes else ()
-    codes_out = (t("code_mu", ("B", "G", c.curl_guide_code)),
-                 t("code_logvar", ("B", "G", c.curl_guide_code))) if c.curl_codes else ()
+    codes_in = (t("dense_low", ("B", "N", c.low_points, 3)), guide_uv,
+                t("guide_codes", ("B", "G", c.curl_guide_code))) if c.curl_codes else ()
+    codes_enc = (t("guide_high", ("B", "G", c.high_coeffs, 3)),
+                 t("guide_low", ("B", "G", c.low_points, 3))) if c.curl_codes else ()
+    codes_out = (t("guide_codes", ("B", "G", c.curl_guide_code)),) if c.curl_codes else ()
     return [
         Graph("guide_field", GuideField, (z,),
               (t("grid", grid), t("context", context), t("density", ("B", 2, c.grid, c.grid)))),

@@ -223,7 +223,8 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
         high = package.run("curl_curves", curl_grid=curl["curl_grid"],
                            curl_context=curl["curl_context"], dense_uv=dense_uv[None, part],
                            dense_root=dense_root[None, part],
-                           dense_features=dense["dense_features"], **codes)["dense_high"][0]
+                           dense_features=dense["dense_features"],
+                           **({"dense_low": dense["dense_low"], **codes} if codes else {}))["dense_high"][0]
         times.append(time.perf_counter())
         # float32 before keep-out, as the browser's compose hands it over
         strands = compose(dense_root[part], low, high, curliness=recipe.curliness).astype(np.float32)

@@ -45,9 +45,10 @@ class ModelConfig:
     curl_point_widths: tuple[int, ...] = (32, 32, 64, 128)
     curl_latent: int = 256  # the paper gives no size; curl detail is mostly local (carried by the
     #   dense strands' features), so a latent a quarter of the guide latent's is ample
-    curl_guide_code: int = 0  # dimensions of a curl code per guide (0: none, the paper's): a
-    #   clump's curl phase lives with its guide, and each dense strand reads its nearest guide's
-    #   code, so a clump shares a phase and the next one draws its own (docs/model.md)
+    curl_helix: bool = False  # curls as helices (tress.models.helix): the decoder predicts a radius
+    #   and turns per strand, each guide carries a 2-number phase code its nearest strands share,
+    #   so a clump curls together and the next one draws its own phase (docs/model.md); False:
+    #   the paper's decoder of the 96 coefficients
 
     # -- units: the networks see numbers of order 1, inputs and outputs stay in metres
     low_scale: float = 10.0  # low curves in decimetres (std ~0.07 m in the synthetic set -> ~0.7)
@@ -60,9 +61,21 @@ class ModelConfig:
     curl_kl_weight: float = 1e-4  # the same for the curl latent
     curl_free_bits: float = 0.0  # nats per curl-latent dimension the KL does not pull on
     #   (losses.kl_divergence); 0: none, the plain KL
-    curl_code_kl_weight: float = 2e-3  # on the guide curl codes' KL, in nats per guide (mean over
-    #   guides): a phase is ~2 nats a guide and saves ~0.1 of curl L1 on a curly hairstyle, so it
-    #   pays to encode, while the codes stay close enough to N(0, I) to be sampled from it
+    curl_turns_weight: float = 0.1  # on the L1 of the predicted helix turns against the turns the
+    #   true coefficients' spectrum centres on (helix.turns_of), weighted by their energy: the
+    #   coefficient L1 is periodic in the turns, this term is not
+    curl_code_sigma: float = 0.3  # the codes' posterior standard deviation, fixed: learnt, the
+    #   KL (which Adam scales to full steps however small its weight) raised it to ~1 before the
+    #   decoder read the codes, which were then noise it learnt to ignore; 0.3 against the
+    #   prior's 1 leaves a phase legible (~0.3 rad) and costs 0.75 nats a dimension
+    curl_l1_weight: float = 1.0  # on the curl coefficients' L1 (appendix D: 1). `small` (helix
+    #   curls): 0, since a strand's phase comes from its guide and matches its own at a mean
+    #   cosine of 0.6 on our data (a guide of another clump, phase noise within one), where the
+    #   L1 is least with the radius at ~40 % of the true one; the radius is trained against the
+    #   helix fitted to the true curl instead (curl_helix), and the L1 is still reported
+    curl_spectrum_weight: float = 0.0  # on the phase-blind L1 of the curl coefficients'
+    #   magnitudes (losses.spectrum_loss); 0: the paper's curl L1 alone, which rewards predicting
+    #   zero wherever the phase is uncertain
     dense_weight: float = 0.1  # "a discounting weight of 0.1" on the densification terms
     density_weight: float = 1.0  # on both root-density terms (the dense one also x dense_weight)
 
@@ -80,7 +93,13 @@ class ModelConfig:
 
     @property
     def curl_codes(self) -> bool:
-        return self.curl_guide_code > 0
+        """Whether each guide carries a curl code (its phase): the helix curls have them."""
+        return self.curl_helix
+
+    @property
+    def curl_guide_code(self) -> int:
+        """Numbers of a guide's curl code (0: none)."""
+        return 2 if self.curl_helix else 0
 
     @property
     def local_features(self) -> int:
@@ -96,14 +115,15 @@ PAPER = ModelConfig()
 # 4 channels a group to keep the features' shape.
 #
 # Two departures from the paper, both measured on our data (docs/model.md): learned neighbour
-# attention in densification (our clumped hair is ill served by blending neighbours), and a
-# 4-number curl code per guide beside the global curl latent (with only a global latent, or a
+# attention in densification (our clumped hair is ill served by blending neighbours), and helix
+# curls with a phase code per guide beside the global curl latent (with only a global latent, or a
 # 16 x 16 spatial one next to it, the curl decoder learnt to predict ~zero: curl MAE equal to
-# predicting zero, since each clump's phase is its own).
+# predicting zero, since each clump's phase is its own), plus the phase-blind spectrum term.
 SMALL = ModelConfig(
     grid=32, conv_widths=(16, 32, 64, 64), latent=256,
     curl_grid=32, curl_conv_widths=(16, 32, 64, 64), curl_latent=64,
-    neighbour_attention=True, curl_guide_code=4, curl_kl_weight=1e-5, curl_free_bits=1.0,
+    neighbour_attention=True, curl_helix=True, curl_kl_weight=1e-5, curl_free_bits=1.0,
+    curl_spectrum_weight=1.0, curl_l1_weight=0.0,
 )
 
 # The paper's Table 2 baseline: strands on the scalp uv grid, 2D convolutions only. `small` with

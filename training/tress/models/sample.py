@@ -110,9 +110,10 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
     if codes is None and model.cfg.curl_codes:
         codes = torch.randn(z.shape[0], n_guides, model.cfg.curl_guide_code, generator=generator,
                             device=z.device)
-    dense_high = model.curl_decode(z_curl, z, dense_roots, dense_features, codes, guide_uv)
+    dense_low = model.curves(dense_features)
+    dense_high = model.curl_decode(z_curl, z, dense_roots, dense_features, dense_low, codes, guide_uv)
     return Generated(guide_uv, guide_root, model.curves(guide_features), dense_uv, dense_root,
-                     model.curves(dense_features), dense_high)
+                     dense_low, dense_high)
 
 
 def to_hairstyle(gen: Generated, row: int = 0, curliness: float = 1.0, *,

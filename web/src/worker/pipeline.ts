@@ -289,7 +289,8 @@ export async function generate(
       const middle = performance.now();
       const high = await runner.run('curl_curves', {
         curl_grid: curlGrid, curl_context: curlContext, dense_uv: partUv, dense_root: partRoot,
-        dense_features: output(dense, 'densify', 'dense_features'), ...codes,
+        dense_features: output(dense, 'densify', 'dense_features'),
+        ...(codeSize === 0 ? {} : { dense_low: output(dense, 'densify', 'dense_low'), ...codes }),
       }, index);
       denseHigh.set(sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), start * HIGH_COEFFS * 3);
       busy.densify += middle - began;
