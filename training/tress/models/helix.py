@@ -138,11 +138,12 @@ def helix_loss(helix: HelixCurl, low: torch.Tensor, high: torch.Tensor, radius: 
                turns: torch.Tensor, turns_weight: float) -> torch.Tensor:
     """The predicted (B, N) radius (metres) and turns of each strand against the helix nearest its
     true (B, N, 32, 3) coefficients on its true (B, N, 16, 3) low curve (turns_of, then
-    HelixCurl.fit): L1 of the radius in millimetres plus turns_weight x L1 of the turns, each
-    strand weighted by its curl energy over the batch's mean. The coefficient L1 is periodic in
-    the turns and blind to the radius where the phase is off; these targets are neither."""
+    HelixCurl.fit): L1 of the radius in millimetres plus turns_weight x L1 of the turns, the
+    turns weighted by each strand's curl energy over the batch's mean (a straight strand's turns
+    mean nothing; its radius, 0, does). The coefficient L1 is periodic in the turns and blind to
+    the radius where the phase is off; these targets are neither."""
     target_turns, energy = turns_of(high)
     target_radius = helix.fit(low, high, target_turns).norm(dim=-1)
     weight = energy / (energy.mean() + EPS)
-    return (weight * ((radius - target_radius).abs() * 1e3
-                      + turns_weight * (turns - target_turns).abs())).mean()
+    return ((radius - target_radius).abs() * 1e3
+            + turns_weight * weight * (turns - target_turns).abs()).mean()
