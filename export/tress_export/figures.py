@@ -4,8 +4,6 @@
     docs/figures/sample_guides.png    seed 3 with its 512 guides drawn over the dense hair
     docs/figures/densify_vs_copy.png  seed 3's low-pass hair: learned densification vs
                                       nearest-guide copying (the paper's Fig. 7)
-    docs/figures/curls.png            one low-frequency hairstyle (CURLY_SEED) with three curl
-                                      draws, and at curliness 0, 1, 2 (the paper's Fig. 8)
 """
 from __future__ import annotations
 
@@ -19,9 +17,6 @@ from tress.hairstyle import Hairstyle
 from tress.package import ModelPackage
 from tress.render import contact_sheet, render_hairstyle
 from tress.spectral import compose
-
-
-CURLY_SEED = 0  # a prior sample the curl stage makes curly (docs/model-card.md)
 
 
 def main(out: str = "docs/figures") -> int:
@@ -39,12 +34,6 @@ def main(out: str = "docs/figures") -> int:
     contact_sheet([("learned densification", Hairstyle.from_dense(learned)),
                    ("nearest-guide copy", Hairstyle.from_dense(copied))],
                   out / "densify_vs_copy.png", columns=2, cell=420)
-
-    draws = [(f"curl seed {c}", generate(package, Recipe(seed=CURLY_SEED, curl_seed=c)).hairstyle())
-             for c in range(3)]
-    scaled = [(f"curliness {c:g}", generate(package, Recipe(seed=CURLY_SEED, curliness=c)).hairstyle())
-              for c in (0.0, 1.0, 2.0)]
-    contact_sheet(draws + scaled, out / "curls.png", columns=3, cell=360)
     return 0
 
 

@@ -6,8 +6,7 @@ Generation runs them in this order (docs/export.md has the contract):
     guide_curves  guide grid + context, guide roots -> guide features, guide low curves
     densify       guide grid, guides (uv, features), dense roots -> dense features, low curves
     curl_field    z_curl, z -> curl grid, curl context
-    curl_curves   curl grid + context, dense roots + features (+ low curves, guide uv and
-                  curl codes, for helix curls) -> curl coefficients
+    curl_curves   curl grid + context, dense roots + features -> curl coefficients
 and, for import and edit, guide_encoder and curl_encoder.
 
 Roots enter as uv and metres; the graphs normalise them as HairModel.roots does. Curves and
@@ -73,11 +72,9 @@ class CurlCurves(nn.Module):
         super().__init__()
         self.model = model
 
-    def forward(self, curl_grid, curl_context, dense_uv, dense_root, dense_features, dense_low=None,
-                guide_uv=None, guide_codes=None):
+    def forward(self, curl_grid, curl_context, dense_uv, dense_root, dense_features):
         return self.model.curl_curves(Field(curl_grid, curl_context),
-                                      self.model.roots(dense_uv, dense_root), dense_features,
-                                      dense_low, guide_codes, guide_uv)
+                                      self.model.roots(dense_uv, dense_root), dense_features)
 
 
 class GuideEncoder(nn.Module):
@@ -95,13 +92,9 @@ class CurlEncoder(nn.Module):
         super().__init__()
         self.model = model
 
-    def forward(self, dense_high, dense_uv, dense_root, dense_features, z, guide_high=None,
-                guide_low=None):
-        posterior = self.model.curl_encode(dense_high, self.model.roots(dense_uv, dense_root),
-                                           dense_features, z)
-        if guide_high is None:
-            return posterior
-        return *posterior, self.model.curl_encode_codes(guide_high, guide_low)
+    def forward(self, dense_high, dense_uv, dense_root, dense_features, z):
+        return self.model.curl_encode(dense_high, self.model.roots(dense_uv, dense_root),
+                                      dense_features, z)
 
 
 @dataclass(frozen=True)
@@ -132,13 +125,7 @@ def graphs(model: HairModel) -> list[Graph]:
     guide_uv, guide_root = t("guide_uv", ("B", "G", 2)), t("guide_root", ("B", "G", 3))
     dense_uv, dense_root = t("dense_uv", ("B", "N", 2)), t("dense_root", ("B", "N", 3))
     guide_features, dense_features = t("guide_features", ("B", "G", f)), t("dense_features", ("B", "N", f))
-    z, z_curl = t("z", ("B", c.latent)), t("z_curl", ("B", c.curl_latent))
-    # With guide curl codes, curl_curves reads them and curl_encoder also encodes them.
-    codes_in = (t("dense_low", ("B", "N", c.low_points, 3)), guide_uv,
-                t("guide_codes", ("B", "G", c.curl_guide_code))) if c.curl_codes else ()
-    codes_enc = (t("guide_high", ("B", "G", c.high_coeffs, 3)),
-                 t("guide_low", ("B", "G", c.low_points, 3))) if c.curl_codes else ()
-    codes_out = (t("guide_codes", ("B", "G", c.curl_guide_code)),) if c.curl_codes else ()
+    z, z_curl = t("z", ("B", c.latent)), t("z_curl", ("B", c.curl_latent_size))
     return [
         Graph("guide_field", GuideField, (z,),
               (t("grid", grid), t("context", context), t("density", ("B", 2, c.grid, c.grid)))),
@@ -149,16 +136,13 @@ def graphs(model: HairModel) -> list[Graph]:
         Graph("curl_field", CurlField, (z_curl, z),
               (t("curl_grid", curl_grid), t("curl_context", curl_context))),
         Graph("curl_curves", CurlCurves,
-              (t("curl_grid", curl_grid), t("curl_context", curl_context), dense_uv, dense_root,
-               dense_features, *codes_in),
+              (t("curl_grid", curl_grid), t("curl_context", curl_context), dense_uv, dense_root, dense_features),
               (t("dense_high", ("B", "N", c.high_coeffs, 3)),)),
         Graph("guide_encoder", GuideEncoder,
               (guide_uv, guide_root, t("guide_low", ("B", "G", c.low_points, 3)), dense_uv,
                t("dense_low", ("B", "N", c.low_points, 3))),
               (t("mu", ("B", c.latent)), t("logvar", ("B", c.latent)))),
         Graph("curl_encoder", CurlEncoder,
-              (t("dense_high", ("B", "N", c.high_coeffs, 3)), dense_uv, dense_root, dense_features, z,
-               *codes_enc),
-              (t("curl_mu", ("B", c.curl_latent)), t("curl_logvar", ("B", c.curl_latent)),
-               *codes_out)),
+              (t("dense_high", ("B", "N", c.high_coeffs, 3)), dense_uv, dense_root, dense_features, z),
+              (t("curl_mu", ("B", c.curl_latent_size)), t("curl_logvar", ("B", c.curl_latent_size)))),
     ]

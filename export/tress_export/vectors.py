@@ -110,9 +110,6 @@ def onnx_vectors(package: ModelPackage) -> dict:
                         "dense_uv": gen.dense_uv[None], "dense_root": gen.dense_root[None],
                         "dense_features": dense["dense_features"]},
     }
-    if code := package.manifest["model"].get("curl_guide_code"):
-        feeds["curl_curves"].update(dense_low=dense["dense_low"], guide_uv=gen.guide_uv[None],
-                                    guide_codes=sampler.guide_codes(recipe.curl_seed, recipe.guides, code)[None])
     graphs = {}
     for name, feed in feeds.items():
         outputs = package.run(name, **feed)

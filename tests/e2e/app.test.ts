@@ -18,8 +18,6 @@ import {
 const origin = inject('origin');
 const PYTHON = '.venv/bin/python';
 const FIRST = { seed: 3, strands: 1500, guides: 256 };
-// A prior sample the shipped curl stage makes curly (docs/model-card.md, "Curls").
-const CURLY = { seed: 0, strands: 2000, guides: 512 };
 
 let browser: Browser;
 let page: Page;
@@ -274,52 +272,6 @@ describe('the app on WASM', () => {
     // writer then stores. The same strands and points: its roots are on the scalp already, so the
     // page does not fit it.
     expect(maxDifference(parse(saved.name, saved.bytes), parse(resaved.name, resaved.bytes))).toBe(0);
-  });
-});
-
-describe('curls on WASM', () => {
-  /** Mean distance of the points (roots excluded) of two hairstyles of the same strands, and the
-   * number of roots that moved. */
-  function displacement(a: ReturnType<typeof parse>, b: ReturnType<typeof parse>): { mean: number; roots: number } {
-    expect(b.offsets).toEqual(a.offsets);
-    let sum = 0;
-    let count = 0;
-    let roots = 0;
-    for (let s = 0; s + 1 < a.offsets.length; s++) {
-      for (let p = a.offsets[s]; p < a.offsets[s + 1]; p++) {
-        const d = Math.hypot(a.points[3 * p] - b.points[3 * p], a.points[3 * p + 1] - b.points[3 * p + 1],
-          a.points[3 * p + 2] - b.points[3 * p + 2]);
-        if (p === a.offsets[s]) {
-          if (d !== 0) roots++;
-        } else {
-          sum += d;
-          count++;
-        }
-      }
-    }
-    return { mean: sum / count, roots };
-  }
-
-  test(`on a curly recipe (seed ${CURLY.seed}) curliness 0 -> 1 curls the hair by millimetres, and re-rolling curls moves them`, async () => {
-    await page.goto(origin + link({ ...CURLY, curliness: 0 }));
-    await waitForHairstyle(page, { strands: CURLY.strands, recipe: { ...CURLY, curliness: 0 } });
-    const flat = parse('curly-0.hair', (await saveHair('curly-0.hair')).bytes);
-    await clickSlider(controller('curliness').locator('.lil-slider'), 0.5); // 0..2: the middle is 1
-    await waitForHairstyle(page, { strands: CURLY.strands, recipe: { ...CURLY, curliness: 1 } });
-    const curly = parse('curly-1.hair', (await saveHair('curly-1.hair')).bytes);
-    const { image, view } = await screenshot(page, 'curly-1');
-    expectDrawn(image, view, 'the curly hairstyle');
-    const before = await pageStatus(page);
-    await page.locator('.lil-controller.lil-function button', { hasText: 're-roll curls' }).click();
-    await expect.poll(async () => (await pageStatus(page)).recipe?.curl_seed).not.toBe(before.recipe?.curl_seed);
-    await waitForHairstyle(page, { strands: CURLY.strands, recipe: { curliness: 1 } });
-    const rerolled = parse('curly-rerolled.hair', (await saveHair('curly-rerolled.hair')).bytes);
-    const curled = displacement(flat, curly);
-    const moved = displacement(curly, rerolled);
-    console.log(`curliness 0 -> 1: mean ${(curled.mean * 1e3).toFixed(2)} mm; re-roll: mean ${(moved.mean * 1e3).toFixed(2)} mm`);
-    expect(curled.roots + moved.roots, 'roots moved').toBe(0);
-    expect(curled.mean, 'curliness 0 -> 1, mean point move (m)').toBeGreaterThanOrEqual(2e-3);
-    expect(moved.mean, 're-roll curls, mean point move (m)').toBeGreaterThanOrEqual(1e-3);
   });
 });
 

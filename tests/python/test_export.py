@@ -71,10 +71,8 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
         dense_roots = model.roots(t(gen.dense_uv), t(gen.dense_root))
         gf = model.guide_features(field, guide_roots)
         df = model.dense_features(field, dense_roots, t(gen.guide_uv), gf)
-        z_curl = t(sampler.latent(9, model.cfg.curl_latent, sampler.STREAM_CURL))
-        codes = t(sampler.guide_codes(9, 64, model.cfg.curl_guide_code))
-        high = model.curl_decode(z_curl, z, dense_roots, df, model.curves(df), codes,
-                                 t(gen.guide_uv))[0].numpy()
+        z_curl = t(sampler.latent(9, model.cfg.curl_latent_size, sampler.STREAM_CURL))
+        high = model.curl_decode(z_curl, z, dense_roots, df)[0].numpy()
         low = model.curves(df)[0].numpy()
     assert np.abs(model.curves(gf)[0].detach().numpy() - gen.guide_low).max() <= TOLERANCE
     assert np.abs(low - gen.dense_low).max() <= TOLERANCE
@@ -101,19 +99,10 @@ def test_encoders_match_on_a_test_split_hairstyle(tiny_checkpoint, tiny_package,
     got = package.run("guide_encoder", **{k: item[k].numpy() for k in
                                           ("guide_uv", "guide_root", "guide_low", "dense_uv", "dense_low")})
     assert np.abs(got["mu"] - mu.numpy()).max() <= 1e-3
-    field = package.run("guide_field", z=mu.numpy())  # the decoders from the same z
+    field = package.run("guide_field", z=got["mu"])
     curves = package.run("guide_curves", grid=field["grid"], context=field["context"],
                          guide_uv=item["guide_uv"].numpy(), guide_root=item["guide_root"].numpy())
     assert np.abs(curves["guide_low"] - out.guide_low.numpy()).max() <= TOLERANCE
-    dense = package.run("densify", grid=field["grid"], guide_uv=item["guide_uv"].numpy(),
-                        guide_features=curves["guide_features"], dense_uv=item["dense_uv"].numpy(),
-                        dense_root=item["dense_root"].numpy())
-    curl = package.run("curl_encoder", dense_high=item["dense_high"].numpy(), dense_uv=item["dense_uv"].numpy(),
-                       dense_root=item["dense_root"].numpy(), dense_features=dense["dense_features"],
-                       z=mu.numpy(), guide_high=item["guide_high"].numpy(),
-                       guide_low=item["guide_low"].numpy())
-    assert np.abs(curl["curl_mu"] - out.curl_mu.numpy()).max() <= 1e-3
-    assert np.abs(curl["guide_codes"] - out.codes.numpy()).max() <= 1e-3
 
 
 def test_manifest_lists_every_file_with_its_hash(tiny_package):
@@ -228,21 +217,12 @@ def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_pa
     # Before keep-out, which can reroute a strand through the head the other way round, and on
     # the strands whose root stayed in its cell (a root drawn near a cell's edge of the
     # cumulative weights can move to the next cell: docs/export.md).
+    composed = lambda g: compose(g.dense_root, g.dense_low, g.dense_high, curliness=g.recipe.curliness)  # noqa: E731
     a, b = generate(half, recipe), generate(full, recipe)
-
-    def neighbours(g):  # a strand is densified from its 8 nearest guides, curled from the first
-        d = ((g.dense_uv[:, None] - g.guide_uv[None]) ** 2).sum(-1)
-        return g.guide_uv[np.argsort(d, 1)[:, :8]]
-
-    # ... and whose guides stayed in their cells too.
-    same = (a.dense_uv == b.dense_uv).all(axis=1) & (neighbours(a) == neighbours(b)).all(axis=(1, 2))
-    assert same.mean() > 0.3  # float16 moves many roots: docs/export.md
-    low = lambda g: compose(g.dense_root, g.dense_low)  # noqa: E731
-    assert np.abs(low(a) - low(b))[same].max() < 5e-3  # measured on the shipped model: docs/export.md
-    # A helix's coefficients are sensitive to its turns (a small change moves the tip's phase),
-    # so the curls are compared by their amplitude: within 5 %.
-    amplitude = lambda g: np.abs(g.dense_high[same]).mean()  # noqa: E731
-    assert abs(amplitude(a) / amplitude(b) - 1) < 0.05
+    same = (a.dense_uv == b.dense_uv).all(axis=1)
+    assert same.mean() > 0.8
+    error = np.abs(composed(a) - composed(b))[same].max()
+    assert error < 5e-3  # the figure is measured on the shipped model in docs/export.md
 
 
 def test_parallel_chunks_give_the_same_hairstyle(tiny_package):

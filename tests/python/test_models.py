@@ -1,12 +1,10 @@
 import math
 
-import numpy as np
-
 import pytest
 import torch
 
 from tress.models import CONFIGS, HairModel, ModelConfig, count_parameters, get_config
-from tress.models.curl_vae import CurlVAE, read_phase
+from tress.models.curl_vae import CurlVAE
 from tress.models.densify import Densifier, nearest_guide_copy
 from tress.models.guide_vae import GuideVAE
 from tress.models.layers import DepthToSpace, cell_index, sample_grid, scatter_mean
@@ -97,12 +95,8 @@ def test_densifier_and_curl_vae_shapes(batch, model):
     roots = model.roots(batch["dense_uv"], batch["dense_root"])
     local, z = torch.randn(2, D, cfg.local_features), torch.randn(2, cfg.latent)
     mu, logvar = curls.encode(batch["dense_high"], roots, local, z)
-    assert mu.shape == logvar.shape == (2, cfg.curl_latent)
-    codes = curls.encode_codes(batch["guide_high"] * cfg.high_scale, batch["guide_low"])
-    assert codes.shape == (2, G, cfg.curl_guide_code) == (2, G, 2)
-    phase = read_phase(codes, batch["guide_uv"], batch["dense_uv"])
-    torch.testing.assert_close(phase[1].norm(dim=-1), torch.ones(D), atol=1e-3, rtol=0)  # row 1 curls
-    assert curls.decode(mu, z, roots, local, batch["dense_low"], phase).shape == (2, D, 32, 3)
+    assert mu.shape == logvar.shape == (2, cfg.curl_latent_size)
+    assert curls.decode(mu, z, roots, local).shape == (2, D, 32, 3)
 
 
 def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
@@ -121,43 +115,23 @@ def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
     assert learned.score.layers[-1].weight.grad.abs().sum() > 0
 
 
-def test_a_guide_curl_code_reaches_only_the_strands_nearest_that_guide(model, batch):
-    """Each dense strand takes its nearest guide's curl phase: a clump shares it, and a new code
-    for one guide re-curls its own strands and no others."""
+def test_spatial_curl_latent_is_local(batch, model):
+    """A cell of the spatial curl latent changes the curls of strands rooted near it only: the
+    latent carries per-clump detail (a curl's phase) that the global latent cannot."""
     cfg = SMALL
-    guide_uv = torch.tensor([[[0.3, 0.3], [0.7, 0.7]]])
-    uv = torch.tensor([[[0.31, 0.29], [0.28, 0.33], [0.69, 0.72]]])  # two near guide 0, one near 1
-    roots = model.roots(uv, torch.zeros(1, 3, 3))
-    local, z = torch.randn(1, 3, cfg.local_features), torch.randn(1, cfg.latent)
-    low = batch["dense_low"][:1, :3]
-    z_curl, codes = torch.randn(1, cfg.curl_latent), torch.tensor([[[1.0, 0.0], [0.0, 1.0]]])
-    moved = torch.tensor([[[-1.0, 0.0], [0.0, 1.0]]])  # guide 0's phase half a turn on
+    assert cfg.curl_latent_size == cfg.curl_latent + cfg.curl_spatial_channels * cfg.curl_spatial ** 2
+    curls: CurlVAE = model.curls
+    s = cfg.curl_spatial
+    uv = torch.tensor([[[0.5 / s + 7 / s, 0.5 / s + 7 / s], [0.9, 0.1]]])  # in cell (7, 7); far
+    roots = model.roots(uv, torch.zeros(1, 2, 3))
+    local, z = torch.randn(1, 2, cfg.local_features), torch.randn(1, cfg.latent)
+    z_curl = torch.randn(1, cfg.curl_latent_size)
+    moved = z_curl.clone()
+    moved[0, cfg.curl_latent + 7 * s + 7] += 3.0  # channel 0, row 7, column 7
     with torch.no_grad():
-        a = model.curl_decode(z_curl, z, roots, local, low, codes, guide_uv)
-        b = model.curl_decode(z_curl, z, roots, local, low, moved, guide_uv)
-    assert not torch.allclose(a[0, 0], b[0, 0]) and not torch.allclose(a[0, 1], b[0, 1])
-    assert torch.equal(a[0, 2], b[0, 2])
-
-
-def test_a_helix_curl_is_in_the_band_and_its_turns_are_read_back():
-    from tress.models.helix import HelixCurl, turns_of
-    from tress.spectral import compose
-    from tress.synth.measure import curl_energy
-
-    helix = HelixCurl()
-    low = torch.zeros(1, 16, 3)
-    low[0, :, 1] = -torch.linspace(0, 0.3, 16)  # a strand hanging 30 cm straight down
-    for turns in (5.0, 9.0):
-        high = helix(low, torch.tensor([0.008]), torch.tensor([turns]), torch.tensor([[1.0, 0.0]]))
-        strand = compose(np.zeros((1, 3)), low.numpy(), high.numpy())
-        assert curl_energy(strand)[0] > 0.3  # a curl, in the representation's band
-        # ~8 mm around the path: every point's distance from the axis, past the ramp
-        radius = np.hypot(strand[0, 10:, 0], strand[0, 10:, 2])
-        assert 0.005 < np.median(radius) < 0.011
-        assert abs(float(turns_of(high)[0][0]) - turns) < 1.5
-        # and fit reads the radius and phase back from the coefficients
-        fitted = helix.fit(low, high, torch.tensor([turns]))[0]
-        torch.testing.assert_close(fitted, torch.tensor([0.008, 0.0]), atol=1e-4, rtol=0)
+        a, b = curls.decode(z_curl, z, roots, local), curls.decode(moved, z, roots, local)
+    assert not torch.allclose(a[0, 0], b[0, 0])
+    assert torch.equal(a[0, 1], b[0, 1])
 
 
 def test_hair_model_forward_shapes_and_losses(batch, model):
@@ -166,12 +140,11 @@ def test_hair_model_forward_shapes_and_losses(batch, model):
     assert recon.guide_low.shape == (2, G, 16, 3) and recon.dense_low.shape == (2, D, 16, 3)
     assert recon.dense_high.shape == (2, D, 32, 3)
     assert recon.density.shape == (2, 2, SMALL.grid, SMALL.grid)
-    assert recon.mu.shape == (2, SMALL.latent) and recon.curl_mu.shape == (2, SMALL.curl_latent)
-    assert recon.codes.shape == (2, G, SMALL.curl_guide_code)
+    assert recon.mu.shape == (2, SMALL.latent) and recon.curl_mu.shape == (2, SMALL.curl_latent_size)
     terms = losses.floats()
     assert set(terms) == {"guide_curve", "guide_derivative", "guide_density", "guide_kl",
                           "dense_curve", "dense_derivative", "dense_density", "curl_l1", "curl_kl",
-                          "curl_spectrum", "curl_helix", "total"}
+                          "total"}
     assert all(math.isfinite(v) for v in terms.values())
     assert all(p.dtype == torch.float32 for p in model.parameters())
 

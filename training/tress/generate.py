@@ -5,8 +5,7 @@ The path of docs/generation.md, the one the browser runs:
     seed -> z (stream 1) x temperature -> guide_field -> density maps, grid, context
          -> guide roots (stream 2, guide map) -> UV table -> guide_curves
          -> dense roots (stream 3, dense map) -> UV table -> densify      (in chunks)
-         -> z_curl (curl seed, stream 4) -> curl_field
-         -> guide curl codes (curl seed, stream 5) -> curl_curves          (in chunks)
+         -> z_curl (curl seed, stream 4) -> curl_field -> curl_curves       (in chunks)
          -> compose(curliness)                                             (in chunks)
          -> keep-out (head grid) -> 100-point polylines
 
@@ -201,11 +200,6 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
 
     z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)[None]
     curl = package.run("curl_field", z_curl=z_curl, z=z)
-    codes = {}  # the guides' curl codes, for a model that has them
-    if spec.get("curl_guide_code"):
-        codes = {"guide_uv": guide_uv[None],
-                 "guide_codes": sampler.guide_codes(recipe.curl_seed, recipe.guides,
-                                                    spec["curl_guide_code"])[None]}
     lap("curl_field")
     parts = _parts(recipe.strands, package.workers)
 
@@ -223,8 +217,7 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
         high = package.run("curl_curves", curl_grid=curl["curl_grid"],
                            curl_context=curl["curl_context"], dense_uv=dense_uv[None, part],
                            dense_root=dense_root[None, part],
-                           dense_features=dense["dense_features"],
-                           **({"dense_low": dense["dense_low"], **codes} if codes else {}))["dense_high"][0]
+                           dense_features=dense["dense_features"])["dense_high"][0]
         times.append(time.perf_counter())
         # float32 before keep-out, as the browser's compose hands it over
         strands = compose(dense_root[part], low, high, curliness=recipe.curliness).astype(np.float32)

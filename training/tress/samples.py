@@ -73,7 +73,6 @@ def sample_batch(batch: int = 2, guides: int = 64, dense: int = 64, seed: int = 
         g, d = np.arange(guides), np.arange(guides, guides + dense)
         items.append({
             "guide_uv": spectrum.root_uv[g], "guide_root": spectrum.root[g], "guide_low": spectrum.low[g],
-            "guide_high": spectrum.high[g],
             "dense_uv": spectrum.root_uv[d], "dense_root": spectrum.root[d],
             "dense_low": spectrum.low[d], "dense_high": spectrum.high[d],
         })

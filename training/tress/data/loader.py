@@ -23,7 +23,7 @@ from tress.data.shard import Shard
 class HairDataset(Dataset):
     """Items are dicts of tensors (G = n_guides, D = n_dense):
 
-    guide_uv (G, 2), guide_root (G, 3), guide_low (G, 16, 3), guide_high (G, 32, 3)  float32
+    guide_uv (G, 2), guide_root (G, 3), guide_low (G, 16, 3)             float32
     dense_uv (D, 2), dense_root (D, 3), dense_low (D, 16, 3), dense_high (D, 32, 3)  float32
     style    () int64, index into `self.styles`
     """
@@ -71,7 +71,7 @@ class HairDataset(Dataset):
         g, d = sets
         return {
             "guide_uv": torch.from_numpy(g.root_uv), "guide_root": torch.from_numpy(g.root),
-            "guide_low": torch.from_numpy(g.low), "guide_high": torch.from_numpy(g.high),
+            "guide_low": torch.from_numpy(g.low),
             "dense_uv": torch.from_numpy(d.root_uv), "dense_root": torch.from_numpy(d.root),
             "dense_low": torch.from_numpy(d.low), "dense_high": torch.from_numpy(d.high),
             "style": torch.tensor(self.styles.index(shard.style), dtype=torch.int64),

@@ -45,10 +45,9 @@ class ModelConfig:
     curl_point_widths: tuple[int, ...] = (32, 32, 64, 128)
     curl_latent: int = 256  # the paper gives no size; curl detail is mostly local (carried by the
     #   dense strands' features), so a latent a quarter of the guide latent's is ample
-    curl_helix: bool = False  # curls as helices (tress.models.helix): the decoder predicts a radius
-    #   and turns per strand, each guide carries a 2-number phase code its nearest strands share,
-    #   so a clump curls together and the next one draws its own phase (docs/model.md); False:
-    #   the paper's decoder of the 96 coefficients
+    curl_spatial: int = 0  # cells per side of a spatial curl latent next to the global one (0: none,
+    #   the paper's): a curl's phase is drawn per clump, which no global vector can carry
+    curl_spatial_channels: int = 2  # latent channels per cell (a phase needs two)
 
     # -- units: the networks see numbers of order 1, inputs and outputs stay in metres
     low_scale: float = 10.0  # low curves in decimetres (std ~0.07 m in the synthetic set -> ~0.7)
@@ -61,21 +60,6 @@ class ModelConfig:
     curl_kl_weight: float = 1e-4  # the same for the curl latent
     curl_free_bits: float = 0.0  # nats per curl-latent dimension the KL does not pull on
     #   (losses.kl_divergence); 0: none, the plain KL
-    curl_turns_weight: float = 0.1  # on the L1 of the predicted helix turns against the turns the
-    #   true coefficients' spectrum centres on (helix.turns_of), weighted by their energy: the
-    #   coefficient L1 is periodic in the turns, this term is not
-    curl_code_sigma: float = 0.3  # the codes' posterior standard deviation, fixed: learnt, the
-    #   KL (which Adam scales to full steps however small its weight) raised it to ~1 before the
-    #   decoder read the codes, which were then noise it learnt to ignore; 0.3 against the
-    #   prior's 1 leaves a phase legible (~0.3 rad) and costs 0.75 nats a dimension
-    curl_l1_weight: float = 1.0  # on the curl coefficients' L1 (appendix D: 1). `small` (helix
-    #   curls): 0, since a strand's phase comes from its guide and matches its own at a mean
-    #   cosine of 0.6 on our data (a guide of another clump, phase noise within one), where the
-    #   L1 is least with the radius at ~40 % of the true one; the radius is trained against the
-    #   helix fitted to the true curl instead (curl_helix), and the L1 is still reported
-    curl_spectrum_weight: float = 0.0  # on the phase-blind L1 of the curl coefficients'
-    #   magnitudes (losses.spectrum_loss); 0: the paper's curl L1 alone, which rewards predicting
-    #   zero wherever the phase is uncertain
     dense_weight: float = 0.1  # "a discounting weight of 0.1" on the densification terms
     density_weight: float = 1.0  # on both root-density terms (the dense one also x dense_weight)
 
@@ -88,18 +72,17 @@ class ModelConfig:
         widths = (self.strand_channels, self.strand_code, self.curl_channels, self.curl_code,
                   self.message_width, *self.conv_widths, *self.point_widths,
                   *self.curl_conv_widths, *self.curl_point_widths)
+        if self.curl_spatial and (self.curl_grid % self.curl_spatial
+                                  or (self.curl_grid // self.curl_spatial) & (self.curl_grid // self.curl_spatial - 1)):
+            raise ValueError(f"curl_spatial={self.curl_spatial} must divide curl_grid={self.curl_grid} "
+                             "by a power of two")
         if any(w % GROUPS for w in widths):
             raise ValueError(f"Every width must be a multiple of {GROUPS} (GroupNorm groups)")
 
     @property
-    def curl_codes(self) -> bool:
-        """Whether each guide carries a curl code (its phase): the helix curls have them."""
-        return self.curl_helix
-
-    @property
-    def curl_guide_code(self) -> int:
-        """Numbers of a guide's curl code (0: none)."""
-        return 2 if self.curl_helix else 0
+    def curl_latent_size(self) -> int:
+        """Length of z_curl: the global curl latent, then the spatial one (C, S, S) flattened."""
+        return self.curl_latent + self.curl_spatial_channels * self.curl_spatial ** 2
 
     @property
     def local_features(self) -> int:
@@ -115,15 +98,15 @@ PAPER = ModelConfig()
 # 4 channels a group to keep the features' shape.
 #
 # Two departures from the paper, both measured on our data (docs/model.md): learned neighbour
-# attention in densification (our clumped hair is ill served by blending neighbours), and helix
-# curls with a phase code per guide beside the global curl latent (with only a global latent, or a
-# 16 x 16 spatial one next to it, the curl decoder learnt to predict ~zero: curl MAE equal to
-# predicting zero, since each clump's phase is its own), plus the phase-blind spectrum term.
+# attention in densification (our clumped hair is ill served by blending neighbours), and a
+# 16 x 16 x 2 spatial curl latent beside the global one, with one free nat per dimension and a
+# tenth of the KL weight, so encoding a phase per clump pays (with the plain KL at 1e-4, and even
+# at 1e-6, the curl latent collapsed to the prior: curl MAE equal to predicting zero).
 SMALL = ModelConfig(
     grid=32, conv_widths=(16, 32, 64, 64), latent=256,
     curl_grid=32, curl_conv_widths=(16, 32, 64, 64), curl_latent=64,
-    neighbour_attention=True, curl_helix=True, curl_kl_weight=1e-5, curl_free_bits=1.0,
-    curl_spectrum_weight=1.0, curl_l1_weight=0.0,
+    neighbour_attention=True, curl_spatial=16, curl_spatial_channels=2, curl_kl_weight=1e-5,
+    curl_free_bits=1.0,
 )
 
 # The paper's Table 2 baseline: strands on the scalp uv grid, 2D convolutions only. `small` with

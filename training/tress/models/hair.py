@@ -22,14 +22,12 @@ import torch
 from torch import nn
 
 from tress.models.config import ModelConfig, get_config
-from tress.models.curl_vae import CurlVAE, read_phase
-from tress.models.helix import helix_loss
+from tress.models.curl_vae import CurlVAE
 from tress.models.densify import Densifier
 from tress.models.dual import Field
 from tress.models.guide_vae import GuideVAE
 from tress.models.layers import sample_grid
-from tress.models.losses import (Losses, curve_losses, density_loss, kl_divergence, spectrum_loss,
-                                 weighted_total)
+from tress.models.losses import Losses, curve_losses, density_loss, kl_divergence, weighted_total
 
 
 @dataclass
@@ -44,7 +42,6 @@ class Reconstruction:
     logvar: torch.Tensor
     curl_mu: torch.Tensor  # (B, Z_c) curl posterior
     curl_logvar: torch.Tensor
-    codes: torch.Tensor | None  # (B, G, curl_guide_code) the guides' curl codes, or None
 
 
 class Output(NamedTuple):
@@ -110,31 +107,19 @@ class HairModel(nn.Module):
         """(B, D, 32, 3) coefficients (dataset units) -> curl posterior mu, logvar (B, Z_c)."""
         return self.curls.encode(high * self.cfg.high_scale, roots, dense_features, z)
 
-    def curl_encode_codes(self, guide_high: torch.Tensor, guide_low: torch.Tensor) -> torch.Tensor:
-        """(B, G, 32, 3) guide coefficients (dataset units), (B, G, 16, 3) guide low curves
-        (metres) -> the guide curl codes (B, G, curl_guide_code)."""
-        return self.curls.encode_codes(guide_high * self.cfg.high_scale, guide_low)
-
     def curl_field(self, z_curl: torch.Tensor, z: torch.Tensor) -> Field:
         """(B, Z_c) curl latent and (B, Z) guide latent -> the curl feature field."""
         return self.curls.field(z_curl, z)
 
-    def curl_curves(self, field: Field, roots: torch.Tensor, dense_features: torch.Tensor,
-                    dense_low: torch.Tensor | None = None, codes: torch.Tensor | None = None,
-                    guide_uv: torch.Tensor | None = None) -> torch.Tensor:
-        """The curl field at (B, D, R) roots with their (B, D, F) dense features (and, for helix
-        curls, their (B, D, 16, 3) low curves in metres and the guides' (B, G, 2) curl codes at
-        (B, G, 2) uv) -> (B, D, 32, 3) curl coefficients in dataset units."""
-        phase = None if codes is None else read_phase(codes, guide_uv, roots[..., :2])
-        return self.curls.curves(field, roots, dense_features, dense_low, phase) / self.cfg.high_scale
+    def curl_curves(self, field: Field, roots: torch.Tensor, dense_features: torch.Tensor) -> torch.Tensor:
+        """The curl field at (B, D, R) roots with their (B, D, F) dense features -> (B, D, 32, 3)
+        curl coefficients in dataset units."""
+        return self.curls.curves(field, roots, dense_features) / self.cfg.high_scale
 
     def curl_decode(self, z_curl: torch.Tensor, z: torch.Tensor, roots: torch.Tensor,
-                    dense_features: torch.Tensor, dense_low: torch.Tensor | None = None,
-                    codes: torch.Tensor | None = None, guide_uv: torch.Tensor | None = None
-                    ) -> torch.Tensor:
+                    dense_features: torch.Tensor) -> torch.Tensor:
         """-> (B, D, 32, 3) curl coefficients in dataset units."""
-        return self.curl_curves(self.curl_field(z_curl, z), roots, dense_features, dense_low, codes,
-                                guide_uv)
+        return self.curl_curves(self.curl_field(z_curl, z), roots, dense_features)
 
     # -- training
     def forward(self, batch: dict[str, torch.Tensor]) -> Output:
@@ -154,17 +139,7 @@ class HairModel(nn.Module):
         condition, z_condition = dense_features.detach(), z.detach()  # see the module docstring
         curl_mu, curl_logvar = self.curl_encode(batch["dense_high"], dense_roots, condition, z_condition)
         z_curl = reparameterise(curl_mu, curl_logvar) if self.training else curl_mu
-        codes = helix_terms = None
-        curl_field = self.curl_field(z_curl, z_condition)
-        if cfg.curl_codes:
-            codes = self.curl_encode_codes(batch["guide_high"], batch["guide_low"])
-            radius, turns = self.curls.helix_parameters(curl_field, dense_roots, condition)
-            dense_high = self.curls.helix(dense_low.detach(), radius, turns,
-                                          read_phase(codes, batch["guide_uv"], batch["dense_uv"]))
-            helix_terms = helix_loss(self.curls.helix, batch["dense_low"], batch["dense_high"],
-                                     radius, turns, cfg.curl_turns_weight)
-        else:
-            dense_high = self.curl_curves(curl_field, dense_roots, condition)
+        dense_high = self.curl_decode(z_curl, z_condition, dense_roots, condition)
 
         s, t = cfg.low_scale, cfg.high_scale
         guide_curve, guide_derivative = curve_losses(guide_low * s, batch["guide_low"] * s)
@@ -176,16 +151,12 @@ class HairModel(nn.Module):
             dense_curve=dense_curve, dense_derivative=dense_derivative,
             dense_density=density_loss(density[:, 1], batch["dense_uv"]),
             curl_l1=(dense_high * t - batch["dense_high"] * t).abs().mean(),
-            curl_spectrum=spectrum_loss(dense_high * t, batch["dense_high"] * t),
-            curl_helix=helix_terms if helix_terms is not None else dense_high.new_zeros(()),
             curl_kl=kl_divergence(curl_mu, curl_logvar, cfg.curl_free_bits),
         )
         losses = weighted_total(terms, kl_weight=cfg.kl_weight, curl_kl_weight=cfg.curl_kl_weight,
-                                curl_l1_weight=cfg.curl_l1_weight,
-                                curl_spectrum_weight=cfg.curl_spectrum_weight,
                                 dense_weight=cfg.dense_weight, density_weight=cfg.density_weight)
         recon = Reconstruction(guide_low, dense_low, dense_high, density, mu, logvar,
-                               curl_mu, curl_logvar, codes)
+                               curl_mu, curl_logvar)
         return Output(losses, recon)
 
 

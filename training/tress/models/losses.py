@@ -2,9 +2,7 @@
 
 Guides: MSE on the low-pass curve and on its derivative along the P points, the root-density term
 and the KL of the guide latent. Densification, weighted 0.1: the same curve, derivative and density
-terms for the dense strands. Curls: L1 on the DCT coefficients, L1 on their magnitudes
-(spectrum_loss), the helix parameters against the true curls' (helix_loss), and the KL of
-the curl latent.
+terms for the dense strands. Curls: L1 on the DCT coefficients and the KL of the curl latent.
 
 The density term compares the softmax over the H x W cells of a density map with the normalised
 histogram p of the true roots: the cross-entropy -sum p log q minus the histogram's own entropy,
@@ -42,14 +40,6 @@ def density_loss(logits: torch.Tensor, uv: torch.Tensor) -> torch.Tensor:
     return (torch.special.xlogy(p, p) - p * log_q).sum(-1).mean()
 
 
-def spectrum_loss(pred: torch.Tensor, true: torch.Tensor) -> torch.Tensor:
-    """(..., K, 3) curl coefficients -> mean |(|pred_k| - |true_k|)|: the L1 of each coefficient's
-    magnitude over x, y, z, blind to the phase. A curl of the right frequency and amplitude but
-    another phase scores as well as the true one, so unlike the coefficient L1 this term never
-    prefers predicting zero to predicting a curl."""
-    return (pred.norm(dim=-1) - true.norm(dim=-1)).abs().mean()
-
-
 def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor, free_bits: float = 0.0) -> torch.Tensor:
     """KL(N(mu, exp(logvar)) || N(0, I)) of (B, Z) posteriors: mean over B, summed over Z.
 
@@ -74,8 +64,6 @@ class Losses:
     dense_derivative: torch.Tensor
     dense_density: torch.Tensor
     curl_l1: torch.Tensor
-    curl_spectrum: torch.Tensor  # spectrum_loss of the curl coefficients
-    curl_helix: torch.Tensor  # helix radius and turns against the true curls' (0 without helix)
     curl_kl: torch.Tensor
     total: torch.Tensor
 
@@ -85,14 +73,11 @@ class Losses:
 
 
 def weighted_total(terms: dict[str, torch.Tensor], *, kl_weight: float, curl_kl_weight: float,
-                   curl_l1_weight: float, curl_spectrum_weight: float, dense_weight: float,
-                   density_weight: float) -> Losses:
+                   dense_weight: float, density_weight: float) -> Losses:
     """The terms above (all but `total`) -> Losses with the appendix-D weighting."""
     total = (terms["guide_curve"] + terms["guide_derivative"]
              + density_weight * terms["guide_density"] + kl_weight * terms["guide_kl"]
              + dense_weight * (terms["dense_curve"] + terms["dense_derivative"]
                                + density_weight * terms["dense_density"])
-             + curl_l1_weight * terms["curl_l1"] + curl_spectrum_weight * terms["curl_spectrum"]
-             + terms["curl_helix"]
-             + curl_kl_weight * terms["curl_kl"])
+             + terms["curl_l1"] + curl_kl_weight * terms["curl_kl"])
     return Losses(**terms, total=total)

@@ -3,7 +3,7 @@
 // run behind GraphRunner, so the same code drives onnxruntime-web in a Worker and in Node tests.
 import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../hair/compose';
 import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair/recipe';
-import { guideCodes, latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
+import { latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
 import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
 import { evenOffsets, keepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
@@ -46,7 +46,7 @@ export interface Manifest {
   version: typeof MANIFEST_VERSION;
   model_id: string;
   representation: { n_points: number; low_points: number; high_coeffs: number };
-  model: { latent: number; curl_latent: number; curl_guide_code: number; guides: number; min_guides: number };
+  model: { latent: number; curl_latent: number; guides: number; min_guides: number };
   uv_map: { file: string; size: number };
   head: { file: string };
   head_grid: HeadGridSpec;
@@ -100,7 +100,6 @@ export function parseManifest(json: unknown): Manifest {
     model: {
       latent: count(model.latent, 'model.latent'),
       curl_latent: count(model.curl_latent, 'model.curl_latent'),
-      curl_guide_code: count(model.curl_guide_code ?? 0, 'model.curl_guide_code'),
       guides: count(model.guides, 'model.guides'),
       min_guides: count(model.min_guides, 'model.min_guides'),
     },
@@ -263,11 +262,6 @@ export async function generate(
   const curl = await runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatentSize]), z: zTensor });
   const curlGrid = output(curl, 'curl_field', 'curl_grid');
   const curlContext = output(curl, 'curl_field', 'curl_context');
-  // The guides' curl codes, for a model that has them (docs/generation.md "The path").
-  const codeSize = manifest.model.curl_guide_code;
-  const codes: Record<string, Float32Tensor> = codeSize === 0 ? {} : {
-    guide_uv: guideUvTensor, guide_codes: tensor(guideCodes(checked.curl_seed, G, codeSize), [1, G, codeSize]),
-  };
   lap('curl_field');
 
   const denseLow = new Float32Array(N * LOW_POINTS * 3);
@@ -290,7 +284,6 @@ export async function generate(
       const high = await runner.run('curl_curves', {
         curl_grid: curlGrid, curl_context: curlContext, dense_uv: partUv, dense_root: partRoot,
         dense_features: output(dense, 'densify', 'dense_features'),
-        ...(codeSize === 0 ? {} : { dense_low: output(dense, 'densify', 'dense_low'), ...codes }),
       }, index);
       denseHigh.set(sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), start * HIGH_COEFFS * 3);
       busy.densify += middle - began;
