@@ -4,7 +4,7 @@ import { describe, expect, it } from 'vitest';
 import {
   latent, MAX_SEED, PCG32, roots, sampleRoots, STREAM_GUIDE_ROOTS, STREAM_Z,
 } from '../../web/src/hair/sampler';
-import { decode, maxAbsDiff, readVectors, type Encoded } from './vectors';
+import { decode, readVectors, type Encoded } from './vectors';
 
 interface SamplerVectors {
   reference: { seed: number; stream: number; words: Encoded };

@@ -322,6 +322,9 @@ def _spectrum(hair: Hairstyle):
     return decompose(hair)
 
 
+OFF_SCALP_M = 0.01  # roots a median 1 cm or more off the canonical scalp: not in Tress's frame
+
+
 def _scalp_offset(hair: Hairstyle) -> float:
     """Median distance of the roots from the canonical scalp, in the file's units."""
     from tress.head import CANONICAL_HEAD
@@ -332,12 +335,12 @@ def _scalp_offset(hair: Hairstyle) -> float:
 def _on_canonical_scalp(hair: Hairstyle) -> bool:
     """Whether the file is in Tress's frame (metres, roots on the scalp): only then are its
     distances known to be metres."""
-    return _scalp_offset(hair) <= 0.01
+    return _scalp_offset(hair) <= OFF_SCALP_M
 
 
 def _warn_if_off_scalp(hair: Hairstyle) -> None:
     off = _scalp_offset(hair)
-    if off > 0.01:
+    if off > OFF_SCALP_M:
         print(f"warning: roots lie a median {off * 1e3:.0f} mm from the canonical scalp; "
               "scalp uv (and grid guides) are meaningful after `tress align`", file=sys.stderr)
 

@@ -161,16 +161,24 @@ def generation_scores(distance: np.ndarray, n_samples: int) -> dict[str, float]:
     return {"mmd": mmd, "cov": cov, "one_nna": one_nna}
 
 
-def plausibility(gen) -> dict[str, float]:
+def composed(gen) -> np.ndarray:
+    """The generated dense strands composed (curls at curliness 1), before keep-out: (B, N, 100, 3)."""
+    from tress.spectral import compose
+
+    b, n = gen.dense_root.shape[:2]
+    return compose(gen.dense_root.reshape(-1, 3).numpy(), gen.dense_low.reshape(-1, 16, 3).numpy(),
+                   gen.dense_high.reshape(-1, 32, 3).numpy()).reshape(b, n, -1, 3)
+
+
+def plausibility(gen, strands: np.ndarray) -> dict[str, float]:
     """Fraction of generated points inside the head (after the keep-out stage, as generation
-    hands them out, and as the networks drew them) and of roots off the scalp."""
+    hands them out, and as the networks drew them: `strands`, composed()) and of roots off the
+    scalp."""
     from tress.head import CANONICAL_HEAD, canonical_scalp
     from tress.keepout import keep_out
-    from tress.spectral import compose
     from tress.synth.headgrid import head_grid
 
-    raw = compose(gen.dense_root.reshape(-1, 3).numpy(), gen.dense_low.reshape(-1, 16, 3).numpy(),
-                  gen.dense_high.reshape(-1, 32, 3).numpy()).astype(np.float32)  # (N, 100, 3)
+    raw = strands.reshape(-1, *strands.shape[2:])  # (B N, 100, 3)
     kept = keep_out(raw, head_grid())
     field = lambda strands: CANONICAL_HEAD.field(strands[:, 1:].reshape(-1, 3).astype(np.float64))  # noqa: E731
     inside, inside_raw = field(kept), field(raw)
@@ -197,29 +205,29 @@ def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig()) -> dict:
         strands = _dense_low(test, i)
         references.append(strands[rng.choice(len(strands), cfg.sample_strands, replace=False)])
     samples = list(world(gen.dense_root, gen.dense_low).reshape(count, -1, 16, 3))
+    strands = composed(gen)
     report["generation"] = {"samples": count,
                             **generation_scores(set_distances(samples + references), count),
-                            **plausibility(gen), **curl_statistics(gen, test, cfg, rng)}
+                            **plausibility(gen, strands), **curl_statistics(gen, strands, test, cfg, rng)}
     return report
 
 
-def curl_statistics(gen, test: HairDataset, cfg: EvalConfig, rng: np.random.Generator) -> dict:
-    """Curls of prior samples against the test hairstyles: clump coherence (clump_similarity)
-    and the share of curly hairstyles (curl_share above CURLY_SHARE), each on sample_strands
-    strands of every hairstyle."""
+def curl_statistics(gen, strands: np.ndarray, test: HairDataset, cfg: EvalConfig,
+                    rng: np.random.Generator) -> dict:
+    """Curls of prior samples (`strands`, composed()) against the test hairstyles: clump
+    coherence (clump_similarity) and the share of curly hairstyles (curl_share above
+    CURLY_SHARE), each on sample_strands strands of every hairstyle."""
     from tress.spectral import compose
 
-    def measures(root, low, high):
-        return clump_similarity(high, root), curl_share(compose(root, low, high))
-
-    generated = [measures(gen.dense_root[i].numpy(), gen.dense_low[i].numpy(), gen.dense_high[i].numpy())
-                 for i in range(len(gen.dense_root))]
+    generated = [(clump_similarity(gen.dense_high[i].numpy(), gen.dense_root[i].numpy()), curl_share(strands[i]))
+                 for i in range(len(strands))]
     data = []
     for i in range(len(test)):
         shard = test.shard(i)
         pick = rng.choice(len(shard), min(cfg.sample_strands, len(shard)), replace=False)
-        data.append(measures(shard.root[pick], shard.low[pick].astype(np.float32),
-                             shard.high[pick].astype(np.float32)))
+        high = shard.high[pick].astype(np.float32)
+        data.append((clump_similarity(high, shard.root[pick]),
+                     curl_share(compose(shard.root[pick], shard.low[pick].astype(np.float32), high))))
     generated, data = np.asarray(generated), np.asarray(data)
     return {"clump_similarity": float(generated[:, 0].mean()),
             "clump_similarity_data": float(data[:, 0].mean()),

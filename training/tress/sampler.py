@@ -3,9 +3,9 @@
 PCG32 (O'Neill's pcg32_random_r: 64-bit LCG state, XSH-RR output) gives 32-bit words; a word w
 becomes the uniform (w >> 8) * 2^-24 in [0, 1) (exact in float32 and float64); normals come from
 Box-Muller on pairs of words, with its log, cos and sin evaluated by fixed sequences of IEEE-754
-+ - * / (never the platform's libm, whose last bits differ between CPUs and languages), so
-every draw is bit-identical on every machine and in the browser; roots are drawn from a density map by inverse-CDF sampling of its
-cells and a uniform place inside the cell. Every draw of a hairstyle has its own stream, so
++ - * / (never the platform's libm, whose last bits differ between CPUs and languages), so every
+draw is bit-identical on every machine and in the browser; roots are drawn from a density map by
+inverse-CDF sampling of its cells and a uniform place inside the cell. Every draw of a hairstyle has its own stream, so
 asking for more strands leaves the latent, the guides and the first strands as they were:
 
     stream 1  z, the guide latent         (seed)

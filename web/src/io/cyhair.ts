@@ -68,7 +68,6 @@ export function readCyHair(bytes: Uint8Array, file: string): Hairstyle {
     }
     counts = new Uint32Array(n).fill(defaultSegments + 1);
   }
-  const pointsAt = reader.pos;
   const points = reader.finiteFloats(3 * p, 'the points array',
     (i, v) => `non-finite coordinate ${v} (point ${Math.floor(i / 3)}, axis ${'xyz'[i % 3]})`);
   const offsets = new Float64Array(n + 1);
