@@ -1,6 +1,6 @@
 """`tress export`: a checkpoint -> the model package the browser and `tress generate` load.
 
-    OUT/guide_field.onnx ... curl_encoder.onnx   (tress_export.graphs)
+    OUT/guide_field.onnx ... guide_encoder.onnx  (tress_export.graphs)
     OUT/uv_table.bin                             the scalp UV map as a point table (tress.uvtable)
     OUT/head.obj                                 the canonical head mesh the app draws
     OUT/head_grid.bin                            its distance grid, for keep-out (tress.keepout)

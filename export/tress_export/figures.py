@@ -4,6 +4,10 @@
     docs/figures/sample_guides.png    seed 3 with its 512 guides drawn over the dense hair
     docs/figures/densify_vs_copy.png  seed 3's low-pass hair: learned densification vs
                                       nearest-guide copying (the paper's Fig. 7)
+    docs/figures/curls_STYLE.png      one low-frequency hairstyle (a curly or coily test
+                                      hairstyle's, as the model reconstructs it) with three curl
+                                      draws, and at curliness 0, 1, 2 (the paper's Fig. 8); needs
+                                      the dataset (data/synth450, docs/dataset.md)
 """
 from __future__ import annotations
 
@@ -11,12 +15,17 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import torch
 
 from tress.generate import Recipe, generate, nearest_guide_low
 from tress.hairstyle import Hairstyle
 from tress.package import ModelPackage
 from tress.render import contact_sheet, render_hairstyle
 from tress.spectral import compose
+
+
+CURLY = ("curly", "coily")  # the styles of the curls figures (each one's first test hairstyle)
+DATA, CHECKPOINT = Path("data/synth450"), Path("checkpoints/small.pt")
 
 
 def main(out: str = "docs/figures") -> int:
@@ -34,7 +43,44 @@ def main(out: str = "docs/figures") -> int:
     contact_sheet([("learned densification", Hairstyle.from_dense(learned)),
                    ("nearest-guide copy", Hairstyle.from_dense(copied))],
                   out / "densify_vs_copy.png", columns=2, cell=420)
+
+    for style in CURLY if DATA.exists() else ():
+        contact_sheet(curl_draws(style), out / f"curls_{style}.png", columns=3, cell=360)
+    if not DATA.exists():
+        print(f"{DATA} is missing: the curls figures are left as they are", file=sys.stderr)
     return 0
+
+
+@torch.no_grad()
+def curl_draws(style: str) -> list[tuple[str, Hairstyle]]:
+    """The first test hairstyle of `style` as the model reconstructs its low-frequency hair (posterior
+    guide latent, densified at its true roots) with its fitted curl g: three draws of the guides'
+    curl phases, then the first draw at curliness 0, 1 and 2."""
+    from tress.data.loader import HairDataset
+    from tress.keepout import keep_out
+    from tress.synth.headgrid import head_grid
+    from tress.train import load_model
+
+    model, _ = load_model(CHECKPOINT)
+    test = HairDataset(DATA, "test", n_guides=512, n_dense=8000, augment=False)
+    picks = [i for i in range(len(test)) if test.styles[int(test[i]["style"])] == style]
+    item = {k: v[None] for k, v in test[picks[0]].items()}
+    field, _ = model.decode(model.encode(item)[0])
+    guide_roots = model.roots(item["guide_uv"], item["guide_root"])
+    features = model.dense_features(field, model.roots(item["dense_uv"], item["dense_root"]),
+                                    item["guide_uv"], model.guide_features(field, guide_roots))
+    low = model.curves(features)
+    g = model.hairstyle_curl(item["dense_low"], item["dense_root"], item["dense_high"])
+
+    def hair(codes: torch.Tensor, curliness: float) -> Hairstyle:
+        high = model.curl_curves(g, item["dense_uv"], item["dense_root"], low, features,
+                                 item["guide_uv"], codes)
+        strands = compose(item["dense_root"][0].numpy(), low[0].numpy(), high[0].numpy(), curliness=curliness)
+        return Hairstyle.from_dense(keep_out(strands.astype(np.float32), head_grid()))
+
+    codes = [torch.randn(1, 512, 2, generator=torch.Generator().manual_seed(c)) for c in range(3)]
+    return ([(f"{style}: curl draw {c}", hair(code, 1.0)) for c, code in enumerate(codes)]
+            + [(f"curliness {c:g}", hair(codes[0], c)) for c in (0.0, 1.0, 2.0)])
 
 
 if __name__ == "__main__":

@@ -5,9 +5,10 @@ Generation runs them in this order (docs/export.md has the contract):
     guide_field   z -> guide grid, guide context, density maps
     guide_curves  guide grid + context, guide roots -> guide features, guide low curves
     densify       guide grid, guides (uv, features), dense roots -> dense features, low curves
-    curl_field    z_curl, z -> curl grid, curl context
-    curl_curves   curl grid + context, dense roots + features -> curl coefficients
-and, for import and edit, guide_encoder and curl_encoder.
+    curl_field    z_curl, z -> the hairstyle's curl g (log pitch, log radius, flatness)
+    curl_curves   g, dense roots + low curves + features, guides' uv + curl codes -> curl coefficients
+and, for import and edit, guide_encoder. Encoding curls is a least-squares fit
+(HairModel.hairstyle_curl), in Python only.
 
 Roots enter as uv and metres; the graphs normalise them as HairModel.roots does. Curves and
 coefficients leave in dataset units (metres, raw DCT coefficients). Strand-wise graphs treat
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 
 from torch import nn
 
+from tress.models.curl_vae import CURL_CODE
 from tress.models.dual import Field
 from tress.models.hair import HairModel
 from tress.models.sample import root_weights
@@ -63,8 +65,7 @@ class CurlField(nn.Module):
         self.model = model
 
     def forward(self, z_curl, z):
-        field = self.model.curl_field(z_curl, z)
-        return field.grid, field.context
+        return self.model.curl_of(z_curl, z)
 
 
 class CurlCurves(nn.Module):
@@ -72,9 +73,9 @@ class CurlCurves(nn.Module):
         super().__init__()
         self.model = model
 
-    def forward(self, curl_grid, curl_context, dense_uv, dense_root, dense_features):
-        return self.model.curl_curves(Field(curl_grid, curl_context),
-                                      self.model.roots(dense_uv, dense_root), dense_features)
+    def forward(self, curl, dense_uv, dense_root, dense_low, dense_features, guide_uv, guide_codes):
+        return self.model.curl_curves(curl, dense_uv, dense_root, dense_low, dense_features, guide_uv,
+                                      guide_codes)
 
 
 class GuideEncoder(nn.Module):
@@ -85,16 +86,6 @@ class GuideEncoder(nn.Module):
     def forward(self, guide_uv, guide_root, guide_low, dense_uv, dense_low):
         return self.model.encode({"guide_uv": guide_uv, "guide_root": guide_root,
                                   "guide_low": guide_low, "dense_uv": dense_uv, "dense_low": dense_low})
-
-
-class CurlEncoder(nn.Module):
-    def __init__(self, model: HairModel) -> None:
-        super().__init__()
-        self.model = model
-
-    def forward(self, dense_high, dense_uv, dense_root, dense_features, z):
-        return self.model.curl_encode(dense_high, self.model.roots(dense_uv, dense_root),
-                                      dense_features, z)
 
 
 @dataclass(frozen=True)
@@ -118,14 +109,13 @@ def graphs(model: HairModel) -> list[Graph]:
     c = model.cfg
     grid = ("B", c.conv_widths[0], c.grid, c.grid)
     context = ("B", c.point_widths[-1])
-    curl_grid = ("B", c.curl_conv_widths[0], c.curl_grid, c.curl_grid)
-    curl_context = ("B", c.curl_point_widths[-1])
     f = c.local_features
     t = Tensor
     guide_uv, guide_root = t("guide_uv", ("B", "G", 2)), t("guide_root", ("B", "G", 3))
     dense_uv, dense_root = t("dense_uv", ("B", "N", 2)), t("dense_root", ("B", "N", 3))
     guide_features, dense_features = t("guide_features", ("B", "G", f)), t("dense_features", ("B", "N", f))
     z, z_curl = t("z", ("B", c.latent)), t("z_curl", ("B", c.curl_latent_size))
+    curl = t("curl", ("B", c.curl_latent_size))
     return [
         Graph("guide_field", GuideField, (z,),
               (t("grid", grid), t("context", context), t("density", ("B", 2, c.grid, c.grid)))),
@@ -133,16 +123,13 @@ def graphs(model: HairModel) -> list[Graph]:
               (guide_features, t("guide_low", ("B", "G", c.low_points, 3)))),
         Graph("densify", Densify, (t("grid", grid), guide_uv, guide_features, dense_uv, dense_root),
               (dense_features, t("dense_low", ("B", "N", c.low_points, 3)))),
-        Graph("curl_field", CurlField, (z_curl, z),
-              (t("curl_grid", curl_grid), t("curl_context", curl_context))),
+        Graph("curl_field", CurlField, (z_curl, z), (curl,)),
         Graph("curl_curves", CurlCurves,
-              (t("curl_grid", curl_grid), t("curl_context", curl_context), dense_uv, dense_root, dense_features),
+              (curl, dense_uv, dense_root, t("dense_low", ("B", "N", c.low_points, 3)), dense_features,
+               guide_uv, t("guide_codes", ("B", "G", CURL_CODE))),
               (t("dense_high", ("B", "N", c.high_coeffs, 3)),)),
         Graph("guide_encoder", GuideEncoder,
               (guide_uv, guide_root, t("guide_low", ("B", "G", c.low_points, 3)), dense_uv,
                t("dense_low", ("B", "N", c.low_points, 3))),
               (t("mu", ("B", c.latent)), t("logvar", ("B", c.latent)))),
-        Graph("curl_encoder", CurlEncoder,
-              (t("dense_high", ("B", "N", c.high_coeffs, 3)), dense_uv, dense_root, dense_features, z),
-              (t("curl_mu", ("B", c.curl_latent_size)), t("curl_logvar", ("B", c.curl_latent_size)))),
     ]

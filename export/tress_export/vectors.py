@@ -97,7 +97,8 @@ def onnx_vectors(package: ModelPackage) -> dict:
     dense = package.run("densify", grid=field["grid"], guide_uv=gen.guide_uv[None],
                         guide_features=guides["guide_features"], dense_uv=gen.dense_uv[None],
                         dense_root=gen.dense_root[None])
-    curl = package.run("curl_field", z_curl=z_curl, z=z)
+    curl = package.run("curl_field", z_curl=z_curl, z=z)["curl"]
+    codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, package.manifest["model"]["curl_code"])[None]
     feeds = {
         "guide_field": {"z": z},
         "guide_curves": {"grid": field["grid"], "context": field["context"],
@@ -106,9 +107,10 @@ def onnx_vectors(package: ModelPackage) -> dict:
                     "guide_features": guides["guide_features"], "dense_uv": gen.dense_uv[None],
                     "dense_root": gen.dense_root[None]},
         "curl_field": {"z_curl": z_curl, "z": z},
-        "curl_curves": {"curl_grid": curl["curl_grid"], "curl_context": curl["curl_context"],
-                        "dense_uv": gen.dense_uv[None], "dense_root": gen.dense_root[None],
-                        "dense_features": dense["dense_features"]},
+        "curl_curves": {"curl": curl, "dense_uv": gen.dense_uv[None], "dense_root": gen.dense_root[None],
+                        "dense_low": dense["dense_low"],
+                        "dense_features": dense["dense_features"], "guide_uv": gen.guide_uv[None],
+                        "guide_codes": codes},
     }
     graphs = {}
     for name, feed in feeds.items():

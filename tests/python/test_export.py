@@ -7,6 +7,7 @@ import torch
 
 from tress.cli import main
 from tress.generate import Recipe, RecipeError, generate
+from tress.models.curl_vae import CURL_CODE
 from tress.package import MANIFEST, ModelPackage, PackageError, sha256
 from tress.train import load_model
 from tress_export.export import example_inputs
@@ -72,8 +73,11 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
         gf = model.guide_features(field, guide_roots)
         df = model.dense_features(field, dense_roots, t(gen.guide_uv), gf)
         z_curl = t(sampler.latent(9, model.cfg.curl_latent_size, sampler.STREAM_CURL))
-        high = model.curl_decode(z_curl, z, dense_roots, df)[0].numpy()
-        low = model.curves(df)[0].numpy()
+        codes = t(sampler.guide_codes(9, 64, CURL_CODE))
+        dense_low = model.curves(df)
+        high = model.curl_curves(model.curl_of(z_curl, z), t(gen.dense_uv), t(gen.dense_root),
+                                 dense_low, df, t(gen.guide_uv), codes)[0].numpy()
+        low = dense_low[0].numpy()
     assert np.abs(model.curves(gf)[0].detach().numpy() - gen.guide_low).max() <= TOLERANCE
     assert np.abs(low - gen.dense_low).max() <= TOLERANCE
     assert np.abs(high - gen.dense_high).max() <= TOLERANCE
@@ -103,6 +107,7 @@ def test_encoders_match_on_a_test_split_hairstyle(tiny_checkpoint, tiny_package,
     curves = package.run("guide_curves", grid=field["grid"], context=field["context"],
                          guide_uv=item["guide_uv"].numpy(), guide_root=item["guide_root"].numpy())
     assert np.abs(curves["guide_low"] - out.guide_low.numpy()).max() <= TOLERANCE
+    assert "curl_encoder" not in package.manifest["graphs"]  # curls are encoded by a fit, in Python
 
 
 def test_manifest_lists_every_file_with_its_hash(tiny_package):
@@ -213,12 +218,14 @@ def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_pa
     half, full = ModelPackage(tmp_path), ModelPackage(tiny_package)
     size = lambda p: sum(f["bytes"] for n, f in p.manifest["files"].items() if n.endswith(".onnx"))  # noqa: E731
     assert size(half) < 0.6 * size(full)
-    recipe = Recipe(seed=1, strands=200, guides=32)
+    recipe = Recipe(seed=3, strands=200, guides=32)
     # Before keep-out, which can reroute a strand through the head the other way round, and on
     # the strands whose root stayed in its cell (a root drawn near a cell's edge of the
-    # cumulative weights can move to the next cell: docs/export.md).
+    # cumulative weights can move to the next cell: docs/export.md), with every guide in its
+    # cell (a moved guide moves the strands it densifies: seed 3's guides all stay).
     composed = lambda g: compose(g.dense_root, g.dense_low, g.dense_high, curliness=g.recipe.curliness)  # noqa: E731
     a, b = generate(half, recipe), generate(full, recipe)
+    assert (a.guide_uv == b.guide_uv).all()
     same = (a.dense_uv == b.dense_uv).all(axis=1)
     assert same.mean() > 0.8
     error = np.abs(composed(a) - composed(b))[same].max()

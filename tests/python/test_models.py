@@ -4,9 +4,10 @@ import pytest
 import torch
 
 from tress.models import CONFIGS, HairModel, ModelConfig, count_parameters, get_config
-from tress.models.curl_vae import CurlVAE
+from tress.models.curl_vae import CURL_CODE, CurlVAE, clump_phases
 from tress.models.densify import Densifier, nearest_guide_copy
 from tress.models.guide_vae import GuideVAE
+from tress.models.helix import Helix, canonical, cos_sin_turns, unit
 from tress.models.layers import DepthToSpace, cell_index, sample_grid, scatter_mean
 from tress.models.losses import density_loss, kl_divergence, root_histogram
 from tress.models.sample import generate, sample_roots
@@ -92,11 +93,69 @@ def test_densifier_and_curl_vae_shapes(batch, model):
     assert few.shape == (2, D, cfg.point_widths[0]) and torch.isfinite(few).all()
 
     curls: CurlVAE = model.curls
-    roots = model.roots(batch["dense_uv"], batch["dense_root"])
     local, z = torch.randn(2, D, cfg.local_features), torch.randn(2, cfg.latent)
-    mu, logvar = curls.encode(batch["dense_high"], roots, local, z)
-    assert mu.shape == logvar.shape == (2, cfg.curl_latent_size)
-    assert curls.decode(mu, z, roots, local).shape == (2, D, 32, 3)
+    g = curls.hairstyle_curl(batch["dense_low"], batch["dense_root"], batch["dense_high"])
+    assert g.shape == (2, cfg.curl_latent_size) and torch.isfinite(g).all()
+    assert curls.curl_of(curls.standardise(g, z), z).sub(g).abs().max() < 1e-4
+    phase = clump_phases(batch["dense_uv"], batch["guide_uv"], torch.randn(2, G, CURL_CODE))
+    high = curls.curves(g, batch["dense_low"], batch["dense_root"], local, phase)
+    assert high.shape == (2, D, 32, 3) and torch.isfinite(high).all()
+
+
+# -- curls
+
+
+def test_cos_sin_by_arithmetic_match_torch():
+    u = torch.linspace(-3.0, 3.0, 10_001)
+    cos, sin = cos_sin_turns(u)
+    torch.testing.assert_close(cos, torch.cos(2 * math.pi * u.double()).float(), atol=2e-6, rtol=0)
+    torch.testing.assert_close(sin, torch.sin(2 * math.pi * u.double()).float(), atol=2e-6, rtol=0)
+
+
+def test_a_curl_shape_and_phase_round_trip():
+    p = torch.randn(50, 4)
+    shape, phase = canonical(p)
+    torch.testing.assert_close(Helix.weights(shape, phase), p, atol=1e-5, rtol=0)
+    assert (shape[:, 0] >= 0).all()
+    torch.testing.assert_close(phase.norm(dim=-1), torch.ones(50))
+    # A phase shift turns the phase and leaves the shape: the shape is what a network predicts.
+    turned = Helix.weights(shape, torch.stack([phase[:, 0] * 0.6 - phase[:, 1] * 0.8,
+                                               phase[:, 0] * 0.8 + phase[:, 1] * 0.6], -1))
+    torch.testing.assert_close(canonical(turned)[0], shape, atol=1e-5, rtol=0)
+
+
+def test_the_curl_fit_finds_a_hairstyles_pitch_radius_and_each_strands_phase(batch, model):
+    """Helices of known pitch and radius at random phases on real low curves: the posterior fit
+    gets the pitch and radius back, and each strand's phase."""
+    curls: CurlVAE = model.curls
+    low, root = batch["dense_low"], batch["dense_root"]
+    gen = torch.Generator().manual_seed(4)
+    phase = unit(torch.randn(2, D, 2, generator=gen))
+    pitch, radius = torch.tensor([[25.0], [90.0]]), torch.tensor([0.008, 0.003])
+    turns = pitch * curls.helix.length(low)
+    shape = torch.zeros(2, D, 3)
+    shape[..., 0] = radius[:, None]
+    high = curls.helix(low, root, turns, shape, phase)
+    g = curls.hairstyle_curl(low, root, high)
+    torch.testing.assert_close(g[:, :2].exp(), torch.stack([pitch[:, 0], radius * 1e3], -1), rtol=0.03, atol=0)
+    assert (g[:, 2] < 0.05).all()  # round helices: no counter-winding part
+    wave = shape.clone()
+    wave[..., 1] = shape[..., 0]  # counter-winding as much as winding: a planar wave
+    flat = curls.hairstyle_curl(low, root, curls.helix(low, root, turns, wave, phase))
+    torch.testing.assert_close(flat[:, 2], torch.ones(2), atol=0.05, rtol=0)
+    found = curls.helix.phase_fit(low, root, high, turns, shape)
+    assert ((found * phase).sum(-1) > 0.999).all()
+    factor, fitted = curls.targets(g, low, root, high)
+    torch.testing.assert_close(factor, torch.ones_like(factor), rtol=0.011, atol=0)
+    torch.testing.assert_close(fitted[..., 0], shape[..., 0], rtol=0.05, atol=1e-4)
+
+
+def test_strands_take_the_curl_phase_of_their_nearest_guide():
+    guide_uv = torch.tensor([[[0.2, 0.2], [0.8, 0.8]]])
+    codes = torch.tensor([[[3.0, 0.0], [0.0, -0.5]]])
+    dense_uv = torch.tensor([[[0.25, 0.1], [0.7, 0.9], [0.1, 0.3]]])
+    phase = clump_phases(dense_uv, guide_uv, codes)
+    torch.testing.assert_close(phase, torch.tensor([[[1.0, 0.0], [0.0, -1.0], [1.0, 0.0]]]))
 
 
 def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
@@ -115,35 +174,16 @@ def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
     assert learned.score.layers[-1].weight.grad.abs().sum() > 0
 
 
-def test_spatial_curl_latent_is_local(batch, model):
-    """A cell of the spatial curl latent changes the curls of strands rooted near it only: the
-    latent carries per-clump detail (a curl's phase) that the global latent cannot."""
-    cfg = SMALL
-    assert cfg.curl_latent_size == cfg.curl_latent + cfg.curl_spatial_channels * cfg.curl_spatial ** 2
-    curls: CurlVAE = model.curls
-    s = cfg.curl_spatial
-    uv = torch.tensor([[[0.5 / s + 7 / s, 0.5 / s + 7 / s], [0.9, 0.1]]])  # in cell (7, 7); far
-    roots = model.roots(uv, torch.zeros(1, 2, 3))
-    local, z = torch.randn(1, 2, cfg.local_features), torch.randn(1, cfg.latent)
-    z_curl = torch.randn(1, cfg.curl_latent_size)
-    moved = z_curl.clone()
-    moved[0, cfg.curl_latent + 7 * s + 7] += 3.0  # channel 0, row 7, column 7
-    with torch.no_grad():
-        a, b = curls.decode(z_curl, z, roots, local), curls.decode(moved, z, roots, local)
-    assert not torch.allclose(a[0, 0], b[0, 0])
-    assert torch.equal(a[0, 1], b[0, 1])
-
-
 def test_hair_model_forward_shapes_and_losses(batch, model):
     out = model(batch)
     recon, losses = out.recon, out.losses
     assert recon.guide_low.shape == (2, G, 16, 3) and recon.dense_low.shape == (2, D, 16, 3)
     assert recon.dense_high.shape == (2, D, 32, 3)
     assert recon.density.shape == (2, 2, SMALL.grid, SMALL.grid)
-    assert recon.mu.shape == (2, SMALL.latent) and recon.curl_mu.shape == (2, SMALL.curl_latent_size)
+    assert recon.mu.shape == (2, SMALL.latent) and recon.curl.shape == (2, SMALL.curl_latent_size)
     terms = losses.floats()
     assert set(terms) == {"guide_curve", "guide_derivative", "guide_density", "guide_kl",
-                          "dense_curve", "dense_derivative", "dense_density", "curl_l1", "curl_kl",
+                          "dense_curve", "dense_derivative", "dense_density", "curl_shape", "curl_prior",
                           "total"}
     assert all(math.isfinite(v) for v in terms.values())
     assert all(p.dtype == torch.float32 for p in model.parameters())

@@ -121,16 +121,16 @@ def test_run_folder_and_resume_guards(tiny_dataset, tmp_path):
 def test_init_copies_matching_weights_and_keeps_new_parts_fresh(tiny_dataset, tmp_path):
     source = Trainer(tiny_dataset, tmp_path / "source", replace(QUICK, steps=2), progress=False)
     source.run()
-    # The same configuration without the spatial curl latent and neighbour attention: what an
+    # The same configuration without the curl shape network and neighbour attention: what an
     # older checkpoint holds.
     old = source.model.state_dict()
-    trimmed = {k: v for k, v in old.items() if not k.startswith(("curls.spatial.", "densifier.score."))}
+    trimmed = {k: v for k, v in old.items() if not k.startswith(("curls.shape.", "densifier.score."))}
     ckpt = load_checkpoint(tmp_path / "source" / CHECKPOINT)
     torch.save({**ckpt, "model": trimmed}, tmp_path / "old.pt")
     tuned = Trainer(tiny_dataset, tmp_path / "tuned", replace(QUICK, seed=1, init=str(tmp_path / "old.pt")),
                     progress=False)
     fresh = tuned.initialise(tmp_path / "old.pt")
-    assert fresh and all(k.startswith(("curls.spatial.", "densifier.score.")) for k in fresh)
+    assert fresh and all(k.startswith(("curls.shape.", "densifier.score.")) for k in fresh)
     mine = tuned.model.state_dict()
     assert all(torch.equal(mine[k], v) for k, v in trimmed.items())
     assert not all(torch.equal(mine[k], old[k]) for k in fresh)  # seed 1's initialisation

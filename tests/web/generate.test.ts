@@ -209,6 +209,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
   it('a new curl seed changes only the curls', async () => {
     const other = await generate(runner, manifest, table, headGrid, makeRecipe({ ...goldenRecipe, curl_seed: goldenRecipe.curl_seed + 1 }));
     expect(sameBits(other.denseLow, gen.denseLow)).toBe(true);
+    expect(sameBits(other.denseRoot, gen.denseRoot)).toBe(true);
     expect(maxAbsDiff(other.denseHigh, gen.denseHigh)).toBeGreaterThan(0);
   });
 
@@ -366,7 +367,7 @@ describe('parseManifest', () => {
 
   it('refuses other formats, versions and missing fields, naming them', () => {
     expect(() => parseManifest({ ...json, format: 'tress-recipe' })).toThrow('not a Tress model manifest');
-    expect(() => parseManifest({ ...json, version: 3 })).toThrow('manifest version 3; this Tress reads version 2');
+    expect(() => parseManifest({ ...json, version: 2 })).toThrow('manifest version 2; this Tress reads version 3');
     expect(() => parseManifest({ ...json, model: { ...json.model, latent: '256' } })).toThrow('model.latent must be a non-negative integer');
     const { densify: _, ...graphs } = json.graphs;
     expect(() => parseManifest({ ...json, graphs })).toThrow('manifest.json has no graph densify');

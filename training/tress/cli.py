@@ -183,7 +183,7 @@ def _dataset_build(args):
 
 
 TRAIN_OPTIONS = ("config", "steps", "batch", "lr", "final_lr", "guides", "dense", "seed",
-                 "checkpoint_every", "log_every", "init", "init_fresh", "train_only")
+                 "checkpoint_every", "log_every", "init", "init_fresh", "train_only", "mirror")
 
 
 def _train(args):
@@ -502,6 +502,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="with --init: modules that start from scratch anyway, e.g. curls")
     p.add_argument("--train-only", metavar="MODULES",
                    help="train only these modules (e.g. curls); the rest stays frozen")
+    p.add_argument("--no-mirror", dest="mirror", action="store_const", const=False,
+                   help="no mirror augmentation (curls then keep the data's handedness)")
     p.add_argument("--threads", type=int, help="torch CPU threads (default: torch's)")
     p.add_argument("--device", help="cpu, cuda, cuda:1 (default: the local GPU if any)")
 

@@ -5,7 +5,8 @@ The path of docs/generation.md, the one the browser runs:
     seed -> z (stream 1) x temperature -> guide_field -> density maps, grid, context
          -> guide roots (stream 2, guide map) -> UV table -> guide_curves
          -> dense roots (stream 3, dense map) -> UV table -> densify      (in chunks)
-         -> z_curl (curl seed, stream 4) -> curl_field -> curl_curves       (in chunks)
+         -> z_curl (curl seed, stream 4) -> curl_field -> curl
+         -> guide curl codes (curl seed, stream 5), curl -> curl_curves    (in chunks)
          -> compose(curliness)                                             (in chunks)
          -> keep-out (head grid) -> 100-point polylines
 
@@ -199,7 +200,8 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     lap("guide_curves")
 
     z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)[None]
-    curl = package.run("curl_field", z_curl=z_curl, z=z)
+    curl = package.run("curl_field", z_curl=z_curl, z=z)["curl"]
+    codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, spec["curl_code"])[None]
     lap("curl_field")
     parts = _parts(recipe.strands, package.workers)
 
@@ -214,10 +216,10 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
                             dense_root=dense_root[None, part])
         low = dense["dense_low"][0]
         times.append(time.perf_counter())
-        high = package.run("curl_curves", curl_grid=curl["curl_grid"],
-                           curl_context=curl["curl_context"], dense_uv=dense_uv[None, part],
-                           dense_root=dense_root[None, part],
-                           dense_features=dense["dense_features"])["dense_high"][0]
+        high = package.run("curl_curves", curl=curl, dense_uv=dense_uv[None, part],
+                           dense_root=dense_root[None, part], dense_low=dense["dense_low"],
+                           dense_features=dense["dense_features"], guide_uv=guide_uv[None],
+                           guide_codes=codes)["dense_high"][0]
         times.append(time.perf_counter())
         # float32 before keep-out, as the browser's compose hands it over
         strands = compose(dense_root[part], low, high, curliness=recipe.curliness).astype(np.float32)

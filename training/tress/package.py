@@ -17,7 +17,8 @@ from tress.atomic import write_text
 
 MANIFEST = "manifest.json"
 FORMAT = "tress-models"
-VERSION = 2  # 2: head_grid.bin, the head the keep-out stage pushes strands out of
+VERSION = 3  # 2: head_grid.bin, the head the keep-out stage pushes strands out of; 3: curls as
+#   helices (curl_field gives the curl g, curl_curves takes the guides' curl codes), no curl_encoder
 MODEL_CARD = "docs/model-card.md"
 
 
@@ -48,6 +49,7 @@ def default_models_dir() -> Path:
 def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_size: int,
                    head_grid: dict, opset: int) -> dict:
     """manifest.json for the files already in `out` (written whole: temp file, then rename)."""
+    from tress.models.curl_vae import CURL_CODE
     from tress.spectral import DEFAULT
 
     cfg = model.cfg
@@ -64,12 +66,13 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
         "representation": {"n_points": DEFAULT.n_points, "low_cut": DEFAULT.low_cut,
                            "high_cut": DEFAULT.high_cut, "low_points": cfg.low_points,
                            "high_coeffs": cfg.high_coeffs},
-        "model": {"grid": cfg.grid, "curl_grid": cfg.curl_grid, "latent": cfg.latent,
-                  "curl_latent": cfg.curl_latent_size, "local_features": cfg.local_features,
+        "model": {"grid": cfg.grid, "latent": cfg.latent, "curl_latent": cfg.curl_latent_size,
+                  "curl_code": CURL_CODE, "local_features": cfg.local_features,
                   "neighbours": cfg.neighbours, "guides": ckpt["train"]["guides"],
                   "min_guides": cfg.neighbours, "config": asdict(cfg)},
         "sampler": {"spec": "docs/sampler.md", "generator": "pcg32",
-                    "streams": {"z": 1, "guide_roots": 2, "dense_roots": 3, "z_curl": 4}},
+                    "streams": {"z": 1, "guide_roots": 2, "dense_roots": 3, "z_curl": 4,
+                                "curl_codes": 5}},
         "uv_map": {"file": "uv_table.bin", "size": uv_size, "dtype": "float32",
                    "layout": "row-major [v][u][xyz], grid point (i, j) at uv (i, j) / (size - 1), "
                              "bilinear, uv clamped to [0, 1]",

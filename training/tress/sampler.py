@@ -12,6 +12,7 @@ asking for more strands leaves the latent, the guides and the first strands as t
     stream 2  guide roots                 (seed)
     stream 3  dense roots                 (seed)
     stream 4  z_curl, the curl latent     (curl seed)
+    stream 5  the guides' curl codes      (curl seed)
 
 Words are generated in bulk with the LCG's jump-ahead (state_k = a^k s_0 + c (1 + a + ... +
 a^(k-1)) mod 2^64, uint64 arithmetic wraps), so a million words take milliseconds.
@@ -35,7 +36,7 @@ for _i in range(1, TRIG_TERMS):
     SIN_SERIES.append(SIN_SERIES[-1] / -((2 * _i) * (2 * _i + 1)))
     COS_SERIES.append(COS_SERIES[-1] / -((2 * _i - 1) * (2 * _i)))
 
-STREAM_Z, STREAM_GUIDE_ROOTS, STREAM_DENSE_ROOTS, STREAM_CURL = 1, 2, 3, 4
+STREAM_Z, STREAM_GUIDE_ROOTS, STREAM_DENSE_ROOTS, STREAM_CURL, STREAM_CURL_CODES = 1, 2, 3, 4, 5
 MAX_SEED = 2**32 - 1  # seeds are 32-bit so links and JSON carry them exactly
 
 
@@ -163,3 +164,9 @@ def latent(seed: int, size: int, stream: int = STREAM_Z) -> np.ndarray:
 def roots(weights: np.ndarray, seed: int, n: int, stream: int) -> np.ndarray:
     """(n, 2) float32 uv: the first n roots of `stream` (3 uniforms each)."""
     return sample_roots(weights, PCG32(seed, stream).uniforms(3 * n).reshape(n, 3)).astype(np.float32)
+
+
+def guide_codes(seed: int, guides: int, size: int) -> np.ndarray:
+    """(guides, size) float32 curl codes of a curl seed, guide after guide (stream 5): more
+    guides keep the first guides' codes."""
+    return latent(seed, guides * size, STREAM_CURL_CODES).reshape(guides, size)

@@ -95,7 +95,7 @@ def decompose(hair: Hairstyle | np.ndarray, config: SpectralConfig = DEFAULT,
     root_uv = np.asarray(root_uv, dtype=np.float32)
     if root_uv.shape != (len(strands), 2):
         raise ValueError(f"Expected root_uv of shape ({len(strands)}, 2), got {root_uv.shape}")
-    ops = _operators(config)
+    ops = operators(config)
     return StrandSpectrum(
         root_uv=root_uv,
         root=root.astype(np.float32),
@@ -122,7 +122,7 @@ def compose(root: np.ndarray, low: np.ndarray, high: np.ndarray | None = None,
         )
     if not np.isfinite(curliness):
         raise ValueError(f"curliness must be finite, got {curliness}")
-    ops = _operators(config)
+    ops = operators(config)
     strands = _apply(ops.from_low, low)  # (N, P, 3)
     if high is not None:
         high = np.asarray(high, dtype=np.float64)
@@ -140,7 +140,7 @@ def compose_spectrum(spectrum: StrandSpectrum, curliness: float = 1.0) -> np.nda
 
 # ---------------------------------------------------------------------- the recipe
 # Each step is written once, on (B, T, C) arrays along T, exactly as docs/representation.md
-# states it. The whole split is linear in the strand, so `_operators` runs the recipe on identity
+# states it. The whole split is linear in the strand, so `operators` runs the recipe on identity
 # matrices once per configuration and decompose/compose become one matrix product each: 10,000
 # strands take milliseconds instead of the ~1 s that per-call spline fitting costs.
 def derivative_spectrum(curves: np.ndarray) -> np.ndarray:
@@ -190,7 +190,7 @@ def _band_operator(config: SpectralConfig) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class _Operators:
+class Operators:
     low: np.ndarray  # (low_points, n_points): strand -> low-pass curve
     high: np.ndarray  # (high_coeffs, n_points): strand -> curl coefficients
     from_low: np.ndarray  # (n_points, low_points): low-pass curve -> root-centred strand
@@ -198,12 +198,12 @@ class _Operators:
 
 
 @lru_cache(maxsize=8)
-def _operators(config: SpectralConfig) -> _Operators:
+def operators(config: SpectralConfig) -> Operators:
     low, high = decompose_recipe(np.eye(config.n_points)[:, :, None], config)  # basis strands
     from_low = compose_recipe(np.eye(config.low_points)[:, :, None], None, config)
     from_high = compose_recipe(np.zeros((config.high_coeffs, config.low_points, 1)),
                                np.eye(config.high_coeffs)[:, :, None], config)
-    return _Operators(low=low[..., 0].T, high=high[..., 0].T,
+    return Operators(low=low[..., 0].T, high=high[..., 0].T,
                       from_low=from_low[..., 0].T, from_high=from_high[..., 0].T)
 
 

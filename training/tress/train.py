@@ -69,6 +69,8 @@ class TrainConfig:
     train_only: str = ""  # comma-separated modules (e.g. "curls") the optimiser moves; the rest is
     #   frozen and runs without autograd, so a stage trains on its own on the frozen stages'
     #   outputs (the paper trains the curl model apart). "" trains everything
+    mirror: bool = True  # mirror augmentation; False for the curl model, whose helices wind one
+    #   way as the data's do (a mirrored curl winds the other way, and its phase-free shape with it)
 
     def __post_init__(self) -> None:
         get_config(self.config)
@@ -182,7 +184,7 @@ class Trainer:
             self.net = torch.nn.parallel.DistributedDataParallel(self.model)
         self.data = Path(data)
         self.train_set = HairDataset(data, "train", n_guides=self.cfg.guides, n_dense=self.cfg.dense,
-                                     seed=self.cfg.seed)
+                                     seed=self.cfg.seed, mirror=self.cfg.mirror)
         self.val_set = HairDataset(data, "val", n_guides=self.cfg.guides, n_dense=self.cfg.dense,
                                    augment=False, seed=self.cfg.seed)
         if len(self.train_set) < self.cfg.batch:
@@ -380,7 +382,7 @@ def _resumable(stored: TrainConfig, given: TrainConfig) -> TrainConfig:
     return given
 
 
-PLOTTED = ("total", "guide_curve", "dense_curve", "guide_density", "curl_l1")
+PLOTTED = ("total", "guide_curve", "dense_curve", "guide_density", "curl_shape", "curl_prior")
 
 
 def plot_log(log: Path, out: Path) -> None:

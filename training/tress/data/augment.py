@@ -48,8 +48,10 @@ def scale(strands: Strands, factor: float) -> Strands:
     return replace(strands, low=strands.low * f, high=strands.high * f)
 
 
-def random_augment(strands: list[Strands], rng: np.random.Generator) -> list[Strands]:
-    """One draw of (flip, scale) applied alike to every set of one hairstyle."""
-    flip = bool(rng.random() < 0.5)
+def random_augment(strands: list[Strands], rng: np.random.Generator,
+                   allow_mirror: bool = True) -> list[Strands]:
+    """One draw of (flip, scale) applied alike to every set of one hairstyle (the flip drawn
+    either way, so the scales are the same with and without allow_mirror)."""
+    flip = bool(rng.random() < 0.5) and allow_mirror
     factor = float(rng.uniform(*SCALE_RANGE))
     return [scale(mirror(s) if flip else s, factor) for s in strands]

@@ -5,7 +5,7 @@ half the set still captures the hairstyle and the subsampling keeps the model fr
 and n_dense strands that are not guides, then augments (train split): one random mirror and one
 scale in [0.95, 1.1] for the whole hairstyle. Draws are seeded by (seed, epoch, index), so a
 resumed run sees exactly the data it would have seen (call set_epoch, as with
-DistributedSampler). A hairstyle with fewer strands than asked for is drawn with replacement.
+DistributedSampler); mirror=False keeps the scale and drops the mirror. A hairstyle with fewer strands than asked for is drawn with replacement.
 """
 from __future__ import annotations
 
@@ -29,7 +29,8 @@ class HairDataset(Dataset):
     """
 
     def __init__(self, root, split: str = "train", *, n_guides: int = 512, n_dense: int = 512,
-                 augment: bool | None = None, seed: int = 0, cache: bool = True) -> None:
+                 augment: bool | None = None, mirror: bool = True, seed: int = 0,
+                 cache: bool = True) -> None:
         if split not in SPLITS:
             raise ValueError(f"split must be one of {SPLITS}, got {split!r}")
         if n_guides < 1 or n_dense < 1:
@@ -40,6 +41,7 @@ class HairDataset(Dataset):
         self.styles: list[str] = sorted(card["styles"])
         self.n_guides, self.n_dense = n_guides, n_dense
         self.augment = split == "train" if augment is None else augment
+        self.mirror = mirror  # with augment: False scales only
         self.seed, self.epoch = seed, 0
         self._cache: dict[int, Shard] | None = {} if cache else None
 
@@ -67,7 +69,7 @@ class HairDataset(Dataset):
         dense = _draw(rng, others, self.n_dense)
         sets = [_strands(shard, guides), _strands(shard, dense)]
         if self.augment:
-            sets = random_augment(sets, rng)
+            sets = random_augment(sets, rng, self.mirror)
         g, d = sets
         return {
             "guide_uv": torch.from_numpy(g.root_uv), "guide_root": torch.from_numpy(g.root),

@@ -11,6 +11,8 @@ from dataclasses import dataclass, replace
 
 from tress.models.layers import GROUPS
 
+CURL_LATENT = 3  # a hairstyle's curl: log turns per metre, log radius in millimetres, flatness
+
 
 @dataclass(frozen=True)
 class ModelConfig:
@@ -18,11 +20,9 @@ class ModelConfig:
     low_points: int = 16  # points of the low-pass curve l^L (2 x 8 DCT coefficients)
     high_coeffs: int = 32  # curl DCT coefficients l~^H, [8, 40)
 
-    # -- 1D strand codecs (appendix D): 16 -> 8 -> 4 (curl: 32 -> 16 -> 8 -> 4), then two linears
+    # -- 1D strand codecs (appendix D): 16 -> 8 -> 4, then two linears
     strand_channels: int = 16  # "the dimension of the latent feature is 16"
     strand_code: int = 32  # "two fully connected layers ... to 32"
-    curl_channels: int = 16  # the curl codec is the same module with one more block
-    curl_code: int = 32
 
     # -- guide VAE (appendix D)
     grid: int = 64  # W = H = 64 uv grid; must be 2 * 2^len(conv_widths)
@@ -39,50 +39,36 @@ class ModelConfig:
     #   weights (softmax), so a query can pick its own clump's guide instead of blending across
     #   clumps; False is the paper's fixed inverse-distance weights (docs/model.md)
 
-    # -- curl VAE (section 3.3): the guide VAE's architecture on l~^H, conditioned
-    curl_grid: int = 64
-    curl_conv_widths: tuple[int, ...] = (32, 64, 128, 256, 256)
-    curl_point_widths: tuple[int, ...] = (32, 32, 64, 128)
-    curl_latent: int = 256  # the paper gives no size; curl detail is mostly local (carried by the
-    #   dense strands' features), so a latent a quarter of the guide latent's is ample
-    curl_spatial: int = 0  # cells per side of a spatial curl latent next to the global one (0: none,
-    #   the paper's): a curl's phase is drawn per clump, which no global vector can carry
-    curl_spatial_channels: int = 2  # latent channels per cell (a phase needs two)
+    # -- curls (section 3.3, as helices: tress.models.curl_vae, docs/model.md "Curls")
+    curl_width: int = 128  # hidden width of the curl prior's and the curl shape's MLPs
+    curl_fit_strands: int = 64  # the most curled strands of a hairstyle its pitch is fitted on
 
     # -- units: the networks see numbers of order 1, inputs and outputs stay in metres
     low_scale: float = 10.0  # low curves in decimetres (std ~0.07 m in the synthetic set -> ~0.7)
     high_scale: float = 100.0  # curl coefficients x 100 (std ~0.003 on curly styles -> ~0.3)
+    curl_scale: float = 1000.0  # curl shapes (radii) in millimetres
     root_centre: tuple[float, float, float] = (0.0, 1.8, -0.025)  # mean root, metres
     root_scale: float = 10.0  # (root - centre) x 10: roots span about +-1.2
 
     # -- loss weights (appendix D; KL weights are ours, see docs/model.md)
     kl_weight: float = 1e-4  # on the guide KL, summed over the latent, mean over the batch
-    curl_kl_weight: float = 1e-4  # the same for the curl latent
-    curl_free_bits: float = 0.0  # nats per curl-latent dimension the KL does not pull on
-    #   (losses.kl_divergence); 0: none, the plain KL
+    curl_prior_weight: float = 0.1  # on the curl prior's negative log-likelihood (nats)
     dense_weight: float = 0.1  # "a discounting weight of 0.1" on the densification terms
     density_weight: float = 1.0  # on both root-density terms (the dense one also x dense_weight)
 
     def __post_init__(self) -> None:
-        for name, grid, widths in (("grid", self.grid, self.conv_widths),
-                                   ("curl_grid", self.curl_grid, self.curl_conv_widths)):
-            if grid != 2 * 2 ** len(widths):
-                raise ValueError(f"{name}={grid} must be 2 * 2^(number of conv blocks) = "
-                                 f"{2 * 2 ** len(widths)}: the conv branch ends at 2 x 2")
-        widths = (self.strand_channels, self.strand_code, self.curl_channels, self.curl_code,
-                  self.message_width, *self.conv_widths, *self.point_widths,
-                  *self.curl_conv_widths, *self.curl_point_widths)
-        if self.curl_spatial and (self.curl_grid % self.curl_spatial
-                                  or (self.curl_grid // self.curl_spatial) & (self.curl_grid // self.curl_spatial - 1)):
-            raise ValueError(f"curl_spatial={self.curl_spatial} must divide curl_grid={self.curl_grid} "
-                             "by a power of two")
+        if self.grid != 2 * 2 ** len(self.conv_widths):
+            raise ValueError(f"grid={self.grid} must be 2 * 2^(number of conv blocks) = "
+                             f"{2 * 2 ** len(self.conv_widths)}: the conv branch ends at 2 x 2")
+        widths = (self.strand_channels, self.strand_code, self.message_width, self.curl_width,
+                  *self.conv_widths, *self.point_widths)
         if any(w % GROUPS for w in widths):
             raise ValueError(f"Every width must be a multiple of {GROUPS} (GroupNorm groups)")
 
     @property
     def curl_latent_size(self) -> int:
-        """Length of z_curl: the global curl latent, then the spatial one (C, S, S) flattened."""
-        return self.curl_latent + self.curl_spatial_channels * self.curl_spatial ** 2
+        """Length of z_curl: a hairstyle's curl (log pitch, log radius, flatness), standardised."""
+        return CURL_LATENT
 
     @property
     def local_features(self) -> int:
@@ -95,19 +81,10 @@ PAPER = ModelConfig()
 # Conv branches at 32 x 32 with a quarter of the widths (the 2D convs are most of the paper
 # model's compute and parameters); 2 x 2 x 64 = 256 latent. Codecs, point branches and the
 # message MLP keep the paper's widths: they are cheap, and point-wise GroupNorm needs at least
-# 4 channels a group to keep the features' shape.
-#
-# Two departures from the paper, both measured on our data (docs/model.md): learned neighbour
-# attention in densification (our clumped hair is ill served by blending neighbours), and a
-# 16 x 16 x 2 spatial curl latent beside the global one, with one free nat per dimension and a
-# tenth of the KL weight, so encoding a phase per clump pays (with the plain KL at 1e-4, and even
-# at 1e-6, the curl latent collapsed to the prior: curl MAE equal to predicting zero).
-SMALL = ModelConfig(
-    grid=32, conv_widths=(16, 32, 64, 64), latent=256,
-    curl_grid=32, curl_conv_widths=(16, 32, 64, 64), curl_latent=64,
-    neighbour_attention=True, curl_spatial=16, curl_spatial_channels=2, curl_kl_weight=1e-5,
-    curl_free_bits=1.0,
-)
+# 4 channels a group to keep the features' shape. One departure from the paper measured on our
+# data (docs/model.md): learned neighbour attention in densification (our clumped hair is ill
+# served by blending neighbours).
+SMALL = ModelConfig(grid=32, conv_widths=(16, 32, 64, 64), latent=256, neighbour_attention=True)
 
 # The paper's Table 2 baseline: strands on the scalp uv grid, 2D convolutions only. `small` with
 # the point branches (and so densification) removed: guides and dense strands are decoded from

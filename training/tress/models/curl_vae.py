@@ -1,112 +1,167 @@
-"""The curl VAE (paper section 3.3): high-frequency coefficients l~^H of the dense strands.
+"""The curl model (paper section 3.3): the high-frequency coefficients l~^H of the dense strands,
+as helices (tress.models.helix) around the low-pass hair, with a two-level latent.
 
-The guide VAE's dual-branch architecture on the (32, 3) curl coefficients, coded by the 1D codec
-with one more resolution block, and conditioned twice: on the guide latent z (concatenated before
-mu / log-variance in the encoder, and to the curl latent in the decoder) and on each dense
-strand's local feature from the low-frequency model (its densification feature: concatenated to
-the curl code in the PointNet branch and to the point decoder's input). So several curl details
-can be drawn for one low-frequency hairstyle.
+- A hairstyle's curl g = (log pitch, log radius, flatness): pitch in turns per metre of low-pass
+  path (a strand of length L makes pitch x L turns, so one number sets every strand's turns),
+  radius in millimetres (the median round-helix radius of its most curled strands), flatness the
+  median counter-winding part over that radius (0 for ringlets, 1 for planar waves: a wave and a
+  curl of one pitch and radius are told apart by it alone). Its prior is
+  conditioned on the low-frequency model: p(g | z) = N(mu(z), sigma(z)^2), an MLP of the guide
+  latent, and z_curl is g standardised, g = mu + sigma z_curl with z_curl ~ N(0, I). Its
+  posterior is a fit, not a network: the pitch whose helices best fit the hairstyle's curls
+  (least squares over a grid of pitches), and their radius.
+- A strand's curl phase: the per-strand latent. The prior shares a phase by clump: each guide
+  draws one (a unit vector from two normals) and each dense strand takes its nearest guide's, as
+  the groomer coils a clump together. The posterior of a strand is the phase nearest its own
+  curl (a 2 x 2 least-squares solve, Helix.phase_fit).
+- The decoder: an MLP of the strand's local feature from the low-frequency model, its root, its
+  low curve and g gives the phase-free shape (round radius and the counter-winding part: a
+  planar wave has both) and a factor on its turns; Helix turns them and the phase into l~^H.
 
-With ModelConfig.curl_spatial the curl latent also has a spatial part (SpatialLatent): a curl's
-phase is shared by a clump and drawn anew for the next one, detail a global vector cannot hold
-for hundreds of clumps (with only the global latent the curl VAE learnt to predict ~zero curl).
-z_curl is then [global (Z_c) | spatial (C, S, S) flattened].
+Why not the paper's dual-branch VAE on the coefficients: measured here, it and every network
+that had to find a curl's phase, frequency and frame in coefficient space learnt to predict
+~zero curl (docs/model-card.md, "Curls"). Here the networks regress quantities that do not depend
+on the random phase (the pitch and the shape), so a pointwise loss has nothing to average away.
 """
 from __future__ import annotations
 
 import math
 
 import torch
-import torch.nn.functional as F
 from torch import nn
 
-from tress.models.config import ModelConfig
-from tress.models.dual import DualDecoder, DualEncoder, Field
-from tress.models.layers import resolution_stack, scatter_mean
-from tress.models.strand import StrandDecoder, StrandEncoder
+from tress.models.config import CURL_LATENT, ModelConfig
+from tress.models.helix import Helix, canonical, smooth_relu, unit
+from tress.models.densify import gather, nearest_guides
+from tress.models.layers import MLP
 
-
-LOGVAR_START = -6.0  # initial log-variance of the spatial curl posterior
-
-
-class SpatialLatent(nn.Module):
-    """A (C, S, S) latent over the scalp uv. Posterior: the curl codes scattered on the curl grid,
-    halved down to S x S, a 1x1 conv to mean and log-variance per cell. Decoding: bilinear
-    upsampling to the curl grid and a 1x1 conv, added to the decoder's feature grid, so a root's
-    feature carries the latent of the cells around it."""
-
-    def __init__(self, code: int, grid: int, cells: int, channels: int, width: int,
-                 out_channels: int) -> None:
-        super().__init__()
-        self.grid, self.shape = grid, (channels, cells, cells)
-        halvings = int(math.log2(grid // cells))
-        self.down = resolution_stack(2, code + 1, [width] * halvings, "down")  # + occupancy
-        self.head = nn.Conv2d(width if halvings else code + 1, 2 * channels, 1)
-        # The posterior starts nearly deterministic (sigma ~0.05), so the decoder does not first
-        # meet the latent as prior-sized noise (from sigma = 1 the curl KL was ~1 nat of 512
-        # dims after 2,000 steps). Not enough on its own: without free bits the KL still pushed
-        # it back to the prior, and even with them the decoder of the shipped model ignores it
-        # (docs/model-card.md, "No curls").
-        with torch.no_grad():
-            self.head.weight[channels:].zero_()
-            self.head.bias[channels:].fill_(LOGVAR_START)
-        self.project = nn.Conv2d(channels, out_channels, 1)
-
-    def encode(self, codes: torch.Tensor, uv: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(B, N, code) codes at (B, N, 2) uv -> mu, logvar (B, C S S)."""
-        x = self.head(self.down(scatter_mean(codes, uv, self.grid)))  # (B, 2 C, S, S)
-        mu, logvar = x.chunk(2, 1)
-        return mu.flatten(1), logvar.flatten(1)
-
-    def decode(self, z: torch.Tensor) -> torch.Tensor:
-        """(B, C S S) -> (B, out_channels, grid, grid)."""
-        up = F.interpolate(z.view(-1, *self.shape), size=(self.grid, self.grid), mode="bilinear",
-                           align_corners=False)
-        return self.project(up)
+PITCH_RANGE = (4.0, 250.0)  # turns per metre a hairstyle's fit tries (a wave ~10, coils ~150)
+PITCH_STEPS = 32  # log-spaced pitches of the coarse fit; a finer pass then refines the best
+REFINE = ((0.9, 1.1, 11), (0.98, 1.02, 9))  # finer passes: factors of the best so far, and how
+#   many (to 0.5 %: a strand of 20 turns then ends within 0.1 turn of its phase)
+CURL_CODE = 2  # numbers a guide's curl code has: a phase, from two normals
+TURNS_RANGE = 0.15  # a strand's turns within +-15 % of its pitch times its length (tight coils
+#   wind more per metre of low-pass path than loose ones, and cut strands differ)
+TURNS_SEARCH = ((1 - TURNS_RANGE, 1 + TURNS_RANGE, 13), (0.975, 1.025, 5))  # the targets' grid
+TURNS_WEIGHT = 10.0  # L1 weight of the turns factor against the shape's millimetres: 1 % ~ 0.1 mm
+MIN_RADIUS_MM = 0.01  # a straight hairstyle's radius is floored here before the log
+MAX_FLATNESS = 1.5  # |counter-winding| / |winding|: 0 a round helix, 1 a planar wave
 
 
 class CurlVAE(nn.Module):
     def __init__(self, cfg: ModelConfig) -> None:
         super().__init__()
-        local = cfg.local_features
-        self.strand_encoder = StrandEncoder(cfg.high_coeffs, cfg.curl_channels, cfg.curl_code)
-        self.encoder = DualEncoder(cfg.curl_code, cfg.curl_grid, cfg.curl_conv_widths,
-                                   cfg.curl_code + local, cfg.curl_point_widths, cfg.curl_latent,
-                                   condition=cfg.latent)
-        self.decoder = DualDecoder(cfg.curl_latent, cfg.curl_conv_widths, cfg.curl_point_widths,
-                                   condition=cfg.latent, point_condition=local)
-        self.strand_decoder = StrandDecoder(cfg.high_coeffs, cfg.curl_channels, cfg.curl_code,
-                                            self.decoder.features)
-        self.global_size = cfg.curl_latent
-        self.spatial = SpatialLatent(cfg.curl_code, cfg.curl_grid, cfg.curl_spatial,
-                                     cfg.curl_spatial_channels, cfg.curl_conv_widths[0],
-                                     self.decoder.grid_features) if cfg.curl_spatial else None
+        self.cfg = cfg
+        self.helix = Helix()
+        width = cfg.curl_width
+        self.prior = MLP([cfg.latent, width, width, 2 * CURL_LATENT])
+        self.shape = MLP([cfg.local_features + 3 + 3 * cfg.low_points + CURL_LATENT, width, width, 4])
+        self.register_buffer("root_centre", torch.tensor(cfg.root_centre), persistent=False)
 
-    def encode(self, high: torch.Tensor, roots: torch.Tensor, local: torch.Tensor,
-               z_guide: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(B, D, 32, 3) coefficients at (B, D, R) roots with (B, D, F) local features and the
-        (B, Z) guide latent -> mu, logvar (B, |z_curl|)."""
-        codes = self.strand_encoder(high)  # (B, D, code)
-        mu, logvar = self.encoder(codes, roots[..., :2], torch.cat([codes, local], -1), roots, z_guide)
-        if self.spatial is None:
-            return mu, logvar
-        mu_s, logvar_s = self.spatial.encode(codes, roots[..., :2])
-        return torch.cat([mu, mu_s], -1), torch.cat([logvar, logvar_s], -1)
+    # -- the hairstyle's curl
+    def prior_of(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """(B, Z) guide latent -> mean and log-variance (B, 3) of p(g | z)."""
+        mu, logvar = self.prior(z).chunk(2, -1)
+        return mu, logvar
 
-    def field(self, z: torch.Tensor, z_guide: torch.Tensor) -> Field:
-        """(B, |z_curl|) curl latent and (B, Z) guide latent -> the curl feature field."""
-        field = self.decoder(z[:, :self.global_size], z_guide)
-        if self.spatial is None:
-            return field
-        return Field(field.grid + self.spatial.decode(z[:, self.global_size:]), field.context)
+    def hairstyle_curl(self, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor) -> torch.Tensor:
+        """The posterior: (B, D, 16, 3) low curves at (B, D, 3) roots (metres) and (B, D, 32, 3)
+        coefficients -> g (B, 3), fitted on the curl_fit_strands most curled strands."""
+        energy = (high * high).sum((-1, -2))  # (B, D)
+        keep = energy.topk(min(self.cfg.curl_fit_strands, energy.shape[1]), -1).indices
+        pick = lambda x: x.gather(1, keep[..., None, None].expand(-1, -1, *x.shape[2:]))  # noqa: E731
+        low, high = pick(low), pick(high)
+        root = root.gather(1, keep[..., None].expand(-1, -1, 3))
+        length = self.helix.length(low)  # (B, S)
+        frame = self.helix.frame(low, root)
+        coarse = torch.logspace(math.log10(PITCH_RANGE[0]), math.log10(PITCH_RANGE[1]), PITCH_STEPS)
+        pitch = self._best_pitch(frame, high, length, coarse[None].expand(len(low), -1))
+        for factors in REFINE:
+            pitch = self._best_pitch(frame, high, length, pitch[:, None] * torch.linspace(*factors))
+        shape = canonical(self.helix.fit(low, root, high, pitch[:, None] * length))[0]
+        radius = shape[..., 0].median(-1).values
+        flatness = (shape[..., 1:].norm(dim=-1).median(-1).values / (radius + 1e-9)).clamp(max=MAX_FLATNESS)
+        radius_mm = (radius * self.cfg.curl_scale).clamp(min=MIN_RADIUS_MM)
+        return torch.stack([pitch.log(), radius_mm.log(), flatness], -1)
 
-    def curves(self, field: Field, roots: torch.Tensor, local: torch.Tensor) -> torch.Tensor:
-        """The field at (B, D, R) roots with (B, D, F) local features -> (B, D, 32, 3)
-        coefficients; each strand on its own."""
-        return self.strand_decoder(self.decoder.local_features(field, roots, local))
+    def _best_pitch(self, frame, high, length, pitches: torch.Tensor) -> torch.Tensor:
+        """Of (B, K) candidate pitches, the one whose helices leave the least squared residual
+        over the (B, S) strands -> (B,)."""
+        k = pitches.shape[1]
+        grow = lambda x: x[:, None].expand(-1, k, *x.shape[1:])  # noqa: E731
+        turns = pitches[..., None] * length[:, None]  # (B, K, S)
+        basis = self.helix.basis(None, None, turns, tuple(grow(f) for f in frame))
+        high_k = grow(high)
+        fitted = self.helix.combine(basis, self.helix.fit(None, None, high_k, turns, basis))
+        residual = ((fitted - high_k) ** 2).sum((-1, -2, -3))  # (B, K)
+        return pitches.gather(1, residual.argmin(-1, keepdim=True))[:, 0]
 
-    def decode(self, z: torch.Tensor, z_guide: torch.Tensor, roots: torch.Tensor,
-               local: torch.Tensor) -> torch.Tensor:
-        """(B, |z_curl|) curl latent, (B, Z) guide latent, (B, D, R) roots, (B, D, F) local features
-        -> (B, D, 32, 3) coefficients."""
-        return self.curves(self.field(z, z_guide), roots, local)
+    def standardise(self, g: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        """g -> z_curl under the prior of z."""
+        mu, logvar = self.prior_of(z)
+        return (g - mu) * torch.exp(-0.5 * logvar)
+
+    def curl_of(self, z_curl: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        """(B, 3) z_curl ~ N(0, I) and (B, Z) guide latent -> g = mu + sigma z_curl."""
+        mu, logvar = self.prior_of(z)
+        return mu + torch.exp(0.5 * logvar) * z_curl
+
+    # -- the strands
+    def turns(self, g: torch.Tensor, low: torch.Tensor, factor: torch.Tensor | None = None) -> torch.Tensor:
+        """(B, 3) g and (B, N, 16, 3) low curves -> (B, N) turns: the pitch times each path's
+        length, times a strand's (B, N) factor where given."""
+        turns = torch.exp(g[:, :1]) * self.helix.length(low)
+        return turns if factor is None else turns * factor
+
+    def strand_curl(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor,
+                    local: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """(B, 3) g, (B, N, 16, 3) low curves and (B, N, 3) roots (metres), (B, N, F)
+        local features -> the (B, N) turns factor in 1 +- TURNS_RANGE and the (B, N, 3)
+        phase-free shape in metres (round radius >= 0, the counter-winding part). The roots
+        tell the network where on the head a strand grows, which a planar wave's direction in
+        the strand's frame depends on."""
+        c = self.cfg
+        inputs = torch.cat([local, (root - self.root_centre) * c.root_scale, low.flatten(-2) * c.low_scale,
+                            g[:, None].expand(-1, low.shape[1], -1)], -1)
+        out = self.shape(inputs)
+        x = out[..., 3]
+        factor = 1.0 + TURNS_RANGE * x / torch.sqrt(x * x + 1.0)  # softsign by + * / sqrt
+        # The counter-winding part starts as the hairstyle's flatness along N, where the frame
+        # puts a wave (in the hair's sheet), and the network corrects it: a wave is then flat
+        # from the first step, where a free output learnt it slowly or not at all (0.1 of the
+        # target at step 400).
+        radius = smooth_relu(out[..., :1])
+        counter = g[:, None, 2:3] * radius * torch.cat([1.0 + out[..., 1:2], out[..., 2:3]], -1)
+        return factor, torch.cat([radius, counter], -1) / c.curl_scale
+
+    def curves(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor, local: torch.Tensor,
+               phase: torch.Tensor) -> torch.Tensor:
+        """-> (B, N, 32, 3) coefficients at (B, N, 2) unit phases."""
+        factor, shape = self.strand_curl(g, low, root, local)
+        return self.helix(low, root, self.turns(g, low, factor), shape, phase)
+
+    def targets(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor
+                ) -> tuple[torch.Tensor, torch.Tensor]:
+        """What each strand's curl asks for at its hairstyle's pitch: the (B, N) turns factor
+        whose helix fits it best (two grid passes) and the (B, N, 3) shape there, metres."""
+        base = self.turns(g, low)
+        factor = torch.ones_like(base)
+        frame = self.helix.frame(low, root)
+        for lo, hi, steps in TURNS_SEARCH:
+            candidates = factor[..., None] * torch.linspace(lo, hi, steps)  # (B, N, K)
+            k = candidates.shape[-1]
+            grow = lambda x: x[:, :, None].expand(-1, -1, k, *x.shape[2:])  # noqa: E731
+            turns = base[..., None] * candidates
+            basis = self.helix.basis(None, None, turns, tuple(grow(f) for f in frame))
+            high_k = grow(high)
+            fitted = self.helix.combine(basis, self.helix.fit(None, None, high_k, turns, basis))
+            residual = ((fitted - high_k) ** 2).sum((-1, -2))  # (B, N, K)
+            factor = candidates.gather(-1, residual.argmin(-1, keepdim=True))[..., 0]
+        return factor, canonical(self.helix.fit(low, root, high, base * factor))[0]
+
+
+def clump_phases(dense_uv: torch.Tensor, guide_uv: torch.Tensor, codes: torch.Tensor) -> torch.Tensor:
+    """The prior's phases: (B, D, 2) roots take the unit phase of their nearest of the (B, G, 2)
+    guides' (B, G, 2) curl codes (two normals each, so the phase is uniform on the circle)."""
+    _, near = nearest_guides(dense_uv, guide_uv, 1)  # (B, D, 1)
+    return unit(gather(codes, near)[:, :, 0])

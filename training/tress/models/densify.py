@@ -37,7 +37,7 @@ def nearest_guides(query_uv: torch.Tensor, guide_uv: torch.Tensor, k: int
     return squared.sqrt(), index
 
 
-def _gather(values: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
+def gather(values: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
     """(B, G, C) values at (B, Q, K) indices -> (B, Q, K, C)."""
     b, g, _ = values.shape
     flat = index + g * torch.arange(b, device=index.device)[:, None, None]
@@ -60,8 +60,8 @@ class Densifier(nn.Module):
     def forward(self, query_uv: torch.Tensor, guide_uv: torch.Tensor,
                 guide_points: torch.Tensor) -> torch.Tensor:
         dist, near = nearest_guides(query_uv, guide_uv, self.neighbours)  # (B, Q, K)
-        h = _gather(guide_points, near)  # (B, Q, K, C_p)
-        offset = _gather(guide_uv, near) - query_uv[:, :, None]  # (B, Q, K, 2), r_j - r_i
+        h = gather(guide_points, near)  # (B, Q, K, C_p)
+        offset = gather(guide_uv, near) - query_uv[:, :, None]  # (B, Q, K, 2), r_j - r_i
         r_i = query_uv[:, :, None].expand_as(offset)
         inputs = torch.cat([r_i, offset, h], -1)  # (B, Q, K, 4 + C_p)
         if self.score is None:
@@ -79,4 +79,4 @@ def nearest_guide_copy(query_uv: torch.Tensor, guide_uv: torch.Tensor,
     the query's root when composed). (B, Q, 2), (B, G, 2), (B, G, P, 3) -> (B, Q, P, 3)."""
     _, near = nearest_guides(query_uv, guide_uv, 1)  # (B, Q, 1)
     b, g = guide_low.shape[:2]
-    return _gather(guide_low.reshape(b, g, -1), near)[:, :, 0].view(*near.shape[:2], *guide_low.shape[2:])
+    return gather(guide_low.reshape(b, g, -1), near)[:, :, 0].view(*near.shape[:2], *guide_low.shape[2:])

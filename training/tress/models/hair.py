@@ -9,9 +9,10 @@ coefficients x high_scale, roots as R = (u, v, (xyz - root_centre) x root_scale)
 outputs of HairModel are in the dataset's units (metres, raw coefficients); losses are in model
 units.
 
-The curl VAE is conditioned on the guide latent and the dense local features with gradients
-stopped: it models p(l~^H | low-frequency hairstyle) without pulling the low-frequency model
-toward features that serve the curls (the paper trains the two as separate models).
+The curl model is conditioned on the guide latent, the dense local features and low curves with
+gradients stopped: it models p(l~^H | low-frequency hairstyle) without pulling the low-frequency
+model toward features that serve the curls (the paper trains the two as separate models). Its
+targets are fitted on the true low curves and curls (tress.models.curl_vae).
 """
 from __future__ import annotations
 
@@ -22,12 +23,13 @@ import torch
 from torch import nn
 
 from tress.models.config import ModelConfig, get_config
-from tress.models.curl_vae import CurlVAE
+from tress.models.curl_vae import TURNS_WEIGHT, CurlVAE, clump_phases
 from tress.models.densify import Densifier
 from tress.models.dual import Field
 from tress.models.guide_vae import GuideVAE
 from tress.models.layers import sample_grid
-from tress.models.losses import Losses, curve_losses, density_loss, kl_divergence, weighted_total
+from tress.models.losses import (Losses, curve_losses, density_loss, gaussian_nll, kl_divergence,
+                                 weighted_total)
 
 
 @dataclass
@@ -40,8 +42,7 @@ class Reconstruction:
     density: torch.Tensor  # (B, 2, H, W) logits: guides, dense strands
     mu: torch.Tensor  # (B, Z) guide posterior
     logvar: torch.Tensor
-    curl_mu: torch.Tensor  # (B, Z_c) curl posterior
-    curl_logvar: torch.Tensor
+    curl: torch.Tensor  # (B, 3) the hairstyle's curl g (its posterior: a fit)
 
 
 class Output(NamedTuple):
@@ -102,24 +103,24 @@ class HairModel(nn.Module):
         return self.guides.curves(features) / self.cfg.low_scale
 
     # -- the curl model
-    def curl_encode(self, high: torch.Tensor, roots: torch.Tensor, dense_features: torch.Tensor,
-                    z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(B, D, 32, 3) coefficients (dataset units) -> curl posterior mu, logvar (B, Z_c)."""
-        return self.curls.encode(high * self.cfg.high_scale, roots, dense_features, z)
+    def hairstyle_curl(self, dense_low: torch.Tensor, dense_root: torch.Tensor,
+                       dense_high: torch.Tensor) -> torch.Tensor:
+        """(B, D, 16, 3) low curves at (B, D, 3) roots and (B, D, 32, 3) coefficients (dataset
+        units) -> the hairstyle's curl g (B, 3), its posterior."""
+        return self.curls.hairstyle_curl(dense_low, dense_root, dense_high)
 
-    def curl_field(self, z_curl: torch.Tensor, z: torch.Tensor) -> Field:
-        """(B, Z_c) curl latent and (B, Z) guide latent -> the curl feature field."""
-        return self.curls.field(z_curl, z)
+    def curl_of(self, z_curl: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        """(B, 3) z_curl and (B, Z) guide latent -> the hairstyle's curl g under p(g | z)."""
+        return self.curls.curl_of(z_curl, z)
 
-    def curl_curves(self, field: Field, roots: torch.Tensor, dense_features: torch.Tensor) -> torch.Tensor:
-        """The curl field at (B, D, R) roots with their (B, D, F) dense features -> (B, D, 32, 3)
-        curl coefficients in dataset units."""
-        return self.curls.curves(field, roots, dense_features) / self.cfg.high_scale
-
-    def curl_decode(self, z_curl: torch.Tensor, z: torch.Tensor, roots: torch.Tensor,
-                    dense_features: torch.Tensor) -> torch.Tensor:
-        """-> (B, D, 32, 3) curl coefficients in dataset units."""
-        return self.curl_curves(self.curl_field(z_curl, z), roots, dense_features)
+    def curl_curves(self, g: torch.Tensor, dense_uv: torch.Tensor, dense_root: torch.Tensor,
+                    dense_low: torch.Tensor, dense_features: torch.Tensor, guide_uv: torch.Tensor,
+                    codes: torch.Tensor) -> torch.Tensor:
+        """The prior's curls: (B, 3) curl g; each dense strand at (B, D, 2) uv and (B, D, 3)
+        metres with its (B, D, 16, 3) low curve and (B, D, F) features curls at the phase of
+        its nearest guide's of the (B, G, 2) curl codes -> (B, D, 32, 3) coefficients."""
+        return self.curls.curves(g, dense_low, dense_root, dense_features,
+                                 clump_phases(dense_uv, guide_uv, codes))
 
     # -- training
     def forward(self, batch: dict[str, torch.Tensor]) -> Output:
@@ -136,10 +137,8 @@ class HairModel(nn.Module):
         dense_features = self.dense_features(field, dense_roots, batch["guide_uv"], guide_features)
         guide_low, dense_low = self.curves(guide_features), self.curves(dense_features)
 
-        condition, z_condition = dense_features.detach(), z.detach()  # see the module docstring
-        curl_mu, curl_logvar = self.curl_encode(batch["dense_high"], dense_roots, condition, z_condition)
-        z_curl = reparameterise(curl_mu, curl_logvar) if self.training else curl_mu
-        dense_high = self.curl_decode(z_curl, z_condition, dense_roots, condition)
+        dense_high, curl_terms, g = self.curl_losses(batch, dense_low.detach(),
+                                                     dense_features.detach(), z.detach())
 
         s, t = cfg.low_scale, cfg.high_scale
         guide_curve, guide_derivative = curve_losses(guide_low * s, batch["guide_low"] * s)
@@ -150,14 +149,36 @@ class HairModel(nn.Module):
             guide_kl=kl_divergence(mu, logvar),
             dense_curve=dense_curve, dense_derivative=dense_derivative,
             dense_density=density_loss(density[:, 1], batch["dense_uv"]),
-            curl_l1=(dense_high * t - batch["dense_high"] * t).abs().mean(),
-            curl_kl=kl_divergence(curl_mu, curl_logvar, cfg.curl_free_bits),
+            **curl_terms,
         )
-        losses = weighted_total(terms, kl_weight=cfg.kl_weight, curl_kl_weight=cfg.curl_kl_weight,
+        losses = weighted_total(terms, kl_weight=cfg.kl_weight, curl_prior_weight=cfg.curl_prior_weight,
                                 dense_weight=cfg.dense_weight, density_weight=cfg.density_weight)
-        recon = Reconstruction(guide_low, dense_low, dense_high, density, mu, logvar,
-                               curl_mu, curl_logvar)
+        recon = Reconstruction(guide_low, dense_low, dense_high, density, mu, logvar, g)
         return Output(losses, recon)
+
+    def curl_losses(self, batch: dict[str, torch.Tensor], dense_low: torch.Tensor,
+                    dense_features: torch.Tensor, z: torch.Tensor):
+        """The curl terms, the reconstructed curls and the hairstyle's curl g. The networks read
+        what generation gives them (the reconstructed low curves and features); g, the targets
+        and each strand's posterior (its phase and turns factor) come from the true curves."""
+        curls, true_low, true_high = self.curls, batch["dense_low"], batch["dense_high"]
+        root = batch["dense_root"]
+        with torch.no_grad():
+            g = curls.hairstyle_curl(true_low, root, true_high)
+            target_factor, target_shape = curls.targets(g, true_low, root, true_high)
+            energy = (true_high * true_high).sum((-1, -2))
+        factor, shape = curls.strand_curl(g, dense_low, root, dense_features)
+        mu, logvar = curls.prior_of(z)
+        with torch.no_grad():  # Table 5's reconstruction: the network's shape, the posterior's rest
+            turns = curls.turns(g, true_low, target_factor)
+            phase = curls.helix.phase_fit(true_low, root, true_high, turns, shape)
+            dense_high = curls.helix(true_low, root, turns, shape, phase)
+        # A straight strand's turns mean nothing: the factor's term is weighted by curl energy.
+        weight = energy / (energy.mean() + 1e-12)
+        terms = dict(curl_shape=(shape - target_shape).abs().mean() * self.cfg.curl_scale
+                     + TURNS_WEIGHT * (weight * (factor - target_factor).abs()).mean(),
+                     curl_prior=gaussian_nll(g, mu, logvar))
+        return dense_high, terms, g
 
 
 def count_parameters(module: nn.Module) -> int:

@@ -2,7 +2,9 @@
 
 Guides: MSE on the low-pass curve and on its derivative along the P points, the root-density term
 and the KL of the guide latent. Densification, weighted 0.1: the same curve, derivative and density
-terms for the dense strands. Curls: L1 on the DCT coefficients and the KL of the curl latent.
+terms for the dense strands. Curls (tress.models.curl_vae): L1 of each strand's helix shape
+against the one its true curl asks for (millimetres), and the negative log-likelihood of the
+hairstyle's fitted curl under the prior the guide latent gives it.
 
 The density term compares the softmax over the H x W cells of a density map with the normalised
 histogram p of the true roots: the cross-entropy -sum p log q minus the histogram's own entropy,
@@ -11,6 +13,7 @@ reads as an error (the plain cross-entropy of a 512-root histogram never drops b
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
 import torch
@@ -52,6 +55,11 @@ def kl_divergence(mu: torch.Tensor, logvar: torch.Tensor, free_bits: float = 0.0
     return per_dim.clamp(min=free_bits).sum() if free_bits else per_dim.sum()
 
 
+def gaussian_nll(x: torch.Tensor, mu: torch.Tensor, logvar: torch.Tensor) -> torch.Tensor:
+    """-log N(x; mu, exp(logvar)) of (B, Z) values: summed over Z, mean over B (nats)."""
+    return (0.5 * (logvar + (x - mu) ** 2 * torch.exp(-logvar) + math.log(2 * math.pi))).sum(-1).mean()
+
+
 @dataclass
 class Losses:
     """Every term, unweighted, and the weighted total (all 0-d tensors)."""
@@ -63,8 +71,8 @@ class Losses:
     dense_curve: torch.Tensor
     dense_derivative: torch.Tensor
     dense_density: torch.Tensor
-    curl_l1: torch.Tensor
-    curl_kl: torch.Tensor
+    curl_shape: torch.Tensor
+    curl_prior: torch.Tensor
     total: torch.Tensor
 
     def floats(self) -> dict[str, float]:
@@ -72,12 +80,12 @@ class Losses:
         return {f.name: float(getattr(self, f.name).detach()) for f in fields(self)}
 
 
-def weighted_total(terms: dict[str, torch.Tensor], *, kl_weight: float, curl_kl_weight: float,
+def weighted_total(terms: dict[str, torch.Tensor], *, kl_weight: float, curl_prior_weight: float,
                    dense_weight: float, density_weight: float) -> Losses:
     """The terms above (all but `total`) -> Losses with the appendix-D weighting."""
     total = (terms["guide_curve"] + terms["guide_derivative"]
              + density_weight * terms["guide_density"] + kl_weight * terms["guide_kl"]
              + dense_weight * (terms["dense_curve"] + terms["dense_derivative"]
                                + density_weight * terms["dense_density"])
-             + terms["curl_l1"] + curl_kl_weight * terms["curl_kl"])
+             + terms["curl_shape"] + curl_prior_weight * terms["curl_prior"])
     return Losses(**terms, total=total)

@@ -3,12 +3,13 @@
     z -> decode -> density maps + feature field
       -> n_guides roots from the guide map -> guide curves
       -> n_dense roots from the dense map  -> densified curves
-      -> z_curl -> curl coefficients l~^H
+      -> z_curl, the guides' curl codes -> curl coefficients l~^H
 
 Randomness comes only from the arguments: a torch.Generator, or explicit uniforms for the roots
-and an explicit curl latent, so a specified PRNG (the one the browser shares) can drive it later.
-With a generator, draws happen in this order: guide-root uniforms (B, n_guides, 3), dense-root
-uniforms (B, n_dense, 3), then the curl latent (B, Z_c) if none is given.
+and an explicit curl latent and codes, so a specified PRNG (the one the browser shares) can drive
+it. With a generator, draws happen in this order: guide-root uniforms (B, n_guides, 3), dense-root
+uniforms (B, n_dense, 3), then the curl latent (B, 3) and the guides' curl codes (B, n_guides, 2),
+each only if none is given.
 """
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from tress.models.curl_vae import CURL_CODE
 from tress.models.hair import HairModel
 
 
@@ -87,12 +89,12 @@ def root_weights(density: torch.Tensor) -> torch.Tensor:
 @torch.no_grad()
 def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
              generator: torch.Generator | None = None, *, z_curl: torch.Tensor | None = None,
-             guide_uniform: torch.Tensor | None = None, dense_uniform: torch.Tensor | None = None,
+             codes: torch.Tensor | None = None, guide_uniform: torch.Tensor | None = None, dense_uniform: torch.Tensor | None = None,
              scalp=None) -> Generated:
     """Hairstyles from (B, Z) guide latents (z ~ N(0, I) for new ones).
 
-    guide_uniform (B, n_guides, 3), dense_uniform (B, n_dense, 3) and z_curl (B, Z_c) replace
-    the generator's draws where given.
+    guide_uniform (B, n_guides, 3), dense_uniform (B, n_dense, 3), z_curl (B, 3) and codes
+    (B, n_guides, 2) replace the generator's draws where given.
     """
     field, density = model.decode(z)
     probs = root_weights(density)  # (B, 2, H, W)
@@ -105,9 +107,13 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
     dense_features = model.dense_features(field, dense_roots, guide_uv, guide_features)
     if z_curl is None:
         z_curl = torch.randn(z.shape[0], model.cfg.curl_latent_size, generator=generator, device=z.device)
-    dense_high = model.curl_decode(z_curl, z, dense_roots, dense_features)
+    if codes is None:
+        codes = torch.randn(z.shape[0], n_guides, CURL_CODE, generator=generator, device=z.device)
+    dense_low = model.curves(dense_features)
+    dense_high = model.curl_curves(model.curl_of(z_curl, z), dense_uv, dense_root, dense_low,
+                                   dense_features, guide_uv, codes)
     return Generated(guide_uv, guide_root, model.curves(guide_features), dense_uv, dense_root,
-                     model.curves(dense_features), dense_high)
+                     dense_low, dense_high)
 
 
 def to_hairstyle(gen: Generated, row: int = 0, curliness: float = 1.0, *,

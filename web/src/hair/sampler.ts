@@ -9,6 +9,7 @@ export const STREAM_Z = 1;
 export const STREAM_GUIDE_ROOTS = 2;
 export const STREAM_DENSE_ROOTS = 3;
 export const STREAM_CURL = 4;
+export const STREAM_CURL_CODES = 5;
 
 /** Seeds are 32-bit so a URL or JSON number carries them exactly. */
 export const MAX_SEED = 2 ** 32 - 1;
@@ -238,4 +239,9 @@ export function roots(
   weights: Float32Array | Float64Array, h: number, w: number, seed: number, n: number, stream: number,
 ): Float32Array {
   return sampleRoots(weights, h, w, new PCG32(seed, stream).uniforms(3 * checkCount(n)));
+}
+
+/** The guides' curl codes of a curl seed (stream 5): guides * size float32, guide after guide. */
+export function guideCurlCodes(seed: number, guides: number, size: number): Float32Array {
+  return latent(seed, checkCount(guides) * checkCount(size), STREAM_CURL_CODES);
 }

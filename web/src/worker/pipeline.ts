@@ -3,13 +3,13 @@
 // run behind GraphRunner, so the same code drives onnxruntime-web in a Worker and in Node tests.
 import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../hair/compose';
 import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair/recipe';
-import { latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
+import { guideCurlCodes, latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
 import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
 import { evenOffsets, keepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
 
 export const MANIFEST_FORMAT = 'tress-models';
-export const MANIFEST_VERSION = 2;
+export const MANIFEST_VERSION = 3;
 /** Strands per densify / curl_curves run: bounds densify's (N, G) neighbour search's memory. */
 export const CHUNK = 16_384;
 
@@ -46,7 +46,7 @@ export interface Manifest {
   version: typeof MANIFEST_VERSION;
   model_id: string;
   representation: { n_points: number; low_points: number; high_coeffs: number };
-  model: { latent: number; curl_latent: number; guides: number; min_guides: number };
+  model: { latent: number; curl_latent: number; curl_code: number; guides: number; min_guides: number };
   uv_map: { file: string; size: number };
   head: { file: string };
   head_grid: HeadGridSpec;
@@ -100,6 +100,7 @@ export function parseManifest(json: unknown): Manifest {
     model: {
       latent: count(model.latent, 'model.latent'),
       curl_latent: count(model.curl_latent, 'model.curl_latent'),
+      curl_code: count(model.curl_code, 'model.curl_code'),
       guides: count(model.guides, 'model.guides'),
       min_guides: count(model.min_guides, 'model.min_guides'),
     },
@@ -209,7 +210,7 @@ export async function generate(
 ): Promise<Generation> {
   const checked = makeRecipe(recipe);
   checkRecipeModel(checked, manifest);
-  const { latent: latentSize, curl_latent: curlLatentSize, min_guides: minGuides } = manifest.model;
+  const { latent: latentSize, curl_latent: curlLatentSize, curl_code: curlCode, min_guides: minGuides } = manifest.model;
   if (checked.guides < minGuides) {
     throw new RecipeError(`guides must be at least ${minGuides} for these models, got ${checked.guides}`);
   }
@@ -259,9 +260,10 @@ export async function generate(
   lap('guide_curves');
 
   const zCurl = latent(checked.curl_seed, curlLatentSize, STREAM_CURL);
-  const curl = await runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatentSize]), z: zTensor });
-  const curlGrid = output(curl, 'curl_field', 'curl_grid');
-  const curlContext = output(curl, 'curl_field', 'curl_context');
+  const curlField = await runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatentSize]), z: zTensor });
+  const curl = output(curlField, 'curl_field', 'curl');
+  // One curl phase a guide; each strand curls with its nearest guide's (docs/model.md "Curls").
+  const guideCodes = tensor(guideCurlCodes(checked.curl_seed, G, curlCode), [1, G, curlCode]);
   lap('curl_field');
 
   const denseLow = new Float32Array(N * LOW_POINTS * 3);
@@ -282,8 +284,8 @@ export async function generate(
       denseLow.set(sized(output(dense, 'densify', 'dense_low'), 'densify', 'dense_low', n * LOW_POINTS * 3), start * LOW_POINTS * 3);
       const middle = performance.now();
       const high = await runner.run('curl_curves', {
-        curl_grid: curlGrid, curl_context: curlContext, dense_uv: partUv, dense_root: partRoot,
-        dense_features: output(dense, 'densify', 'dense_features'),
+        curl, dense_uv: partUv, dense_root: partRoot, dense_low: output(dense, 'densify', 'dense_low'),
+        dense_features: output(dense, 'densify', 'dense_features'), guide_uv: guideUvTensor, guide_codes: guideCodes,
       }, index);
       denseHigh.set(sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), start * HIGH_COEFFS * 3);
       busy.densify += middle - began;
