@@ -143,6 +143,17 @@ def test_init_copies_matching_weights_and_keeps_new_parts_fresh(tiny_dataset, tm
     assert not any(k.startswith("guides.") for k in fresh)
 
 
+def test_a_checkpoint_of_the_earlier_curl_vae_is_refused_by_name(tiny_dataset, tmp_path):
+    trainer = Trainer(tiny_dataset, tmp_path / "run", replace(QUICK, steps=1), progress=False)
+    trainer.run()
+    ckpt = load_checkpoint(tmp_path / "run" / CHECKPOINT)
+    ckpt["model_config"] = {**ckpt["model_config"], "curl_grid": 32, "curl_spatial": 16}
+    torch.save(ckpt, tmp_path / "old.pt")
+    with pytest.raises(TrainingError, match=r"old.pt was written by an earlier Tress whose model had "
+                                            r"curl_grid, curl_spatial .* --init-fresh curls"):
+        load_model(tmp_path / "old.pt")
+
+
 def test_train_only_moves_the_named_module_and_freezes_the_rest(tiny_dataset, tmp_path):
     trainer = Trainer(tiny_dataset, tmp_path, replace(QUICK, train_only="curls"), progress=False)
     before = _weights(trainer)

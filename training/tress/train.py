@@ -143,6 +143,12 @@ def load_checkpoint(path, map_location="cpu") -> dict:
 def load_model(path, map_location="cpu") -> tuple[HairModel, dict]:
     """A checkpoint (full or weights-only) -> the model in eval mode and the checkpoint dict."""
     ckpt = load_checkpoint(path, map_location)
+    known = {f.name for f in fields(ModelConfig)}
+    if stale := sorted(set(ckpt["model_config"]) - known):
+        raise TrainingError(
+            f"{path} was written by an earlier Tress whose model had {', '.join(stale)} (the curl VAE "
+            "before curls became helices); its low-frequency weights still serve: start a run from "
+            "them with --init and --init-fresh curls")
     model = HairModel(ModelConfig(**ckpt["model_config"]))
     model.load_state_dict(ckpt["model"])
     return model.eval(), ckpt
