@@ -14,7 +14,7 @@ import pytest
 
 from tress import formats
 from tress.formats import FormatError
-from tress.hairstyle import Hairstyle, HairstyleError
+from tress.hairstyle import DEFAULT_WIDTH, Hairstyle, HairstyleError
 
 FIXTURES = Path(__file__).parents[1] / "fixtures" / "hairutil"
 BANGS = ["Bangs_100.data", "Bangs_100.hair", "Bangs_100.bin", "Bangs_100_ascii.ply",
@@ -598,3 +598,19 @@ def test_ply_float_index_columns_with_nan_are_format_errors(tmp_path):
     path.write_text(strand)
     with pytest.raises(FormatError, match="strand 1: nsegs nan is not a count"):
         formats.read(path)
+
+
+def test_hair_keeps_one_width_in_its_header_and_gives_hair_a_real_width(tmp_path):
+    """A .hair read without a thickness array gives every strand the header's width; saved
+    again it must not grow a per-point array. A hairstyle without widths gets a real hair's."""
+    plain = _hairstyle(extras=False)
+    formats.write(tmp_path / "a.hair", plain)
+    header = 128  # cyHair's header
+    assert (tmp_path / "a.hair").stat().st_size == header + 2 * plain.n_strands + 12 * plain.n_points
+    once = formats.read(tmp_path / "a.hair")
+    np.testing.assert_array_equal(once.width, np.full(plain.n_strands, np.float32(DEFAULT_WIDTH)))
+    formats.write(tmp_path / "b.hair", once)
+    assert (tmp_path / "b.hair").read_bytes() == (tmp_path / "a.hair").read_bytes()
+    varied = _hairstyle()
+    formats.write(tmp_path / "c.hair", varied)
+    np.testing.assert_array_equal(formats.read(tmp_path / "c.hair").width, varied.width)

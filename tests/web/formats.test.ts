@@ -6,7 +6,7 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { FormatError } from '../../web/src/io/errors';
 import { READ_FORMATS, WRITE_FORMATS, readHairstyle, writeHairstyle } from '../../web/src/io/formats';
-import { type Hairstyle, HairstyleError, fromDense, pointCount, strandCount, validate } from '../../web/src/io/hairstyle';
+import { DEFAULT_WIDTH, type Hairstyle, HairstyleError, fromDense, pointCount, strandCount, validate } from '../../web/src/io/hairstyle';
 import { formatG } from '../../web/src/io/printf';
 import { pyBytesRepr, pyFloat, pyFloatRepr, pySplit, pyStrRepr } from '../../web/src/io/pytext';
 import { ROOT, decode, readVectors, type Encoded } from './vectors';
@@ -221,6 +221,15 @@ describe('reference files written by Python', () => {
 });
 
 describe('round trips', () => {
+  it('.hair keeps one width in its header, a real hair\'s when the hairstyle has none', () => {
+    const plain: Hairstyle = { points: sample.points, offsets: sample.offsets, dropped: 0 };
+    const bytes = writeHairstyle('a.hair', plain);
+    expect(bytes.length).toBe(128 + 2 * strandCount(plain) + 12 * pointCount(plain)); // no thickness array
+    const once = readHairstyle('a.hair', bytes);
+    expect(once.width).toEqual(new Float32Array(strandCount(plain)).fill(Math.fround(DEFAULT_WIDTH)));
+    expect(writeHairstyle('b.hair', once)).toEqual(bytes); // saved again: the same file, not a larger one
+  });
+
   const awkward: Hairstyle = {
     points: Float32Array.from([1 / 3, 1e-38, -3.4028235e38, Math.PI, 1e-45, 16777217, 1234567.125, -0, 2.5]),
     offsets: Uint32Array.from([0, 3]),

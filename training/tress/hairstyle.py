@@ -12,6 +12,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from tqdm import tqdm
 
+DEFAULT_WIDTH = 1e-4  # metres, a strand's width where a hairstyle has none: a typical human hair
+#   is 0.05-0.1 mm across (the .usda widths and the .hair header's default thickness)
+
 
 class HairstyleError(ValueError):
     """A hairstyle whose content is invalid (non-finite values, too short or zero-length strands)."""

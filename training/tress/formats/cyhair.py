@@ -25,7 +25,7 @@ import numpy as np
 from tress.formats.assemble import assemble, first_nonfinite
 from tress.formats.binary import Reader
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle
+from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
 
 SEGMENTS, POINTS, THICKNESS, TRANSPARENCY, COLORS = 1, 2, 4, 8, 16
 _HEADER = struct.Struct("<4sIIIIff3f88s")
@@ -86,7 +86,10 @@ def read(data: bytes, path) -> Hairstyle:
 
 
 def write(f: BinaryIO, hairstyle: Hairstyle, path) -> None:
-    """Segments, points, and thickness (hairstyle.width repeated per point) when width is set.
+    """Segments, points, and thickness (hairstyle.width repeated per point) when the strands'
+    widths differ. One width for all (a file read without a thickness array gives that) goes in
+    the header's default thickness instead, and no width DEFAULT_WIDTH, a real hair's: reading
+    and saving a file again then keeps its size and its widths.
 
     path names the destination in the error for a strand of more than 65536 points.
     """
@@ -95,10 +98,13 @@ def write(f: BinaryIO, hairstyle: Hairstyle, path) -> None:
         s = int(np.argmax(counts - 1 > _MAX_SEGMENTS))
         raise FormatError(path, None, f"strand {s} has {counts[s]} points; .hair stores at most "
                           f"{_MAX_SEGMENTS + 1} per strand (u16 segment counts)")
-    arrays = SEGMENTS | POINTS | (THICKNESS if hairstyle.width is not None else 0)
+    width = hairstyle.width if hairstyle.width is not None and len(hairstyle.width) else None
+    uniform = width is None or bool((width == width[0]).all())
+    default = float(width[0]) if width is not None and uniform else DEFAULT_WIDTH
+    arrays = SEGMENTS | POINTS | (0 if uniform else THICKNESS)
     f.write(_HEADER.pack(b"HAIR", hairstyle.n_strands, hairstyle.n_points, arrays,
-                         0, 1.0, 0.0, 1.0, 1.0, 1.0, _INFO))  # cyHairFile's defaults
+                         0, default, 0.0, 1.0, 1.0, 1.0, _INFO))  # else cyHairFile's defaults
     f.write((counts - 1).astype("<u2").tobytes())
     f.write(hairstyle.points.astype("<f4").tobytes())
-    if hairstyle.width is not None:
-        f.write(np.repeat(hairstyle.width, counts).astype("<f4").tobytes())
+    if not uniform:
+        f.write(np.repeat(width, counts).astype("<f4").tobytes())

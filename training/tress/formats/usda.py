@@ -21,9 +21,7 @@ from typing import BinaryIO
 
 import numpy as np
 
-from tress.hairstyle import Hairstyle
-
-DEFAULT_WIDTH = 1e-4  # metres; a typical human hair is 0.05-0.1 mm across
+from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
 
 
 def write(f: BinaryIO, hairstyle: Hairstyle, path, default_width: float = DEFAULT_WIDTH) -> None:

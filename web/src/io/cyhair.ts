@@ -17,7 +17,7 @@
 import { assemble } from './assemble';
 import { ByteReader } from './binary';
 import { FormatError } from './errors';
-import { type Hairstyle, pointCount, strandCount } from './hairstyle';
+import { DEFAULT_WIDTH, type Hairstyle, pointCount, strandCount } from './hairstyle';
 import { pyBytesRepr, pyFloatRepr } from './pytext';
 
 const SEGMENTS = 1;
@@ -85,7 +85,9 @@ export function readCyHair(bytes: Uint8Array, file: string): Hairstyle {
 }
 
 /** The .hair bytes of a valid hairstyle: segments, points, and thickness (width repeated over
- * each strand's points) when width is set.
+ * each strand's points) when the strands' widths differ. One width for all (a file read without a
+ * thickness array gives that) goes in the header's default thickness instead, and no width
+ * DEFAULT_WIDTH, a real hair's: reading and saving a file again keeps its size and its widths.
  *
  * `file` names the destination in the FormatError for a strand of more than 65536 points. */
 export function writeCyHair(h: Hairstyle, file: string): Uint8Array {
@@ -98,22 +100,24 @@ export function writeCyHair(h: Hairstyle, file: string): Uint8Array {
         + 'per strand (u16 segment counts)');
     }
   }
-  const out = new Uint8Array(HEADER + 2 * n + 12 * p + (h.width ? 4 * p : 0));
+  const width = h.width?.length ? h.width : undefined;
+  const uniform = width === undefined || width.every((w) => w === width[0]);
+  const out = new Uint8Array(HEADER + 2 * n + 12 * p + (uniform ? 0 : 4 * p));
   const view = new DataView(out.buffer);
   out.set([...'HAIR'].map((c) => c.charCodeAt(0)), 0);
   view.setUint32(4, n, true);
   view.setUint32(8, p, true);
-  view.setUint32(12, SEGMENTS | POINTS | (h.width ? THICKNESS : 0), true);
-  // cyHairFile's defaults: 0 segments, thickness 1, transparency 0, white.
+  view.setUint32(12, SEGMENTS | POINTS | (uniform ? 0 : THICKNESS), true);
+  // The thickness, then cyHairFile's defaults: 0 segments, transparency 0, white.
   view.setUint32(16, 0, true);
-  [1, 0, 1, 1, 1].forEach((v, i) => view.setFloat32(20 + 4 * i, v, true));
+  [width !== undefined && uniform ? width[0] : DEFAULT_WIDTH, 0, 1, 1, 1].forEach((v, i) => view.setFloat32(20 + 4 * i, v, true));
   out.set([...INFO].map((c) => c.charCodeAt(0)), 40);
   let at = HEADER;
   for (let s = 0; s < n; s++, at += 2) view.setUint16(at, h.offsets[s + 1] - h.offsets[s] - 1, true);
   for (let i = 0; i < 3 * p; i++, at += 4) view.setFloat32(at, h.points[i], true);
-  if (h.width) {
+  if (!uniform) {
     for (let s = 0; s < n; s++) {
-      for (let q = h.offsets[s]; q < h.offsets[s + 1]; q++, at += 4) view.setFloat32(at, h.width[s], true);
+      for (let q = h.offsets[s]; q < h.offsets[s + 1]; q++, at += 4) view.setFloat32(at, width[s], true);
     }
   }
   return out;

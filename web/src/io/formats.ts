@@ -6,13 +6,13 @@
 import { readCt2Hair } from './ct2hair';
 import { readCyHair, writeCyHair } from './cyhair';
 import { FormatError } from './errors';
-import { type Hairstyle, validate } from './hairstyle';
+import { DEFAULT_WIDTH, type Hairstyle, validate } from './hairstyle';
 import { readObj, writeObj } from './obj';
 import { readPly, writePly } from './ply';
 import { pyStrRepr } from './pytext';
 import { readTressFx } from './tressfx';
 import { readUsc, writeUsc } from './usc';
-import { DEFAULT_WIDTH, writeUsda } from './usda';
+import { writeUsda } from './usda';
 
 export interface ReadOptions {
   /** .ply vertex-only files: points per strand (default 100 when the count allows). */

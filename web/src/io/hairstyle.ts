@@ -2,6 +2,10 @@
 // tress.hairstyle.Hairstyle (N strands, P points in all). Readers keep a file's own units and
 // frame.
 
+/** Metres, a strand's width where a hairstyle has none: a typical human hair is 0.05-0.1 mm across
+ * (the .usda widths and the .hair header's default thickness; tress.hairstyle.DEFAULT_WIDTH). */
+export const DEFAULT_WIDTH = 1e-4;
+
 /** N ragged strands, root first.
  *
  * points:  (P * 3) xyz of every strand's points back to back.

@@ -6,12 +6,10 @@
 // else defaultWidth), and, when the hairstyle has them, per-curve primvars:groom_guide (int)
 // and primvars:groom_root_uv (float2). The stage is upAxis "Y", metersPerUnit 1.
 
-import { type Hairstyle, pointCount, strandCount } from './hairstyle';
+import { DEFAULT_WIDTH, type Hairstyle, pointCount, strandCount } from './hairstyle';
 import { formatG } from './printf';
 import { encodeText } from './text';
 
-/** Metres; a typical human hair is 0.05-0.1 mm across. */
-export const DEFAULT_WIDTH = 1e-4;
 
 /** The .usda bytes of a valid hairstyle (metres, +Y up: align it first).
  *
