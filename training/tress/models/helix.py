@@ -88,7 +88,9 @@ def smooth_relu(x: torch.Tensor) -> torch.Tensor:
     return (x + torch.sqrt(x * x + 1.0)) * 0.5
 
 
-def _dot(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+def _inner(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """The inner product of two (..., 32, 3) coefficient sets -> (...,); for the fits, which
+    no exported graph runs."""
     return (a * b).sum((-1, -2))
 
 
@@ -170,8 +172,8 @@ class Helix(nn.Module):
         """The curl of `turns` nearest (..., 32, 3) coefficients, by least squares in the basis
         (given, or made here): (..., 4) p."""
         basis = self.basis(low, root, turns) if basis is None else basis
-        gram = torch.stack([torch.stack([_dot(a, b) for b in basis], -1) for a in basis], -2)
-        rhs = torch.stack([_dot(a, high) for a in basis], -1)
+        gram = torch.stack([torch.stack([_inner(a, b) for b in basis], -1) for a in basis], -2)
+        rhs = torch.stack([_inner(a, high) for a in basis], -1)
         gram = gram + 1e-9 * gram.diagonal(dim1=-2, dim2=-1).mean(-1)[..., None, None] * torch.eye(4)
         return torch.linalg.solve(gram, rhs)
 
@@ -183,8 +185,8 @@ class Helix(nn.Module):
         one = torch.zeros(*shape.shape[:-1], 2, dtype=shape.dtype, device=shape.device)
         h0 = self.combine(basis, self.weights(shape, one + torch.tensor([1.0, 0.0])))
         h1 = self.combine(basis, self.weights(shape, one + torch.tensor([0.0, 1.0])))
-        a00, a01, a11 = _dot(h0, h0), _dot(h0, h1), _dot(h1, h1)
-        b0, b1 = _dot(h0, high), _dot(h1, high)
+        a00, a01, a11 = _inner(h0, h0), _inner(h0, h1), _inner(h1, h1)
+        b0, b1 = _inner(h0, high), _inner(h1, high)
         det = a00 * a11 - a01 * a01 + EPS
         return unit(torch.stack([(a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det], -1))
 
