@@ -5,7 +5,8 @@ half the set still captures the hairstyle and the subsampling keeps the model fr
 and n_dense strands that are not guides, then augments (train split): one random mirror and one
 scale in [0.95, 1.1] for the whole hairstyle. Draws are seeded by (seed, epoch, index), so a
 resumed run sees exactly the data it would have seen (call set_epoch, as with
-DistributedSampler); mirror=False keeps the scale and drops the mirror. A hairstyle with fewer strands than asked for is drawn with replacement.
+DistributedSampler); mirror=False keeps the scale and drops the mirror. A hairstyle with fewer
+strands than asked for is drawn with replacement.
 """
 from __future__ import annotations
 

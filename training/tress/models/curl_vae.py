@@ -87,13 +87,8 @@ class CurlVAE(nn.Module):
     def _best_pitch(self, frame, high, length, pitches: torch.Tensor) -> torch.Tensor:
         """Of (B, K) candidate pitches, the one whose helices leave the least squared residual
         over the (B, S) strands -> (B,)."""
-        k = pitches.shape[1]
-        grow = lambda x: x[:, None].expand(-1, k, *x.shape[1:])  # noqa: E731
-        turns = pitches[..., None] * length[:, None]  # (B, K, S)
-        basis = self.helix.basis(None, None, turns, tuple(grow(f) for f in frame))
-        high_k = grow(high)
-        fitted = self.helix.combine(basis, self.helix.fit(None, None, high_k, turns, basis))
-        residual = ((fitted - high_k) ** 2).sum((-1, -2, -3))  # (B, K)
+        turns = length[..., None] * pitches[:, None]  # (B, S, K)
+        residual = self.helix.residual(frame, high, turns).sum(1)  # (B, K)
         return pitches.gather(1, residual.argmin(-1, keepdim=True))[:, 0]
 
     def standardise(self, g: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
@@ -149,13 +144,7 @@ class CurlVAE(nn.Module):
         frame = self.helix.frame(low, root)
         for lo, hi, steps in TURNS_SEARCH:
             candidates = factor[..., None] * torch.linspace(lo, hi, steps)  # (B, N, K)
-            k = candidates.shape[-1]
-            grow = lambda x: x[:, :, None].expand(-1, -1, k, *x.shape[2:])  # noqa: E731
-            turns = base[..., None] * candidates
-            basis = self.helix.basis(None, None, turns, tuple(grow(f) for f in frame))
-            high_k = grow(high)
-            fitted = self.helix.combine(basis, self.helix.fit(None, None, high_k, turns, basis))
-            residual = ((fitted - high_k) ** 2).sum((-1, -2))  # (B, N, K)
+            residual = self.helix.residual(frame, high, base[..., None] * candidates)
             factor = candidates.gather(-1, residual.argmin(-1, keepdim=True))[..., 0]
         return factor, canonical(self.helix.fit(low, root, high, base * factor))[0]
 

@@ -177,6 +177,17 @@ class Helix(nn.Module):
         gram = gram + 1e-9 * gram.diagonal(dim1=-2, dim2=-1).mean(-1)[..., None, None] * torch.eye(4)
         return torch.linalg.solve(gram, rhs)
 
+    def residual(self, frame: tuple[torch.Tensor, torch.Tensor], high: torch.Tensor,
+                 turns: torch.Tensor) -> torch.Tensor:
+        """For curves of `frame` (N, B: (..., 100, 3)) and (..., 32, 3) coefficients, (..., K)
+        candidate turns -> (..., K) squared residual of each candidate's best fit."""
+        k = turns.shape[-1]
+        grow = lambda x: x.unsqueeze(-3).expand(*x.shape[:-2], k, *x.shape[-2:])  # noqa: E731
+        basis = self.basis(None, None, turns, tuple(grow(f) for f in frame))
+        high_k = grow(high)
+        fitted = self.combine(basis, self.fit(None, None, high_k, turns, basis))
+        return ((fitted - high_k) ** 2).sum((-1, -2))
+
     def phase_fit(self, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor, turns: torch.Tensor,
                   shape: torch.Tensor) -> torch.Tensor:
         """The (..., 2) unit phase that brings the curl of `turns` and `shape` nearest `high`:
