@@ -26,6 +26,7 @@ from onnx import helper, numpy_helper
 from tress.head import CANONICAL_HEAD
 from tress.models.hair import HairModel
 from tress.package import MANIFEST, write_manifest
+from tress.style_prior import StylePrior
 from tress.synth.headgrid import build_grid
 from tress.train import load_model
 from tress.uvtable import DEFAULT_SIZE, UVTable
@@ -33,6 +34,7 @@ from tress_export.graphs import Graph, graphs
 
 OPSET = 18
 HEAD_GRID = "head_grid.bin"
+STYLE_PRIOR = "style_prior.bin"
 HEAD_RESOLUTION = 96  # marching-cubes cells per axis: 20k vertices, 2.7 MB of OBJ
 EXAMPLE_GUIDES, EXAMPLE_STRANDS = 16, 24  # trace sizes; the axes stay dynamic
 
@@ -53,6 +55,8 @@ def example_inputs(model: HairModel, graph: Graph, seed: int = 0) -> dict[str, t
             out[t.name] = scalp_points(uv[t.shape[1]])
         elif t.name.endswith("_low"):
             out[t.name] = torch.randn(*shape, generator=g).cumsum(-2) * 0.01
+        elif t.name == "style_curl":  # a mean and a precision (not negative)
+            out[t.name] = torch.randn(*shape, generator=g).abs() * torch.tensor([1.0, 4.0])[:, None]
         elif t.name == "dense_high":
             out[t.name] = torch.randn(*shape, generator=g) * 0.003
         else:
@@ -121,11 +125,16 @@ def export_package(checkpoint, out, *, weights: str = "float32", progress: bool 
         CANONICAL_HEAD.mesh(HEAD_RESOLUTION).write_obj(tmp / "head.obj")
         head_grid = build_grid()
         head_grid.write(tmp / HEAD_GRID)
+        styles = None
+        if "style_prior" in ckpt:
+            styles = StylePrior.from_state(ckpt["style_prior"])
+            styles.rows().astype("<f4").tofile(tmp / STYLE_PRIOR)
         (out / MANIFEST).unlink(missing_ok=True)  # the old one would describe the old files
         for path in sorted(tmp.iterdir()):
             shutil.move(str(path), out / path.name)
         manifest = write_manifest(out, model, ckpt, specs, weights=weights,
-                                  uv_size=DEFAULT_SIZE, head_grid=head_grid.spec(HEAD_GRID), opset=OPSET)
+                                  uv_size=DEFAULT_SIZE, head_grid=head_grid.spec(HEAD_GRID), opset=OPSET,
+                                  styles=styles and styles.manifest(STYLE_PRIOR))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return manifest

@@ -23,6 +23,7 @@ from tress import sampler
 from tress.atomic import write_text
 from tress.generate import Recipe, generate
 from tress.package import ModelPackage
+from tress.style_prior import StylePrior, latents
 
 SEEDS = (0, 1, 42, sampler.MAX_SEED)
 COUNT = 1000
@@ -66,7 +67,31 @@ def sampler_vectors() -> dict:
             "roots_stream_2": encode(sampler.roots(density, seed, COUNT, sampler.STREAM_GUIDE_ROOTS)),
         })
     return {"spec": "docs/sampler.md", "reference": {"seed": 42, "stream": 54, "words": encode(reference)},
-            "density": encode(density), "cases": cases}
+            "density": encode(density), "cases": cases, "styles": style_vectors()}
+
+
+def example_styles() -> StylePrior:
+    """Three styles over five components (one of weight 0) of an 8-number latent."""
+    rng = np.random.default_rng(11)
+    f32 = lambda *shape: rng.standard_normal(shape).astype(np.float32)  # noqa: E731
+    return StylePrior(("bob", "curly", "wavy"), np.array([0, 0, 1, 2, 2]),
+                      np.array([0.25, 0.75, 1.0, 0.0, 1.0]), f32(5, 8), np.abs(f32(5, 8)), f32(5, 3),
+                      np.abs(f32(5, 3)))
+
+
+def style_vectors() -> dict:
+    """The style prior's draws (docs/sampler.md, Style priors) for an example prior."""
+    prior = example_styles()
+    cases = []
+    for seed in SEEDS:
+        for style in prior.choices():
+            for temperature in (1.0, 0.7):
+                e = sampler.latent(seed, 8) * np.float32(temperature)
+                z, style_curl = latents(prior, style, seed, e, 3)
+                cases.append({"seed": seed, "style": style, "temperature": temperature,
+                              "z": encode(z), "style_curl": encode(style_curl)})
+    return {"prior": {"manifest": prior.manifest("style_prior.bin"), "rows": encode(prior.rows())},
+            "cases": cases}
 
 
 def compose_vectors() -> dict:
@@ -86,9 +111,14 @@ def onnx_vectors(package: ModelPackage) -> dict:
     """Each generation graph run on the inputs one small recipe gives it, and the recipe's
     composed strands."""
     recipe = Recipe(seed=11, strands=GOLDEN_STRANDS, guides=GOLDEN_GUIDES, curl_seed=5,
-                    curliness=1.3, temperature=0.85, model_id=package.model_id)
+                    curliness=1.3, temperature=0.85, style="curly" if package.style_prior else "prior",
+                    model_id=package.model_id)
     gen = generate(package, recipe)
-    z = sampler.latent(recipe.seed, package.manifest["model"]["latent"])[None] * np.float32(recipe.temperature)
+    spec = package.manifest["model"]
+    z, style_curl = latents(package.style_prior, recipe.style, recipe.seed,
+                            sampler.latent(recipe.seed, spec["latent"]) * np.float32(recipe.temperature),
+                            spec["curl_latent"])
+    z, style_curl = z[None], style_curl[None]
     z_curl = sampler.latent(recipe.curl_seed, package.manifest["model"]["curl_latent"],
                             sampler.STREAM_CURL)[None]
     field = package.run("guide_field", z=z)
@@ -97,7 +127,7 @@ def onnx_vectors(package: ModelPackage) -> dict:
     dense = package.run("densify", grid=field["grid"], guide_uv=gen.guide_uv[None],
                         guide_features=guides["guide_features"], dense_uv=gen.dense_uv[None],
                         dense_root=gen.dense_root[None])
-    curl = package.run("curl_field", z_curl=z_curl, z=z)["curl"]
+    curl = package.run("curl_field", z_curl=z_curl, z=z, style_curl=style_curl)["curl"]
     codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, package.manifest["model"]["curl_code"])[None]
     feeds = {
         "guide_field": {"z": z},
@@ -106,7 +136,7 @@ def onnx_vectors(package: ModelPackage) -> dict:
         "densify": {"grid": field["grid"], "guide_uv": gen.guide_uv[None],
                     "guide_features": guides["guide_features"], "dense_uv": gen.dense_uv[None],
                     "dense_root": gen.dense_root[None]},
-        "curl_field": {"z_curl": z_curl, "z": z},
+        "curl_field": {"z_curl": z_curl, "z": z, "style_curl": style_curl},
         "curl_curves": {"curl": curl, "dense_uv": gen.dense_uv[None], "dense_root": gen.dense_root[None],
                         "dense_low": dense["dense_low"],
                         "dense_features": dense["dense_features"], "guide_uv": gen.guide_uv[None],

@@ -161,11 +161,12 @@ def test_recipe_round_trip_gives_identical_output(tiny_package, tmp_path, capsys
     a, b = formats.read(first), formats.read(second)
     assert a.n_strands == 500 and np.array_equal(a.points, b.points)
     capsys.readouterr()
+    # A recipe of other models still runs (links shared before a model update keep working), and says so.
     (tmp_path / "other.json").write_text(json.dumps({**recipe, "model_id": "f" * 64}))
     assert main(["generate", "--models", str(tiny_package), "--recipe", str(tmp_path / "other.json"),
-                 "--out", str(tmp_path / "c.hair")]) == 1
-    assert "The recipe was made with model ffffffffffff" in capsys.readouterr().err
-    assert not (tmp_path / "c.hair").exists()
+                 "--out", str(tmp_path / "c.hair")]) == 0
+    assert "note: The recipe was made with model ffffffffffff" in capsys.readouterr().err
+    assert np.array_equal(formats.read(tmp_path / "c.hair").points, a.points)
 
 
 def test_more_strands_keep_the_first_ones_and_curliness_keeps_roots(tiny_package):

@@ -249,6 +249,23 @@ def _sample(args):
     return data, f"wrote {args.out}: {args.strands} strands + {data['guides']} guides"
 
 
+def _fit_styles(args):
+    import torch
+
+    from tress.atomic import atomic_path
+    from tress.style_prior import fit_model
+    from tress.train import load_model
+
+    model, ckpt = load_model(args.checkpoint)
+    prior = fit_model(model, args.data, guides=ckpt["train"]["guides"], components=args.components)
+    ckpt["style_prior"] = prior.state()
+    with atomic_path(args.checkpoint) as tmp:
+        torch.save(ckpt, tmp)
+    counts = {name: int((prior.style == i).sum()) for i, name in enumerate(prior.names)}
+    return ({"checkpoint": str(args.checkpoint), "styles": list(prior.names), "components": counts},
+            f"{args.checkpoint}: style prior of {len(prior.names)} styles, {len(prior.style)} components")
+
+
 def _export(args):
     from tress_export.export import export_package
 
@@ -276,8 +293,11 @@ def _generate(args):
         recipe = Recipe.read(args.recipe)
     else:
         recipe = Recipe(seed=args.seed, strands=args.strands, curliness=args.curliness,
-                        curl_seed=args.curl_seed, temperature=args.temperature, guides=args.guides)
+                        curl_seed=args.curl_seed, temperature=args.temperature, guides=args.guides,
+                        style=args.style)
     result = generate(ModelPackage(args.models, workers=args.workers), recipe)
+    if result.notice:
+        print(f"note: {result.notice}", file=sys.stderr)
     formats.write(args.out, result.hairstyle(with_guides=args.with_guides))
     recipe_path = args.out.with_name(args.out.name + ".recipe.json")
     result.recipe.write(recipe_path)
@@ -523,6 +543,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, required=True, help="e.g. web/public/models")
     p.add_argument("--weights", choices=["float32", "float16"], default="float32",
                    help="how weights are stored (arithmetic is float32 either way)")
+    p = command("fit-styles", _fit_styles, "fit the style prior of a trained checkpoint on its "
+                "dataset's training hairstyles and store it in the checkpoint (tress export ships it)")
+    p.add_argument("--checkpoint", type=Path, required=True)
+    p.add_argument("--data", type=Path, required=True)
+    p.add_argument("--components", type=int, default=2, help="Gaussians per style")
     p = command("generate", _generate, "generate a hairstyle with onnxruntime from the model "
                 "package; writes FILE and FILE.recipe.json")
     p.add_argument("--recipe", type=Path, help="regenerate a recipe (other options ignored)")
@@ -532,6 +557,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--curl-seed", type=int, default=0)
     p.add_argument("--temperature", type=float, default=1.0)
     p.add_argument("--guides", type=int, default=512)
+    p.add_argument("--style", default="any", help="a style of the package (e.g. curly), any of "
+                   "them, or prior: the paper's N(0, I)")
     p.add_argument("--models", type=Path, help="the model package (default: $TRESS_MODELS or "
                    "the repository's web/public/models)")
     p.add_argument("--with-guides", action="store_true", help="also write the guides, flagged")

@@ -2,10 +2,11 @@
 
 The path of docs/generation.md, the one the browser runs:
 
-    seed -> z (stream 1) x temperature -> guide_field -> density maps, grid, context
+    seed -> z (stream 1) x temperature -> the style prior (stream 6) -> guide_field -> density
+            maps, grid, context
          -> guide roots (stream 2, guide map) -> UV table -> guide_curves
          -> dense roots (stream 3, dense map) -> UV table -> densify      (in chunks)
-         -> z_curl (curl seed, stream 4) -> curl_field -> curl
+         -> z_curl (curl seed, stream 4), the style's curl -> curl_field -> curl
          -> guide curl codes (curl seed, stream 5), curl -> curl_curves    (in chunks)
          -> compose(curliness)                                             (in chunks)
          -> keep-out (head grid) -> 100-point polylines
@@ -29,9 +30,10 @@ from tress.atomic import write_text
 from tress.hairstyle import Hairstyle
 from tress.keepout import keep_out
 from tress.package import ModelPackage
+from tress.style_prior import ANY, NAME, PRIOR, latents
 
 RECIPE_FORMAT = "tress-recipe"
-RECIPE_VERSION = 1
+RECIPE_VERSION = 2  # 2: style (a version 1 recipe drew z from N(0, I): style "prior")
 MAX_STRANDS = 1_000_000  # 100 points each: 400 MB of float32 output
 MAX_GUIDES = 4096
 MAX_CURLINESS = 4.0
@@ -58,6 +60,7 @@ class Recipe:
     curl_seed: int = 0  # the curl latent
     temperature: float = 1.0  # z ~ N(0, T^2 I)
     guides: int = 512
+    style: str = ANY  # a style of the package's style prior, "any" of them, or "prior": N(0, I)
     model_id: str = ""  # the package it was made with ("" = whatever is installed)
 
     def __post_init__(self) -> None:
@@ -70,6 +73,9 @@ class Recipe:
         _check_int("guides", self.guides, 8, MAX_GUIDES)
         _check_float("curliness", self.curliness, MAX_CURLINESS)
         _check_float("temperature", self.temperature, MAX_TEMPERATURE)
+        if not isinstance(self.style, str) or not NAME.match(self.style):
+            raise RecipeError("style must be a style name (lowercase letters, digits and _, at most "
+                              f"32), got {self.style!r}")
         if not isinstance(self.model_id, str):
             raise RecipeError(f"model_id must be a string, got {self.model_id!r}")
 
@@ -81,15 +87,16 @@ class Recipe:
         if not isinstance(data, dict) or data.get("format") != RECIPE_FORMAT:
             raise RecipeError("Not a Tress recipe (expected a JSON object with "
                               f"\"format\": \"{RECIPE_FORMAT}\")")
-        if data.get("version") != RECIPE_VERSION:
-            raise RecipeError(f"Recipe version {data.get('version')!r}; this Tress reads "
-                              f"version {RECIPE_VERSION}")
-        known = {f.name for f in fields(cls)}
+        version = data.get("version")
+        if version not in (1, RECIPE_VERSION) or isinstance(version, bool):
+            raise RecipeError(f"Recipe version {version!r}; this Tress reads versions 1 and {RECIPE_VERSION}")
+        known = {f.name for f in fields(cls)} - ({"style"} if version == 1 else set())
         unknown = sorted(set(data) - known - {"format", "version"})
         if unknown:
             raise RecipeError(f"Unknown recipe fields: {unknown}")
+        defaults = {"style": PRIOR} if version == 1 else {}
         try:
-            return cls(**{k: v for k, v in data.items() if k in known})
+            return cls(**{**defaults, **{k: v for k, v in data.items() if k in known}})
         except TypeError as exc:
             raise RecipeError(str(exc)) from exc
 
@@ -134,6 +141,7 @@ class Generation:
     dense_high: np.ndarray  # (N, 32, 3)
     strands: np.ndarray  # (N, 100, 3) composed with the recipe's curliness, kept out of the head
     timings: dict[str, float] = field(default_factory=dict)
+    notice: str = ""  # what the caller should tell the user: a recipe run on other models
 
     def hairstyle(self, with_guides: bool = False) -> Hairstyle:
         """The dense strands (and the guides' low-pass curves, flagged) as a Hairstyle."""
@@ -163,18 +171,20 @@ def package_keep_out(package: ModelPackage, strands: np.ndarray) -> np.ndarray:
                     rounds=spec["rounds"])
 
 
-def check_recipe_model(recipe: Recipe, package: ModelPackage) -> None:
-    if recipe.model_id and recipe.model_id != package.model_id:
-        raise RecipeError(f"The recipe was made with model {recipe.model_id[:12]}..., but the "
-                          f"models in {package.root} are {package.model_id[:12]}...; install "
-                          "the package the recipe names or drop its model_id to run it anyway")
+def model_notice(recipe: Recipe, package: ModelPackage) -> str:
+    """"" if the recipe runs on the models it was made with, else what to tell the user: it
+    still runs, but the hairstyle is not the one the recipe was made as."""
+    if not recipe.model_id or recipe.model_id == package.model_id:
+        return ""
+    return (f"The recipe was made with model {recipe.model_id[:12]}..., not the installed "
+            f"{package.model_id[:12]}...: this is its hairstyle on the installed models, which "
+            "differs from the one it was made as")
 
 
 def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     """Run `recipe` on `package` (docs/generation.md)."""
     from tress.spectral import compose
 
-    check_recipe_model(recipe, package)
     spec = package.manifest["model"]
     timings: dict[str, float] = {}
     clock = time.perf_counter()
@@ -185,7 +195,13 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
         timings[stage] = timings.get(stage, 0.0) + now - clock
         clock = now
 
-    z = sampler.latent(recipe.seed, spec["latent"])[None] * np.float32(recipe.temperature)
+    try:
+        z, style_curl = latents(package.style_prior, recipe.style, recipe.seed,
+                                sampler.latent(recipe.seed, spec["latent"]) * np.float32(recipe.temperature),
+                                spec["curl_latent"])
+    except ValueError as exc:
+        raise RecipeError(str(exc)) from None
+    z = z[None]
     field = package.run("guide_field", z=z)
     lap("guide_field")
     guide_uv = sampler.roots(field["density"][0, 0], recipe.seed, recipe.guides,
@@ -200,7 +216,7 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     lap("guide_curves")
 
     z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)[None]
-    curl = package.run("curl_field", z_curl=z_curl, z=z)["curl"]
+    curl = package.run("curl_field", z_curl=z_curl, z=z, style_curl=style_curl[None])["curl"]
     codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, spec["curl_code"])[None]
     lap("curl_field")
     parts = _parts(recipe.strands, package.workers)
@@ -241,7 +257,7 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     timings.update({stage: sum(r[3][k] for r in results) for k, stage in enumerate(busy_stages)})
     return Generation(replace(recipe, model_id=package.model_id), guide_uv, guide_root,
                       guides["guide_low"][0], dense_uv, dense_root, dense_low, dense_high,
-                      strands, timings)
+                      strands, timings, model_notice(recipe, package))
 
 
 def nearest_guide_low(gen: Generation) -> np.ndarray:

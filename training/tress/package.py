@@ -17,8 +17,9 @@ from tress.atomic import write_text
 
 MANIFEST = "manifest.json"
 FORMAT = "tress-models"
-VERSION = 3  # 2: head_grid.bin, the head the keep-out stage pushes strands out of; 3: curls as
-#   helices (curl_field gives the curl g, curl_curves takes the guides' curl codes), no curl_encoder
+VERSION = 4  # 2: head_grid.bin, the head the keep-out stage pushes strands out of; 3: curls as
+#   helices (curl_field gives the curl g, curl_curves takes the guides' curl codes), no curl_encoder;
+#   4: style priors (styles, style_prior.bin; curl_field takes style_curl)
 MODEL_CARD = "docs/model-card.md"
 
 
@@ -47,13 +48,14 @@ def default_models_dir() -> Path:
 
 
 def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_size: int,
-                   head_grid: dict, opset: int) -> dict:
+                   head_grid: dict, opset: int, styles: dict | None = None) -> dict:
     """manifest.json for the files already in `out` (written whole: temp file, then rename)."""
     from tress.models.curl_vae import CURL_CODE
     from tress.spectral import DEFAULT
 
     cfg = model.cfg
     names = [f"{g.name}.onnx" for g in graphs] + ["uv_table.bin", "head.obj", head_grid["file"]]
+    names += [styles["file"]] if styles else []
     files = {name: {"sha256": sha256(out / name), "bytes": (out / name).stat().st_size}
              for name in names}
     tensor = lambda t: {"name": t.name, "shape": list(t.shape), "dtype": "float32"}  # noqa: E731
@@ -72,7 +74,7 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
                   "min_guides": cfg.neighbours, "config": asdict(cfg)},
         "sampler": {"spec": "docs/sampler.md", "generator": "pcg32",
                     "streams": {"z": 1, "guide_roots": 2, "dense_roots": 3, "z_curl": 4,
-                                "curl_codes": 5}},
+                                "curl_codes": 5, "style": 6}},
         "uv_map": {"file": "uv_table.bin", "size": uv_size, "dtype": "float32",
                    "layout": "row-major [v][u][xyz], grid point (i, j) at uv (i, j) / (size - 1), "
                              "bilinear, uv clamped to [0, 1]",
@@ -80,6 +82,7 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
         "head": {"file": "head.obj", "units": "metres", "frame": "+Y up, face toward +Z"},
         "head_grid": {**head_grid, "margin": keepout.MARGIN, "ramp": keepout.RAMP, "rounds": keepout.ROUNDS,
                       "use": "keep-out stage after compose (docs/generation.md)"},
+        **({"styles": styles} if styles else {}),
         "graphs": {g.name: {"file": f"{g.name}.onnx", "inputs": [tensor(t) for t in g.inputs],
                             "outputs": [tensor(t) for t in g.outputs]} for g in graphs},
         "files": files,
@@ -101,6 +104,7 @@ class ModelPackage:
         self._sessions: dict = {}
         self._uv_table = None
         self._head_grid = None
+        self._styles = None
 
     @property
     def model_id(self) -> str:
@@ -147,6 +151,18 @@ class ModelPackage:
             spec = self.manifest["head_grid"]
             self._head_grid = SmoothHeadGrid.read(self.root / spec["file"], spec)
         return self._head_grid
+
+
+    @property
+    def style_prior(self):
+        """The package's tress.style_prior.StylePrior, or None for a package without styles."""
+        spec = self.manifest.get("styles")
+        if spec is not None and self._styles is None:
+            from tress.style_prior import StylePrior
+
+            model = self.manifest["model"]
+            self._styles = StylePrior.read(self.root / spec["file"], spec, model["latent"], model["curl_latent"])
+        return self._styles
 
 
 def read_manifest(root: Path) -> dict:

@@ -13,6 +13,7 @@ asking for more strands leaves the latent, the guides and the first strands as t
     stream 3  dense roots                 (seed)
     stream 4  z_curl, the curl latent     (curl seed)
     stream 5  the guides' curl codes      (curl seed)
+    stream 6  the style prior's component (seed)
 
 Words are generated in bulk with the LCG's jump-ahead (state_k = a^k s_0 + c (1 + a + ... +
 a^(k-1)) mod 2^64, uint64 arithmetic wraps), so a million words take milliseconds.
@@ -36,7 +37,7 @@ for _i in range(1, TRIG_TERMS):
     SIN_SERIES.append(SIN_SERIES[-1] / -((2 * _i) * (2 * _i + 1)))
     COS_SERIES.append(COS_SERIES[-1] / -((2 * _i - 1) * (2 * _i)))
 
-STREAM_Z, STREAM_GUIDE_ROOTS, STREAM_DENSE_ROOTS, STREAM_CURL, STREAM_CURL_CODES = 1, 2, 3, 4, 5
+STREAM_Z, STREAM_GUIDE_ROOTS, STREAM_DENSE_ROOTS, STREAM_CURL, STREAM_CURL_CODES, STREAM_STYLE = 1, 2, 3, 4, 5, 6
 MAX_SEED = 2**32 - 1  # seeds are 32-bit so links and JSON carry them exactly
 
 
@@ -149,11 +150,22 @@ def sample_roots(weights: np.ndarray, uniforms: np.ndarray) -> np.ndarray:
     flat = weights.reshape(-1)
     if not np.isfinite(flat).all() or (flat < 0).any() or not flat.sum() > 0:
         raise ValueError("Density weights must be finite, non-negative, with a positive total")
-    cdf = np.cumsum(flat)
-    cell = np.searchsorted(cdf, uniforms[:, 0] * cdf[-1], side="right")
-    cell = np.minimum(cell, np.flatnonzero(flat > 0)[-1])
+    cell = pick(flat, uniforms[:, 0])
     col, row = cell % w, cell // w
     return np.stack([(col + uniforms[:, 1]) / w, (row + uniforms[:, 2]) / h], 1)
+
+
+def pick(weights: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Indices drawn from float64 `weights` (non-negative, positive total) by uniforms `u`: the
+    first index whose running sum exceeds u x total, never past the last positive weight."""
+    cdf = np.cumsum(weights)
+    return np.minimum(np.searchsorted(cdf, u * cdf[-1], side="right"), np.flatnonzero(weights > 0)[-1])
+
+
+def style_component(weights: np.ndarray, seed: int) -> int:
+    """The style prior's component of a hairstyle seed (stream 6), among candidates of these
+    float64 weights."""
+    return int(pick(np.asarray(weights, np.float64), PCG32(seed, STREAM_STYLE).uniforms(1))[0])
 
 
 def latent(seed: int, size: int, stream: int = STREAM_Z) -> np.ndarray:

@@ -1,0 +1,158 @@
+"""Style priors: where each style's training hairstyles lie in the model's latents, so a
+hairstyle can be drawn by style name (docs/model.md, "Style priors"; sampling: docs/sampler.md).
+
+The guide VAE is trained towards N(0, I), but its posteriors do not fill it: the training
+hairstyles' means sit in a small region (variance ~0.2 a dimension) and N(0, I) draws land
+between styles. A style prior is that region, per style, fitted after training:
+
+- z: each style's posterior means split in `components` clusters (k-means; the groomer's
+  either-side styles are two modes, a single Gaussian would average the two sides into a centre
+  parting), each cluster a diagonal Gaussian of its means (its own spread, shrunk towards the
+  mean spread of all clusters for the few hairstyles a cluster holds);
+- curls: the style's fitted hairstyle curls g (HairModel.hairstyle_curl) as a diagonal Gaussian,
+  combined with the curl prior p(g | z) as a product of experts in curl_field (precision-
+  weighted), so a straight style keeps its curls small and a wavy one waves although its low
+  band (all z sees) looks straight.
+
+`any` draws every style equally often; `prior` is the paper's N(0, I).
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from tress import sampler
+
+ANY, PRIOR = "any", "prior"
+NAME = re.compile(r"^[a-z0-9_]{1,32}$")  # a style name in recipes and links
+SHRINK = 4.0  # a cluster's variance counts as this many hairstyles at the mean cluster variance
+MIN_SCALE = 1e-3  # floor of a fitted standard deviation (z and curls alike)
+
+
+class StyleError(ValueError):
+    """A style the model package does not have."""
+
+
+@dataclass(frozen=True)
+class StylePrior:
+    names: tuple[str, ...]  # the styles, in the dataset's order
+    style: np.ndarray  # (C,) int: each component's style (index into names)
+    weight: np.ndarray  # (C,) float64: a component's share of its style (a style's sum to 1)
+    z_mean: np.ndarray  # (C, Z) float32
+    z_scale: np.ndarray  # (C, Z) float32
+    curl_mean: np.ndarray  # (C, K) float32: the style's curl g, mean
+    curl_precision: np.ndarray  # (C, K) float32: 1 / variance
+
+    def choices(self) -> list[str]:
+        return [ANY, *self.names, PRIOR]
+
+    def candidates(self, style: str) -> np.ndarray:
+        """Indices of the components `style` draws from (every component for `any`)."""
+        if style == ANY:
+            return np.arange(len(self.style))
+        if style not in self.names:
+            raise StyleError(f"Unknown style {style!r}; these models have: {', '.join(self.choices())}")
+        return np.flatnonzero(self.style == self.names.index(style))
+
+    # -- the package file: component after component, z_mean, z_scale, curl_mean, curl_precision
+    def rows(self) -> np.ndarray:
+        return np.concatenate([self.z_mean, self.z_scale, self.curl_mean, self.curl_precision], 1)
+
+    def manifest(self, file: str) -> dict:
+        z, k = self.z_mean.shape[1], self.curl_mean.shape[1]
+        return {"file": file, "dtype": "float32", "names": list(self.names),
+                "components": [{"style": self.names[s], "weight": float(w)}
+                               for s, w in zip(self.style, self.weight)],
+                "layout": f"component after component: z_mean ({z}), z_scale ({z}), curl_mean ({k}), "
+                          f"curl_precision ({k}); little-endian",
+                "sampling": "docs/sampler.md, Style priors"}
+
+    @classmethod
+    def read(cls, path: Path, spec: dict, latent: int, curl_latent: int) -> StylePrior:
+        comps = spec["components"]
+        width = 2 * latent + 2 * curl_latent
+        rows = np.fromfile(path, "<f4")
+        if rows.size != len(comps) * width:
+            raise ValueError(f"{path}: {rows.size} float32 values, expected {len(comps)} components x {width}")
+        rows = rows.reshape(len(comps), width).astype(np.float32)
+        names = tuple(spec["names"])
+        at = np.cumsum([0, latent, latent, curl_latent])
+        return cls(names, np.array([names.index(c["style"]) for c in comps]),
+                   np.array([c["weight"] for c in comps], np.float64),
+                   *(rows[:, a:b] for a, b in zip(at, [*at[1:], width])))
+
+    # -- the checkpoint entry (tress fit-styles writes it, tress export reads it)
+    def state(self) -> dict:
+        return {"names": list(self.names), "style": self.style.tolist(), "weight": self.weight.tolist(),
+                **{k: getattr(self, k).tolist() for k in ("z_mean", "z_scale", "curl_mean", "curl_precision")}}
+
+    @classmethod
+    def from_state(cls, state: dict) -> StylePrior:
+        return cls(tuple(state["names"]), np.array(state["style"]), np.array(state["weight"], np.float64),
+                   *(np.array(state[k], np.float32) for k in ("z_mean", "z_scale", "curl_mean", "curl_precision")))
+
+
+def latents(prior: StylePrior | None, style: str, seed: int, z: np.ndarray,
+            curl_latent: int) -> tuple[np.ndarray, np.ndarray]:
+    """The (Z,) float32 prior draw z of `seed` (normals x temperature) under `style`: the
+    guide latent and the (2, K) style_curl input of curl_field (docs/sampler.md)."""
+    none = np.zeros((2, curl_latent), np.float32)
+    if style == PRIOR or (prior is None and style == ANY):
+        return z, none
+    if prior is None:
+        raise StyleError(f"Unknown style {style!r}; these models have no style prior, only {PRIOR!r}")
+    candidates = prior.candidates(style)
+    c = candidates[sampler.style_component(prior.weight[candidates], seed)]
+    z = (prior.z_mean[c] + prior.z_scale[c] * z).astype(np.float32)  # float32 ops, one rounding each
+    return z, np.stack([prior.curl_mean[c], prior.curl_precision[c]])
+
+
+def fit(mu: np.ndarray, style: np.ndarray, curl: np.ndarray, names, components: int = 2,
+        seed: int = 0) -> StylePrior:
+    """A StylePrior from the training hairstyles' (N, Z) posterior means, (N,) style indices
+    and (N, K) fitted curls g."""
+    from scipy.cluster.vq import kmeans2
+
+    clusters = []  # (style, members)
+    for s in range(len(names)):
+        members = np.flatnonzero(style == s)
+        if len(members) < 2 * components:
+            raise ValueError(f"Style {names[s]!r} has {len(members)} hairstyles; fitting "
+                             f"{components} components takes at least {2 * components}")
+        _, label = kmeans2(mu[members].astype(np.float64), components, seed=np.random.default_rng(seed),
+                           minit="++")
+        clusters += [(s, members[label == k]) for k in range(components) if (label == k).sum() >= 2]
+    variance = [mu[m].var(0, ddof=1) for _, m in clusters]
+    pooled = np.mean(variance, 0)
+    z_scale = [np.sqrt((len(m) * v + SHRINK * pooled) / (len(m) + SHRINK)) for (_, m), v in zip(clusters, variance)]
+    curl_scale = {s: np.maximum(curl[style == s].std(0, ddof=1), MIN_SCALE) for s in range(len(names))}
+    return StylePrior(
+        tuple(names), np.array([s for s, _ in clusters]),
+        np.array([len(m) / (style == s).sum() for s, m in clusters], np.float64),
+        np.stack([mu[m].mean(0) for _, m in clusters]).astype(np.float32),
+        np.maximum(np.stack(z_scale), MIN_SCALE).astype(np.float32),
+        np.stack([curl[style == s].mean(0) for s, _ in clusters]).astype(np.float32),
+        np.stack([curl_scale[s] ** -2.0 for s, _ in clusters]).astype(np.float32))
+
+
+def fit_model(model, data, *, guides: int = 512, components: int = 2, dense: int = 2048) -> StylePrior:
+    """Encode every training hairstyle of `data` (a dataset folder) with `model` (on `guides`
+    guides, as it trained) and fit."""
+    import torch
+    from tqdm import tqdm
+
+    from tress.data.loader import HairDataset
+
+    train = HairDataset(data, "train", n_guides=guides, n_dense=dense, augment=False)
+    mu, style, curl = [], [], []
+    model.eval()
+    with torch.no_grad():
+        for i in tqdm(range(len(train)), desc="encoding training hairstyles", unit="hairstyle", disable=None):
+            item = {k: v[None] for k, v in train[i].items()}
+            mu.append(model.encode(item)[0][0].numpy())
+            curl.append(model.curls.hairstyle_curl(item["dense_low"], item["dense_root"], item["dense_high"])[0].numpy())
+            style.append(int(item["style"]))
+    return fit(np.stack(mu), np.array(style), np.stack(curl), train.styles, components)
