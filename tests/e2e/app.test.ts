@@ -83,6 +83,33 @@ async function clickSlider(slider: ReturnType<Page['locator']>, fraction: number
   await slider.click({ position: { x: fraction * box.width, y: box.height / 2 } });
 }
 
+/**
+ * Asserts that `mine`, the page's strands of `recipe`, are `tress generate --recipe`'s: roots
+ * exactly (the sampler and the UV table are bit-exact); curves within the graphs' float32
+ * differences (onnxruntime-web's WASM kernels against native ones) for the strands keep-out leaves
+ * alone, and within 2 mm for the few it re-places, whose walk along the skin magnifies them
+ * (docs/generation.md, "What a recipe reproduces").
+ */
+function expectLikePython(recipe: Recipe, mine: ReturnType<typeof parse>, name: string): void {
+  if (!existsSync(PYTHON)) throw new Error(`${PYTHON} is missing: \`make venv\` (make test-e2e does it) makes it`);
+  const file = keep(`${name}-page.recipe.json`, new TextEncoder().encode(JSON.stringify(recipeToJson(recipe))));
+  const theirs = keep(`${name}-python.hair`, new Uint8Array());
+  execFileSync('.venv/bin/tress', ['generate', '--recipe', file, '--out', theirs], { encoding: 'utf8' });
+  const python = parse('python.hair', new Uint8Array(readFileSync(theirs)));
+  expect(python.offsets).toEqual(mine.offsets);
+  const differences: number[] = [];
+  for (let s = 0; s + 1 < mine.offsets.length; s++) {
+    const root = 3 * mine.offsets[s];
+    expect([...mine.points.subarray(root, root + 3)], `root of strand ${s}`).toEqual([...python.points.subarray(root, root + 3)]);
+    let max = 0;
+    for (let q = root; q < 3 * mine.offsets[s + 1]; q++) max = Math.max(max, Math.abs(mine.points[q] - python.points[q]));
+    differences.push(max);
+  }
+  differences.sort((a, b) => a - b);
+  expect(differences[Math.floor(0.9 * differences.length)], '90th percentile strand').toBeLessThanOrEqual(1e-5);
+  expect(differences[differences.length - 1], 'worst strand').toBeLessThanOrEqual(2e-3);
+}
+
 async function saveHair(name?: string) {
   const file = await download(page, 'save .hair');
   if (name !== undefined) keep(name, file.bytes);
@@ -188,27 +215,7 @@ describe('the app on WASM', () => {
   test("the page's recipe equals `tress generate --recipe` within docs/generation.md's bound", async () => {
     if (!existsSync(PYTHON)) throw new Error(`${PYTHON} is missing: \`make venv\` (make test-e2e does it) makes it`);
     const status = await pageStatus(page);
-    const mine = parse('page.hair', (await saveHair('recipe-page.hair')).bytes);
-    const recipe = keep('page.recipe.json', new TextEncoder().encode(JSON.stringify(recipeToJson(status.recipe as Recipe))));
-    const theirs = keep('recipe-python.hair', new Uint8Array());
-    execFileSync('.venv/bin/tress', ['generate', '--recipe', recipe, '--out', theirs], { encoding: 'utf8' });
-    const python = parse('python.hair', new Uint8Array(readFileSync(theirs)));
-    // Roots exactly (the sampler and the UV table are bit-exact); curves within the graphs'
-    // float32 differences (onnxruntime-web's WASM kernels against native ones) for the strands
-    // keep-out leaves alone, and within 2 mm for the few it re-places, whose walk along the skin
-    // magnifies them (docs/generation.md, "What a recipe reproduces").
-    expect(python.offsets).toEqual(mine.offsets);
-    const differences: number[] = [];
-    for (let s = 0; s + 1 < mine.offsets.length; s++) {
-      const root = 3 * mine.offsets[s];
-      expect([...mine.points.subarray(root, root + 3)], `root of strand ${s}`).toEqual([...python.points.subarray(root, root + 3)]);
-      let max = 0;
-      for (let q = root; q < 3 * mine.offsets[s + 1]; q++) max = Math.max(max, Math.abs(mine.points[q] - python.points[q]));
-      differences.push(max);
-    }
-    differences.sort((a, b) => a - b);
-    expect(differences[Math.floor(0.9 * differences.length)], '90th percentile strand').toBeLessThanOrEqual(1e-5);
-    expect(differences[differences.length - 1], 'worst strand').toBeLessThanOrEqual(2e-3);
+    expectLikePython(status.recipe as Recipe, parse('page.hair', (await saveHair('recipe-page.hair')).bytes), 'recipe');
   });
 
   test('a share link opened in a new page draws identical positions', async () => {
@@ -309,6 +316,77 @@ describe('curls on WASM', () => {
     // curly recipe; no prior sample of this model is curly).
     expect(curled.mean, 'curliness 0 -> 1, mean point move (m)').toBeGreaterThanOrEqual(1e-3);
     expect(moved.mean, 're-roll curls, mean point move (m)').toBeGreaterThanOrEqual(1e-3);
+  });
+});
+
+describe('style priors on WASM', () => {
+  const STYLED = { ...FIRST, seed: 8, style: 'curly' };
+
+  test('a page without a link draws style "any", and the selector offers every style of the models', async () => {
+    const fresh = await newPage(browser, (line) => log.push(`[fresh] ${line}`));
+    try {
+      await fresh.goto(`${origin}/?backend=wasm`);
+      const status = await waitForHairstyle(fresh, { recipe: { style: 'any' } });
+      expect(status.hash).toMatch(/&style=any&model=[0-9a-f]{16}$/);
+      const select = fresh.locator('.lil-controller').filter({ has: fresh.locator('.lil-name', { hasText: /^style$/ }) }).locator('select');
+      expect(await select.inputValue()).toBe('any');
+      const options = await select.locator('option').allTextContents();
+      expect(options[0]).toBe('any');
+      expect(options).toContain('curly');
+      expect(options[options.length - 1]).toMatch(/^prior/);
+    } finally {
+      await fresh.close();
+    }
+  });
+
+  test('a link made before style priors opens as style "prior"', async () => {
+    // The page opened link(FIRST), which has no style, and rewrote it with one.
+    await page.goto(origin + link(FIRST));
+    const status = await waitForHairstyle(page, { strands: FIRST.strands, recipe: { ...FIRST, style: 'prior' } });
+    expect(status.hash).toContain('&style=prior&model=');
+    // lil-gui's options carry their labels as values: 'prior (N(0, I), paper)'.
+    expect(await controller('style').locator('select').inputValue()).toMatch(/^prior /);
+  });
+
+  test('a styled link sets the selector and draws the same strands twice, as tress generate does', async () => {
+    await page.goto(origin + link(STYLED));
+    const here = await waitForHairstyle(page, { strands: STYLED.strands, recipe: STYLED });
+    expect(here.error).toBeNull();
+    expect(here.hash).toContain('&style=curly&model=');
+    expect(await controller('style').locator('select').inputValue()).toBe('curly');
+    const mine = await saveHair('style-here.hair');
+    const other = await newPage(browser, (line) => log.push(`[style] ${line}`));
+    try {
+      await other.goto(`${origin}/?backend=wasm${here.hash}`);
+      await waitForHairstyle(other, { recipe: here.recipe });
+      expect((await download(other, 'save .hair')).bytes.equals(mine.bytes)).toBe(true);
+    } finally {
+      await other.close();
+    }
+    expectLikePython(here.recipe as Recipe, parse(mine.name, mine.bytes), 'style');
+  });
+
+  test('choosing another style in the panel generates it and puts it in the link', async () => {
+    const before = await saveHair();
+    await controller('style').locator('select').selectOption('wavy');
+    const status = await waitForHairstyle(page, { recipe: { ...STYLED, style: 'wavy' } });
+    expect(status.hash).toContain('&style=wavy&model=');
+    expect((await saveHair()).bytes.equals(before.bytes)).toBe(false);
+  });
+
+  test('a link made with other models opens its hairstyle and says so', async () => {
+    await page.goto(origin + link({ ...STYLED, model_id: '0123456789abcdef' }));
+    const status = await waitForHairstyle(page, { strands: STYLED.strands, recipe: STYLED });
+    expect(status.error).toBeNull();
+    expect(status.notice).toMatch(/^The recipe was made with model 0123456789ab\.\.\., not the installed [0-9a-f]{12}\.\.\.: this is its hairstyle on the installed models/);
+    // The hash now names the models that drew it.
+    expect(status.hash).not.toContain('model=0123456789abcdef');
+    const { image, view } = await screenshot(page, 'other-models');
+    expectDrawn(image, view, 'the hairstyle of a link made with other models');
+    // A recipe of the installed models clears the notice.
+    await page.goto(origin + link(STYLED));
+    await expect.poll(async () => (await pageStatus(page)).notice, { timeout: 120_000 }).toBeNull();
+    expect((await waitForHairstyle(page, { recipe: STYLED })).error).toBeNull();
   });
 });
 

@@ -171,16 +171,20 @@ export async function waitForHairstyle(page, expected, timeout = 600_000) {
 }
 
 /**
- * window.__tress with the error line (null while hidden), the stats line and the hash.
+ * window.__tress with the error and notice lines (null while hidden), the stats line and the hash.
  *
  * @param {Page} page
  */
 export async function pageStatus(page) {
   return page.evaluate(() => {
-    const error = document.getElementById('error');
+    const line = (/** @type {string} */ id) => {
+      const element = document.getElementById(id);
+      return element === null || element.hidden ? null : (element.textContent ?? '');
+    };
     return {
       ...window.__tress,
-      error: error === null || error.hidden ? null : (error.textContent ?? ''),
+      error: line('error'),
+      notice: line('notice'),
       stats: document.getElementById('stats')?.textContent ?? '',
       hash: location.hash,
       isolated: window.crossOriginIsolated,

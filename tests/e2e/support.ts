@@ -20,11 +20,15 @@ export const MAX_BACKGROUND = 0.95;
 
 export type Rect = { x: number; y: number; width: number; height: number };
 
-/** The page path for a recipe: `?backend=...#seed=...` with the link fields in recipeToHash's order. */
+/**
+ * The page path for a recipe: `?backend=...#seed=...` with the link fields in recipeToHash's order;
+ * `style` and `model_id` only when given (a link without a style is one made before style priors).
+ */
 export function link(recipe: Partial<Recipe>, backend: string | null = 'wasm'): string {
   const r = { seed: 3, strands: 1500, curliness: 1, curl_seed: 0, temperature: 1, guides: 256, ...recipe };
   const hash = `#seed=${r.seed}&strands=${r.strands}&curliness=${r.curliness}&curl_seed=${r.curl_seed}`
-    + `&temperature=${r.temperature}&guides=${r.guides}`;
+    + `&temperature=${r.temperature}&guides=${r.guides}`
+    + (r.style === undefined ? '' : `&style=${r.style}`) + (r.model_id === undefined ? '' : `&model=${r.model_id}`);
   return `/${backend === null ? '' : `?backend=${backend}`}${hash}`;
 }
 

@@ -7,10 +7,11 @@ import * as ort from 'onnxruntime-web';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { compose, LOW_POINTS, N_POINTS } from '../../web/src/hair/compose';
 import {
-  makeRecipe, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe,
+  makeRecipe, RecipeError, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe,
 } from '../../web/src/hair/recipe';
 import { HeadGrid } from '../../web/src/hair/headGrid';
 import { MAX_SEED, PCG32, roots, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../../web/src/hair/sampler';
+import { StylePrior } from '../../web/src/hair/styles';
 import { UVTable } from '../../web/src/hair/uvtable';
 import { OrtRunner } from '../../web/src/worker/ortRunner';
 import {
@@ -36,6 +37,10 @@ const manifest = parseManifest(JSON.parse(readFileSync(`${MODELS}manifest.json`,
 const tableBytes = new Uint8Array(readFileSync(`${MODELS}${manifest.uv_map.file}`));
 const table = new UVTable(tableBytes, manifest.uv_map.size);
 const headGrid = new HeadGrid(new Uint8Array(readFileSync(`${MODELS}${manifest.head_grid.file}`)), manifest.head_grid);
+const styleSpec = manifest.styles;
+if (styleSpec === undefined) throw new Error('The shipped package has no style prior');
+const styles = new StylePrior(new Uint8Array(readFileSync(`${MODELS}${styleSpec.file}`)), styleSpec,
+  manifest.model.latent, manifest.model.curl_latent);
 const runner = new OrtRunner(ort, manifest.graphs, async (file) => new Uint8Array(readFileSync(`${MODELS}${file}`)), ['wasm']);
 const goldenRecipe = recipeFromJson(golden.recipe);
 const f32 = (entry: Encoded): Float32Array => decode(entry) as Float32Array;
@@ -110,7 +115,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
     },
   };
   beforeAll(async () => {
-    gen = await generate(recording, manifest, table, headGrid, goldenRecipe, { onProgress: (stage, f) => progress.push([stage, f]) });
+    gen = await generate(recording, manifest, table, headGrid, styles, goldenRecipe, { onProgress: (stage, f) => progress.push([stage, f]) });
   });
 
   it('the vectors were written for the shipped models', () => {
@@ -131,7 +136,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
       for (const [name, entry] of Object.entries(inputs)) {
         expect(fed[graph][name].dims, `${graph}.${name}`).toEqual(entry.shape);
         // Latents exactly (docs/sampler.md); model outputs within the vectors' tolerance.
-        if (name === 'z' || name === 'z_curl') {
+        if (name === 'z' || name === 'z_curl' || name === 'style_curl') {
           expect(sameBits(fed[graph][name].data as Float32Array, f32(entry)), `${graph}.${name}`).toBe(true);
         } else {
           expect(maxAbsDiff(fed[graph][name].data, f32(entry)), `${graph}.${name}`).toBeLessThanOrEqual(golden.tolerance);
@@ -157,7 +162,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
 
   it('gives the same strands in chunks, with progress per chunk', async () => {
     const steps: [string, number][] = [];
-    const chunked = await generate(runner, manifest, table, headGrid, goldenRecipe, { chunk: 4, onProgress: (s, f) => steps.push([s, f]) });
+    const chunked = await generate(runner, manifest, table, headGrid, styles, goldenRecipe, { chunk: 4, onProgress: (s, f) => steps.push([s, f]) });
     expect(steps.filter(([s]) => s === 'strands').map(([, f]) => f)).toEqual([4 / goldenRecipe.strands, 1, 1]);
     expect(maxAbsDiff(chunked.strands, gen.strands)).toBeLessThanOrEqual(1e-6);
   });
@@ -174,14 +179,14 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
       },
     };
     const recipe = makeRecipe({ ...goldenRecipe, strands: 40 });
-    const sideBySide = await generate(laned, manifest, table, headGrid, recipe);
-    const inTurn = await generate(runner, manifest, table, headGrid, recipe);
+    const sideBySide = await generate(laned, manifest, table, headGrid, styles, recipe);
+    const inTurn = await generate(runner, manifest, table, headGrid, styles, recipe);
     expect([...used].sort()).toEqual([0, 1, 2]);
     expect(sameBits(sideBySide.strands, inTurn.strands)).toBe(true);
   });
 
   it('keeps the first strands when asked for more', async () => {
-    const more = await generate(runner, manifest, table, headGrid, makeRecipe({ ...goldenRecipe, strands: 40 }), { chunk: 16 });
+    const more = await generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, strands: 40 }), { chunk: 16 });
     const n = goldenRecipe.strands;
     expect(sameBits(more.guideUv, gen.guideUv)).toBe(true);
     expect(sameBits(more.denseUv.subarray(0, 2 * n), gen.denseUv)).toBe(true);
@@ -190,7 +195,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
   });
 
   it('curliness moves points but never roots, and recompose equals a fresh generation', async () => {
-    const flat = await generate(runner, manifest, table, headGrid, makeRecipe({ ...goldenRecipe, curliness: 0 }));
+    const flat = await generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, curliness: 0 }));
     let moved = 0;
     for (let s = 0; s < goldenRecipe.strands; s++) {
       const o = s * N_POINTS * 3;
@@ -201,25 +206,34 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
     const again = recompose(gen, 0, headGrid);
     expect(again.recipe.curliness).toBe(0);
     expect(maxAbsDiff(again.strands, flat.strands)).toBeLessThanOrEqual(1e-6);
-    const curly = await generate(runner, manifest, table, headGrid, makeRecipe({ ...goldenRecipe, curliness: 1.7 }));
+    const curly = await generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, curliness: 1.7 }));
     expect(maxAbsDiff(recompose(flat, 1.7, headGrid).strands, curly.strands)).toBeLessThanOrEqual(1e-6);
     expect(() => recompose(gen, 4.5, headGrid)).toThrow('curliness must be a number in 0..4.0, got 4.5');
   });
 
   it('a new curl seed changes only the curls', async () => {
-    const other = await generate(runner, manifest, table, headGrid, makeRecipe({ ...goldenRecipe, curl_seed: goldenRecipe.curl_seed + 1 }));
+    const other = await generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, curl_seed: goldenRecipe.curl_seed + 1 }));
     expect(sameBits(other.denseLow, gen.denseLow)).toBe(true);
     expect(sameBits(other.denseRoot, gen.denseRoot)).toBe(true);
     expect(maxAbsDiff(other.denseHigh, gen.denseHigh)).toBeGreaterThan(0);
   });
 
-  it('refuses a recipe made with other models, and too few guides', async () => {
-    const foreign = makeRecipe({ ...goldenRecipe, model_id: 'f'.repeat(64) });
-    await expect(generate(runner, manifest, table, headGrid, foreign)).rejects.toThrow('The recipe was made with model ffffffffffff...');
-    const linked = makeRecipe({ ...goldenRecipe, model_id: manifest.model_id.slice(0, 16) });
-    expect((await generate(runner, manifest, table, headGrid, linked)).recipe.model_id).toBe(manifest.model_id);
+  it('runs a recipe made with other models with a notice, and refuses too few guides and unknown styles', async () => {
+    expect(gen.notice).toBe('');
+    const foreign = await generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, model_id: 'f'.repeat(64) }));
+    expect(foreign.notice).toBe(`The recipe was made with model ffffffffffff..., not the installed ${manifest.model_id.slice(0, 12)}...: `
+      + 'this is its hairstyle on the installed models, which differs from the one it was made as');
+    expect(sameBits(foreign.strands, gen.strands)).toBe(true);
+    expect(foreign.recipe.model_id).toBe(manifest.model_id);
+    const linked = await generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, model_id: manifest.model_id.slice(0, 16) }));
+    expect(linked.recipe.model_id).toBe(manifest.model_id);
+    expect(linked.notice).toBe('');
+    await expect(generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, style: 'mohawk' })))
+      .rejects.toThrow(new RecipeError(`Unknown style 'mohawk'; these models have: any, ${manifest.styles?.names.join(', ')}, prior`));
+    await expect(generate(runner, manifest, table, headGrid, null, goldenRecipe))
+      .rejects.toThrow("Unknown style 'curly'; these models have no style prior, only 'prior'");
     const fewer = { ...goldenRecipe, guides: manifest.model.min_guides - 1 } as Recipe;
-    await expect(generate(runner, manifest, table, headGrid, fewer)).rejects.toThrow('guides must be');
+    await expect(generate(runner, manifest, table, headGrid, styles, fewer)).rejects.toThrow('guides must be');
   });
 
   describe('nearestGuideCopy', () => {
@@ -268,8 +282,8 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
 
 describe('recipes', () => {
   const edges: Recipe[] = [
-    makeRecipe({ seed: 0, curl_seed: MAX_SEED, curliness: 0.1, temperature: 0.85, strands: 1, guides: 8 }),
-    makeRecipe({ seed: MAX_SEED, curl_seed: 0, curliness: 1.7, temperature: 4, strands: 1_000_000, guides: 4096, model_id: manifest.model_id }),
+    makeRecipe({ seed: 0, curl_seed: MAX_SEED, curliness: 0.1, temperature: 0.85, strands: 1, guides: 8, style: 'prior' }),
+    makeRecipe({ seed: MAX_SEED, curl_seed: 0, curliness: 1.7, temperature: 4, strands: 1_000_000, guides: 4096, style: 'long_straight', model_id: manifest.model_id }),
     makeRecipe({ curliness: 0.1 + 0.2, temperature: Math.fround(0.85) }), // 17 significant digits each
     makeRecipe({ curliness: 0, temperature: 0, model_id: 'any text' }),
   ];
@@ -281,11 +295,21 @@ describe('recipes', () => {
 
   it('round-trips through JSON exactly', () => {
     for (const r of edges) expect(recipeFromJson(JSON.parse(JSON.stringify(recipeToJson(r))))).toEqual(r);
-    expect(recipeFromJson({ format: 'tress-recipe', version: 1 })).toEqual(makeRecipe());
+    expect(recipeFromJson({ format: 'tress-recipe', version: 2 })).toEqual(makeRecipe());
+    expect(makeRecipe().style).toBe('any');
+  });
+
+  it('reads a version 1 recipe (before style priors) as style "prior", what it was made with', () => {
+    const v1 = { format: 'tress-recipe', version: 1, seed: 4, strands: 20, curliness: 1, curl_seed: 2, temperature: 1, guides: 64, model_id: 'abc' };
+    expect(recipeFromJson(v1)).toEqual(makeRecipe({ ...v1, style: 'prior' }));
+    expect(recipeToJson(recipeFromJson(v1))).toMatchObject({ version: 2, style: 'prior' });
+    expect(() => recipeFromJson({ ...v1, style: 'curly' })).toThrow("Unknown recipe fields: ['style']");
   });
 
   it('round-trips through a share link exactly (the model as its first 16 hex digits)', () => {
-    expect(recipeToHash(makeRecipe({ seed: 3 }))).toBe('#seed=3&strands=10000&curliness=1&curl_seed=0&temperature=1&guides=512');
+    expect(recipeToHash(makeRecipe({ seed: 3 }))).toBe('#seed=3&strands=10000&curliness=1&curl_seed=0&temperature=1&guides=512&style=any');
+    expect(recipeToHash(makeRecipe({ style: 'curly', model_id: manifest.model_id })))
+      .toBe(`#seed=0&strands=10000&curliness=1&curl_seed=0&temperature=1&guides=512&style=curly&model=${manifest.model_id.slice(0, 16)}`);
     for (const r of edges.slice(0, 3)) {
       const back = recipeFromHash(recipeToHash(r));
       expect(back).toEqual({ ...r, model_id: r.model_id.slice(0, 16) });
@@ -297,6 +321,13 @@ describe('recipes', () => {
       expect(recipeFromHash(recipeToHash(r))).toEqual(r);
     }
     expect(recipeFromHash(recipeToHash(edges[1]).slice(1), 1_000_000).seed).toBe(MAX_SEED); // without '#'
+  });
+
+  it('reads a link without a style (made before style priors) as style "prior"', () => {
+    const old = '#seed=3&strands=10000&curliness=1&curl_seed=0&temperature=1&guides=512&model=0123456789abcdef';
+    expect(recipeFromHash(old)).toEqual(makeRecipe({ seed: 3, style: 'prior', model_id: '0123456789abcdef' }));
+    expect(recipeToHash(recipeFromHash(old))).toBe(old.replace('&model', '&style=prior&model'));
+    expect(recipeFromHash(old.replace('&model', '&style=wavy&model')).style).toBe('wavy');
   });
 
   it('refuses malformed links, naming the field', () => {
@@ -324,6 +355,10 @@ describe('recipes', () => {
       [`#${good.replace('strands=10000', 'strands=200001')}`, 'strands must be an integer in 1..200,000, got 200001'],
       [`#${good}&model=XYZ`, 'model must be 16 to 64 lowercase hex digits in the link, got "XYZ"'],
       [`#${good}&model=0123456789abcde`, 'model must be 16 to 64 lowercase hex digits'],
+      [`#${good}&style=Curly`, 'style must be a style name (lowercase letters, digits and _, at most 32), got "Curly"'],
+      [`#${good}&style=`, 'style must be a style name'],
+      [`#${good}&style=${'a'.repeat(33)}`, 'style must be a style name'],
+      [`#${good}&style=curly&style=wavy`, 'The link gives style twice'],
     ];
     for (const [hash, message] of cases) expect(() => recipeFromHash(hash, 200_000), hash).toThrow(message);
     expect(recipeFromHash(`#${good.replace('strands=10000', 'strands=200000')}`, 200_000).strands).toBe(200_000);
@@ -332,12 +367,15 @@ describe('recipes', () => {
   });
 
   it('refuses malformed and out-of-range recipe files, naming the field', () => {
-    const base = { format: 'tress-recipe', version: 1 };
+    const base = { format: 'tress-recipe', version: 2 };
     const cases: [unknown, string][] = [
       [null, 'Not a Tress recipe'],
       [[], 'Not a Tress recipe'],
       [{ ...base, format: 'tress-models' }, 'Not a Tress recipe (expected a JSON object with "format": "tress-recipe")'],
-      [{ ...base, version: 2 }, 'Recipe version 2; this Tress reads version 1'],
+      [{ ...base, version: 3 }, 'Recipe version 3; this Tress reads versions 1 and 2'],
+      [{ ...base, version: '2' }, 'Recipe version "2"; this Tress reads versions 1 and 2'],
+      [{ ...base, style: 'Curly' }, 'style must be a style name (lowercase letters, digits and _, at most 32), got "Curly"'],
+      [{ ...base, style: 3 }, 'style must be a style name (lowercase letters, digits and _, at most 32), got 3'],
       [{ ...base, colour: 'red', accent: 1 }, "Unknown recipe fields: ['accent', 'colour']"],
       [{ ...base, seed: -1 }, 'seed must be an integer in 0..4294967295, got -1'],
       [{ ...base, curl_seed: 2 ** 32 }, 'curl_seed must be an integer in 0..4294967295, got 4294967296'],
@@ -367,12 +405,18 @@ describe('parseManifest', () => {
 
   it('refuses other formats, versions and missing fields, naming them', () => {
     expect(() => parseManifest({ ...json, format: 'tress-recipe' })).toThrow('not a Tress model manifest');
-    expect(() => parseManifest({ ...json, version: 2 })).toThrow('manifest version 2; this Tress reads version 3');
+    expect(() => parseManifest({ ...json, version: 3 })).toThrow('manifest version 3; this Tress reads version 4');
     expect(() => parseManifest({ ...json, model: { ...json.model, latent: '256' } })).toThrow('model.latent must be a non-negative integer');
     const { densify: _, ...graphs } = json.graphs;
     expect(() => parseManifest({ ...json, graphs })).toThrow('manifest.json has no graph densify');
     expect(() => parseManifest({ ...json, representation: { ...json.representation, n_points: 64 } })).toThrow('representation');
     expect(() => parseManifest('{}')).toThrow('not a Tress model manifest');
+    const components = [...json.styles.components, { style: 'mohawk', weight: 1 }];
+    expect(() => parseManifest({ ...json, styles: { ...json.styles, components } })).toThrow('styles.components[22].style "mohawk" is not in styles.names');
+    expect(() => parseManifest({ ...json, styles: { ...json.styles, components: [{ style: 'bob', weight: -1 }] } })).toThrow('must not be negative');
+    const { styles: _styles, ...without } = json;
+    expect(parseManifest(without).styles).toBeUndefined();
+    expect(manifest.styles?.names).toEqual(json.styles.names);
     expect(() => parseManifest(null)).toThrow('not a Tress model manifest');
   });
 });

@@ -34,6 +34,8 @@ export interface AppElements {
   stats: HTMLElement;
   progress: HTMLElement;
   error: HTMLElement;
+  /** A line like the error's for what is not an error: a recipe run on other models. */
+  notice: HTMLElement;
 }
 
 /** The hairstyle on screen. */
@@ -54,6 +56,7 @@ export class App {
   private readonly panel: ControlPanel;
   private readonly progress: ProgressBar;
   private readonly errors: ErrorBanner;
+  private readonly notice: ErrorBanner;
   private readonly intake: FileIntake;
   private readonly stats: HTMLElement;
   private backend = '';
@@ -70,6 +73,7 @@ export class App {
     this.stats = elements.stats;
     this.progress = new ProgressBar(elements.progress);
     this.errors = new ErrorBanner(elements.error);
+    this.notice = new ErrorBanner(elements.notice);
     this.viewer = new Viewer(elements.viewport);
 
     const recipe = this.linkedRecipe() ?? DEFAULT_RECIPE;
@@ -132,6 +136,7 @@ export class App {
       ? `WebGPU${ready.adapter === '' ? '' : ` (${ready.adapter})`}`
       : `WASM, ${ready.threads} thread${ready.threads === 1 ? '' : 's'}${ready.lanes > 1 ? ` + ${ready.lanes} strand lanes` : ''}`;
     publish({ backend: ready.backend });
+    this.panel.setStyles(ready.styles);
     this.headGrid = new HeadGrid(ready.headGrid.bytes, ready.headGrid.spec);
     this.progress.show('Generating…', null);
     this.head = HeadMesh.load(new URL(ready.headFile, this.models).href)
@@ -162,6 +167,9 @@ export class App {
     this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy: result.copy !== null, note: '' };
     this.writtenHash = recipeToHash(r);
     history.replaceState(null, '', this.writtenHash);
+    // A recipe made with other models still runs; the user is told it is not the hairstyle it was made as.
+    if (result.notice === '') this.notice.clear();
+    else this.notice.show(result.notice);
     await this.drawn(timings);
   }
 
@@ -185,6 +193,7 @@ export class App {
     this.viewer.set('hair', this.hairMesh(hairstyle.points, hairstyle.offsets));
     this.viewer.set('guides', null);
     this.viewer.set('copy', null);
+    this.notice.clear();
     this.shown = { hairstyle, recipe: null, name: name.replace(/\.[^.]*$/, ''), hasCopy: false, note };
     // The link described the generated hairstyle, not this one.
     this.writtenHash = '';

@@ -3,9 +3,10 @@
 // moves between `tress generate` and the browser either way. Also its share-link form, the URL
 // hash, which must carry the numbers exactly so a link regenerates the same strands.
 import { MAX_SEED } from './sampler';
+import { ANY, PRIOR } from './styles';
 
 export const RECIPE_FORMAT = 'tress-recipe';
-export const RECIPE_VERSION = 1;
+export const RECIPE_VERSION = 2; // 2: style (a version 1 recipe drew z from N(0, I): style "prior")
 export const MAX_STRANDS = 1_000_000; // 100 points each: 400 MB of float32 output
 export const MIN_GUIDES = 8;
 export const MAX_GUIDES = 4096;
@@ -22,14 +23,18 @@ export interface Recipe {
   readonly curl_seed: number; // the curl latent
   readonly temperature: number; // z ~ N(0, T^2 I)
   readonly guides: number;
+  readonly style: string; // a style of the package's style prior, "any" of them, or "prior": N(0, I)
   readonly model_id: string; // the package it was made with ("" = whatever is installed)
 }
 
 export const DEFAULT_RECIPE: Recipe = Object.freeze({
-  seed: 0, strands: 10_000, curliness: 1.0, curl_seed: 0, temperature: 1.0, guides: 512, model_id: '',
+  seed: 0, strands: 10_000, curliness: 1.0, curl_seed: 0, temperature: 1.0, guides: 512, style: ANY, model_id: '',
 });
 
 const FIELDS = Object.keys(DEFAULT_RECIPE) as (keyof Recipe)[];
+
+/** A style name in recipes and links (style_prior.NAME). */
+const STYLE_NAME = /^[a-z0-9_]{1,32}$/;
 
 /** A recipe that cannot be run: malformed or out of range. */
 export class RecipeError extends Error {
@@ -54,6 +59,9 @@ export function makeRecipe(fields: Partial<Recipe> = {}, maxStrands: number = MA
   checkInt('guides', r.guides, MIN_GUIDES, MAX_GUIDES);
   checkFloat('curliness', r.curliness, MAX_CURLINESS);
   checkFloat('temperature', r.temperature, MAX_TEMPERATURE);
+  if (typeof r.style !== 'string' || !STYLE_NAME.test(r.style)) {
+    throw new RecipeError(`style must be a style name (lowercase letters, digits and _, at most 32), got ${show(r.style)}`);
+  }
   if (typeof r.model_id !== 'string') throw new RecipeError(`model_id must be a string, got ${show(r.model_id)}`);
   return Object.freeze(r);
 }
@@ -63,12 +71,15 @@ export function recipeFromJson(data: unknown, maxStrands: number = MAX_STRANDS):
   if (!isObject(data) || data.format !== RECIPE_FORMAT) {
     throw new RecipeError(`Not a Tress recipe (expected a JSON object with "format": "${RECIPE_FORMAT}")`);
   }
-  if (data.version !== RECIPE_VERSION) {
-    throw new RecipeError(`Recipe version ${show(data.version)}; this Tress reads version ${RECIPE_VERSION}`);
+  const version = data.version;
+  if (version !== 1 && version !== RECIPE_VERSION) {
+    throw new RecipeError(`Recipe version ${show(version)}; this Tress reads versions 1 and ${RECIPE_VERSION}`);
   }
-  const unknown = Object.keys(data).filter((k) => !(FIELDS as string[]).includes(k) && k !== 'format' && k !== 'version');
+  // Version 1 had no style: its recipes drew z from N(0, I), which is style "prior" now.
+  const known = version === 1 ? FIELDS.filter((k) => k !== 'style') : FIELDS;
+  const unknown = Object.keys(data).filter((k) => !(known as string[]).includes(k) && k !== 'format' && k !== 'version');
   if (unknown.length > 0) throw new RecipeError(`Unknown recipe fields: ${listed(unknown.sort())}`);
-  return makeRecipe(data as Partial<Recipe>, maxStrands);
+  return makeRecipe({ ...(version === 1 ? { style: PRIOR } : {}), ...(data as Partial<Recipe>) }, maxStrands);
 }
 
 /** The recipe file's JSON object, in Python's field order. */
@@ -76,7 +87,7 @@ export function recipeToJson(r: Recipe): Record<string, unknown> {
   return {
     format: RECIPE_FORMAT, version: RECIPE_VERSION, seed: r.seed, strands: r.strands,
     curliness: r.curliness, curl_seed: r.curl_seed, temperature: r.temperature, guides: r.guides,
-    model_id: r.model_id,
+    style: r.style, model_id: r.model_id,
   };
 }
 
@@ -89,13 +100,15 @@ const MODEL = new RegExp(`^[0-9a-f]{${LINK_MODEL_DIGITS},64}$`); // a hand-made 
 const HEX_ID = new RegExp(`^[0-9a-f]{${LINK_MODEL_DIGITS},}$`);
 
 /**
- * The recipe as a URL hash, `#seed=3&strands=10000&curliness=1&curl_seed=0&temperature=1&guides=512&model=<16 hex>`.
+ * The recipe as a URL hash,
+ * `#seed=3&strands=10000&curliness=1&curl_seed=0&temperature=1&guides=512&style=any&model=<16 hex>`.
  * Numbers are written as String(number), the shortest text that reads back as the same double,
  * so a link round-trips bit for bit; `model` is left out for a recipe without a model id.
  */
 export function recipeToHash(r: Recipe): string {
   const checked = makeRecipe(r);
   const parts = LINK_NUMBERS.map((k) => `${k}=${String(checked[k])}`);
+  parts.push(`style=${checked.style}`);
   if (checked.model_id !== '') {
     if (!HEX_ID.test(checked.model_id)) {
       throw new RecipeError(`model_id must be "" or a hex model id to go in a link, got ${show(checked.model_id)}`);
@@ -109,7 +122,8 @@ export function recipeToHash(r: Recipe): string {
  * A recipe from a share link's hash (with or without the leading '#'). Every number field must be
  * there (a link cut short must not silently fall back to defaults); `model`, if given, becomes
  * the recipe's model_id: a prefix of the package id (LINK_MODEL_DIGITS hex digits in the links
- * recipeToHash writes).
+ * recipeToHash writes). A link without `style` is older than style priors and was made with
+ * N(0, I): it reads as style "prior".
  *
  * @param maxStrands the cap on `strands` for links from elsewhere (the app passes 200,000).
  */
@@ -124,7 +138,7 @@ export function recipeFromHash(hash: string, maxStrands: number = MAX_STRANDS): 
     if (values.has(key)) throw new RecipeError(`The link gives ${key} twice`);
     values.set(key, part.slice(eq + 1));
   }
-  const unknown = [...values.keys()].filter((k) => !(LINK_NUMBERS as readonly string[]).includes(k) && k !== 'model');
+  const unknown = [...values.keys()].filter((k) => !(LINK_NUMBERS as readonly string[]).includes(k) && k !== 'style' && k !== 'model');
   if (unknown.length > 0) throw new RecipeError(`Unknown link fields: ${listed(unknown.sort())}`);
   const fields: Record<string, unknown> = {};
   for (const key of LINK_NUMBERS) {
@@ -141,6 +155,8 @@ export function recipeFromHash(hash: string, maxStrands: number = MAX_STRANDS): 
     throw new RecipeError(`model must be ${LINK_MODEL_DIGITS} to 64 lowercase hex digits in the link, got ${show(model)}`);
   }
   fields.model_id = model ?? '';
+  // makeRecipe checks the name, so a link and a file refuse the same styles.
+  fields.style = values.get('style') ?? PRIOR;
   return makeRecipe(fields as Partial<Recipe>, maxStrands);
 }
 

@@ -10,6 +10,7 @@ export const STREAM_GUIDE_ROOTS = 2;
 export const STREAM_DENSE_ROOTS = 3;
 export const STREAM_CURL = 4;
 export const STREAM_CURL_CODES = 5;
+export const STREAM_STYLE = 6;
 
 /** Seeds are 32-bit so a URL or JSON number carries them exactly. */
 export const MAX_SEED = 2 ** 32 - 1;
@@ -190,39 +191,54 @@ export function sampleRoots(
   if (uniforms.length % 3 !== 0) {
     throw new Error(`Expected 3 uniforms per root, got ${uniforms.length} uniforms`);
   }
-  // Running sums in float64 and in cell order, as numpy's cumsum, so both pick the same cells.
-  const cdf = new Float64Array(weights.length);
-  let total = 0;
-  let lastPositive = -1;
-  for (let i = 0; i < weights.length; i++) {
-    const weight = weights[i];
-    if (!Number.isFinite(weight) || weight < 0) {
-      throw new Error(`Density weights must be finite and non-negative, got ${weight} at cell ${i}`);
-    }
-    if (weight > 0) lastPositive = i;
-    total += weight;
-    cdf[i] = total;
-  }
-  if (!(total > 0)) throw new Error('Density weights must have a positive total');
+  const pick = picker(weights, 'Density', 'cell');
   const n = uniforms.length / 3;
   const out = new Float32Array(2 * n);
   for (let k = 0; k < n; k++) {
-    const target = uniforms[3 * k] * total;
-    let low = 0; // first cell whose running sum exceeds the target (searchsorted side="right")
-    let high = cdf.length;
-    while (low < high) {
-      const middle = (low + high) >>> 1;
-      if (cdf[middle] > target) high = middle;
-      else low = middle + 1;
-    }
-    // Only a target rounded up to the total gets past the last cell of positive weight.
-    const cell = Math.min(low, lastPositive);
+    const cell = pick(uniforms[3 * k]);
     const col = cell % w;
     const row = (cell - col) / w;
     out[2 * k] = (col + uniforms[3 * k + 1]) / w;
     out[2 * k + 1] = (row + uniforms[3 * k + 2]) / h;
   }
   return out;
+}
+
+/**
+ * Draws indices by weight, as a root picks its cell (docs/sampler.md): the running sums of the
+ * weights in float64 and in order, as numpy's cumsum, so both languages pick the same index; a
+ * uniform u picks the first index whose running sum exceeds u * total, never one past the last
+ * positive weight.
+ *
+ * @param what names the weights in errors ('Density').
+ * @param item names an index in errors ('cell').
+ */
+export function picker(weights: ArrayLike<number>, what: string, item: string): (u: number) => number {
+  const cdf = new Float64Array(weights.length);
+  let total = 0;
+  let lastPositive = -1;
+  for (let i = 0; i < weights.length; i++) {
+    const weight = weights[i];
+    if (!Number.isFinite(weight) || weight < 0) {
+      throw new Error(`${what} weights must be finite and non-negative, got ${weight} at ${item} ${i}`);
+    }
+    if (weight > 0) lastPositive = i;
+    total += weight;
+    cdf[i] = total;
+  }
+  if (!(total > 0)) throw new Error(`${what} weights must have a positive total`);
+  return (u) => {
+    const target = u * total;
+    let low = 0; // first index whose running sum exceeds the target (searchsorted side="right")
+    let high = cdf.length;
+    while (low < high) {
+      const middle = (low + high) >>> 1;
+      if (cdf[middle] > target) high = middle;
+      else low = middle + 1;
+    }
+    // Only a target rounded up to the total gets past the last positive weight.
+    return Math.min(low, lastPositive);
+  };
 }
 
 /** (size,) float32 latent draw of a seed: its stream's normals rounded to float32. */

@@ -4,6 +4,7 @@
 // what to run.
 import GUI, { type Controller } from 'lil-gui';
 import { makeRecipe, MAX_GUIDES, MIN_GUIDES, type Recipe } from '../hair/recipe';
+import { ANY, PRIOR } from '../hair/styles';
 import type { BackendChoice } from '../worker/messages';
 import { VIEW_MODES, type ViewMode } from './viewModes';
 
@@ -14,6 +15,8 @@ export interface PanelSettings {
   curliness: number;
   temperature: number;
   guides: number;
+  /** The style prior's style, 'any' or 'prior' (recipe.style). */
+  style: string;
   colour: string;
   view: ViewMode;
   /** The backend asked for (the page's ?backend=, 'auto' without one). */
@@ -43,6 +46,7 @@ export class ControlPanel {
   private readonly gui: GUI;
   private readonly density: { log10: number };
   private readonly densityController: Controller;
+  private readonly styleController: Controller;
 
   /**
    * @param container the element the panel fills.
@@ -65,6 +69,9 @@ export class ControlPanel {
     // Its number box would show log10; the label carries the count instead (style.css hides the box).
     this.densityController.domElement.classList.add('log-slider');
     this.nameDensity();
+    // The package's names arrive with the models (setStyles); until then the linked style stands alone.
+    this.styleController = hairstyle.add(s, 'style', styleOptions([s.style].filter((name) => name !== ANY && name !== PRIOR)))
+      .onChange(() => actions.generate());
     // Seeds get number fields, not sliders: 2^32 values do not fit a slider; makeRecipe checks the range.
     hairstyle.add(s, 'seed').min(0).step(1).name('hairstyle seed').onFinishChange(() => actions.generate());
     this.addReroll(hairstyle, 'seed', 'new hairstyle', actions);
@@ -92,6 +99,11 @@ export class ControlPanel {
     engine.add(s, 'backend', ['auto', 'wasm', 'webgpu']).onChange(() => actions.backend());
   }
 
+  /** Offers the package's styles (manifest order) between 'any' and 'prior'. */
+  setStyles(names: readonly string[]): void {
+    this.styleController.options(styleOptions(names));
+  }
+
   /** Shows a recipe from elsewhere (a link, a file) in the fields. */
   show(recipe: Recipe): void {
     const s = this.settings;
@@ -101,14 +113,15 @@ export class ControlPanel {
     s.curliness = recipe.curliness;
     s.temperature = recipe.temperature;
     s.guides = recipe.guides;
+    s.style = recipe.style;
     this.density.log10 = Math.log10(recipe.strands);
     this.refresh();
   }
 
   /** The recipe the fields describe, for whatever models are installed; throws RecipeError when out of range. */
   recipe(): Recipe {
-    const { seed, curl_seed, strands, curliness, temperature, guides } = this.settings;
-    return makeRecipe({ seed, curl_seed, strands, curliness, temperature, guides, model_id: '' });
+    const { seed, curl_seed, strands, curliness, temperature, guides, style } = this.settings;
+    return makeRecipe({ seed, curl_seed, strands, curliness, temperature, guides, style, model_id: '' });
   }
 
   dispose(): void {
@@ -132,6 +145,14 @@ export class ControlPanel {
   private nameDensity(): void {
     this.densityController.name(`strands ${this.settings.strands.toLocaleString('en-US')}`);
   }
+}
+
+/** The style dropdown's labels and values: 'prior' says what it is, the paper's N(0, I). */
+function styleOptions(names: readonly string[]): Record<string, string> {
+  const options: Record<string, string> = { [ANY]: ANY };
+  for (const name of names) options[name] = name;
+  options['prior (N(0, I), paper)'] = PRIOR;
+  return options;
 }
 
 /** 10^x to two significant digits, so the counts read round (1,100, not 1,122). */

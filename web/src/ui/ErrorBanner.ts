@@ -1,4 +1,5 @@
 // The page's error line: every failure a user should know of shows here, not only in the console.
+// The notice line (what a user should know of a hairstyle that did not fail) is one too.
 export class ErrorBanner {
   private readonly text: HTMLElement;
 

@@ -63,6 +63,8 @@ export interface Ready {
   /** Strand lanes (StrandLanes.ts) running densify and curl_curves side by side; 1 without. */
   lanes: number;
   modelId: string;
+  /** The style prior's style names, in the manifest's order ([] for a package without one). */
+  styles: string[];
   /** The package's head mesh file name, relative to the models folder. */
   headFile: string;
   /** The package's head grid (a copy of head_grid.bin and its manifest entry): opened files
@@ -94,6 +96,8 @@ export interface Result {
   copy: Float32Array | null;
   /** Stage times (ms) of this request alone, with its total. */
   timings: Record<string, number>;
+  /** What to tell the user besides (a recipe made with other models): '' for nothing. */
+  notice: string;
 }
 
 export interface Failure {

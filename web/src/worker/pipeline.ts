@@ -4,12 +4,13 @@
 import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../hair/compose';
 import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair/recipe';
 import { guideCurlCodes, latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
+import { StyleError, styleLatents, type StylePrior, type StyleSpec } from '../hair/styles';
 import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
 import { evenOffsets, keepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
 
 export const MANIFEST_FORMAT = 'tress-models';
-export const MANIFEST_VERSION = 3;
+export const MANIFEST_VERSION = 4;
 /** Strands per densify / curl_curves run: bounds densify's (N, G) neighbour search's memory. */
 export const CHUNK = 16_384;
 
@@ -50,6 +51,8 @@ export interface Manifest {
   uv_map: { file: string; size: number };
   head: { file: string };
   head_grid: HeadGridSpec;
+  /** The style prior (docs/sampler.md "Style priors"); absent in a package without one. */
+  styles?: StyleSpec;
   graphs: Record<string, GraphSpec>;
   files: Record<string, { sha256: string; bytes: number }>;
 }
@@ -118,6 +121,7 @@ export function parseManifest(json: unknown): Manifest {
     graphs,
     files,
   };
+  if (m.styles !== undefined) parsed.styles = styleSpec(m.styles);
   // compose.ts builds its operators for one strand representation; another would compose garbage.
   const { n_points, low_points, high_coeffs } = parsed.representation;
   if (n_points !== N_POINTS || low_points !== LOW_POINTS || high_coeffs !== HIGH_COEFFS) {
@@ -125,6 +129,22 @@ export function parseManifest(json: unknown): Manifest {
       + `coefficients) is not the ${N_POINTS}, ${LOW_POINTS}, ${HIGH_COEFFS} this Tress composes`);
   }
   return parsed;
+}
+
+/** The manifest's `styles`: names, and components each of a named style with a weight. */
+function styleSpec(value: unknown): StyleSpec {
+  const styles = object(value, 'styles');
+  const names = array(styles.names, 'styles.names').map((name, i) => string(name, `styles.names[${i}]`));
+  const components = array(styles.components, 'styles.components').map((entry, i) => {
+    const where = `styles.components[${i}]`;
+    const component = object(entry, where);
+    const style = string(component.style, `${where}.style`);
+    if (!names.includes(style)) throw new Error(`manifest.json: ${where}.style ${JSON.stringify(style)} is not in styles.names`);
+    const weight = finite(component.weight, `${where}.weight`);
+    if (weight < 0) throw new Error(`manifest.json: ${where}.weight must not be negative, got ${weight}`);
+    return { style, weight };
+  });
+  return { file: string(styles.file, 'styles.file'), names, components };
 }
 
 function object(value: unknown, where: string): Record<string, unknown> {
@@ -165,17 +185,15 @@ function count(value: unknown, where: string): number {
 }
 
 /**
- * Refuses a recipe made with other models (docs/generation.md). A link carries only the first
- * LINK_MODEL_DIGITS hex digits of the id, so a prefix that long matches too.
+ * '' when the recipe runs on the models it was made with, else what to tell the user (as Python's
+ * model_notice): it still runs, but its hairstyle is not the one it was made as. A link carries
+ * only the first LINK_MODEL_DIGITS hex digits of the id, so a prefix that long matches too.
  */
-export function checkRecipeModel(recipe: Recipe, manifest: Manifest): void {
+export function modelNotice(recipe: Recipe, manifest: Manifest): string {
   const id = recipe.model_id;
-  const ok = id === '' || id === manifest.model_id
-    || (id.length >= LINK_MODEL_DIGITS && manifest.model_id.startsWith(id));
-  if (!ok) {
-    throw new RecipeError(`The recipe was made with model ${id.slice(0, 12)}..., but the installed models are `
-      + `${manifest.model_id.slice(0, 12)}...; install the package the recipe names or drop its model_id to run it anyway`);
-  }
+  if (id === '' || id === manifest.model_id || (id.length >= LINK_MODEL_DIGITS && manifest.model_id.startsWith(id))) return '';
+  return `The recipe was made with model ${id.slice(0, 12)}..., not the installed ${manifest.model_id.slice(0, 12)}...: `
+    + 'this is its hairstyle on the installed models, which differs from the one it was made as';
 }
 
 // ---------------------------------------------------------------------- generation
@@ -191,6 +209,8 @@ export interface Generation {
   denseHigh: Float32Array; // N * HIGH_COEFFS * 3, curl DCT coefficients
   strands: Float32Array; // N * N_POINTS * 3, composed at the recipe's curliness, kept out of the head
   timings: Record<string, number>;
+  /** What the page should tell the user (modelNotice): '' for a recipe made with these models. */
+  notice: string;
 }
 
 export interface GenerateOptions {
@@ -203,13 +223,14 @@ export interface GenerateOptions {
 /**
  * Run `recipe` on the package (docs/generation.md "The path").
  *
+ * @param styles the package's style prior (null for a package without one).
  * @returns guides G = recipe.guides and strands N = recipe.strands; layouts as in Generation.
  */
 export async function generate(
-  runner: GraphRunner, manifest: Manifest, uv: UVTable, head: HeadGrid, recipe: Recipe, options: GenerateOptions = {},
+  runner: GraphRunner, manifest: Manifest, uv: UVTable, head: HeadGrid, styles: StylePrior | null, recipe: Recipe,
+  options: GenerateOptions = {},
 ): Promise<Generation> {
   const checked = makeRecipe(recipe);
-  checkRecipeModel(checked, manifest);
   const { latent: latentSize, curl_latent: curlLatentSize, curl_code: curlCode, min_guides: minGuides } = manifest.model;
   if (checked.guides < minGuides) {
     throw new RecipeError(`guides must be at least ${minGuides} for these models, got ${checked.guides}`);
@@ -231,9 +252,10 @@ export async function generate(
   };
 
   // float32 latent times float32 temperature, rounded to float32: numpy's float32 product.
-  const z = latent(checked.seed, latentSize);
+  const e = latent(checked.seed, latentSize);
   const temperature = Math.fround(checked.temperature);
-  for (let i = 0; i < z.length; i++) z[i] = Math.fround(z[i] * temperature);
+  for (let i = 0; i < e.length; i++) e[i] = Math.fround(e[i] * temperature);
+  const { z, styleCurl } = asRecipeError(() => styleLatents(styles, checked.style, checked.seed, e, curlLatentSize));
   const zTensor = tensor(z, [1, latentSize]);
   const field = await runner.run('guide_field', { z: zTensor });
   const grid = output(field, 'guide_field', 'grid');
@@ -260,7 +282,9 @@ export async function generate(
   lap('guide_curves');
 
   const zCurl = latent(checked.curl_seed, curlLatentSize, STREAM_CURL);
-  const curlField = await runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatentSize]), z: zTensor });
+  const curlField = await runner.run('curl_field', {
+    z_curl: tensor(zCurl, [1, curlLatentSize]), z: zTensor, style_curl: tensor(styleCurl, [1, 2, curlLatentSize]),
+  });
   const curl = output(curlField, 'curl_field', 'curl');
   // One curl phase a guide; each strand curls with its nearest guide's (docs/model.md "Curls").
   const guideCodes = tensor(guideCurlCodes(checked.curl_seed, G, curlCode), [1, G, curlCode]);
@@ -306,6 +330,7 @@ export async function generate(
   return {
     recipe: makeRecipe({ ...checked, model_id: manifest.model_id }),
     guideUv, guideRoot, guideLow, denseUv, denseRoot, denseLow, denseHigh, strands, timings,
+    notice: modelNotice(checked, manifest),
   };
 }
 
@@ -356,6 +381,16 @@ export function nearestGuideCopy(gen: Generation): Float32Array {
 }
 
 // ---------------------------------------------------------------------- helpers
+/** A style the package lacks is the recipe's fault, as tress generate reports it. */
+function asRecipeError<T>(run: () => T): T {
+  try {
+    return run();
+  } catch (error) {
+    if (error instanceof StyleError) throw new RecipeError(error.message);
+    throw error;
+  }
+}
+
 function tensor(data: Float32Array, dims: number[]): Float32Tensor {
   return { data, dims };
 }

@@ -4,12 +4,13 @@
 import { compose } from '../hair/compose';
 import type { Recipe } from '../hair/recipe';
 import { HeadGrid } from '../hair/headGrid';
+import { StylePrior } from '../hair/styles';
 import { UVTable } from '../hair/uvtable';
 import type { Backend, BackendChoice, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
 import { loadOrt, OrtRunner } from './ortRunner';
 import { LANE_GRAPHS, StrandLanes } from './StrandLanes';
 import {
-  checkRecipeModel, generate, nearestGuideCopy, parseManifest, recompose, type Generation, type GraphRunner, type Manifest,
+  generate, modelNotice, nearestGuideCopy, parseManifest, recompose, type Generation, type GraphRunner, type Manifest,
 } from './pipeline';
 
 const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
@@ -19,6 +20,7 @@ interface Package {
   manifest: Manifest;
   uv: UVTable;
   head: HeadGrid;
+  styles: StylePrior | null;
   runner: GraphRunner;
 }
 
@@ -66,6 +68,7 @@ async function init(request: InitRequest): Promise<void> {
   if (pkg !== null) throw new Error('The generation worker is already initialised');
   const manifest = parseManifest(await (await fetchOk(new URL('manifest.json', request.models))).json());
   const files = [manifest.uv_map.file, manifest.head_grid.file, ...GENERATION_GRAPHS.map((graph) => manifest.graphs[graph].file)];
+  if (manifest.styles !== undefined) files.push(manifest.styles.file);
   const total = files.reduce((sum, file) => sum + declaredSize(manifest, file), 0);
   let loaded = 0;
   reply({ type: 'download', loaded, total });
@@ -77,6 +80,9 @@ async function init(request: InitRequest): Promise<void> {
   const bytes = new Map(files.map((file, i) => [file, downloads[i]]));
   const uv = new UVTable(downloads[0], manifest.uv_map.size);
   const head = new HeadGrid(downloads[1], manifest.head_grid);
+  const { latent, curl_latent: curlLatent } = manifest.model;
+  const styles = manifest.styles === undefined ? null
+    : new StylePrior(downloads[files.length - 1], manifest.styles, latent, curlLatent);
 
   // Threads need SharedArrayBuffer, which only a cross-origin isolated page has.
   // One core is left to the page and the browser's GPU process: on the 2-core test machine one
@@ -108,9 +114,10 @@ async function init(request: InitRequest): Promise<void> {
     await warmUp(runner, manifest);
   }
   const strandRunner: GraphRunner = backend === 'wasm' ? withLanes(runner, manifest, bytes) : runner;
-  pkg = { manifest, uv, head, runner: strandRunner };
+  pkg = { manifest, uv, head, styles, runner: strandRunner };
   const headGrid = { bytes: downloads[1].slice(), spec: manifest.head_grid };
-  reply({ type: 'ready', backend, adapter, threads, lanes: strandRunner.lanes ?? 1, modelId: manifest.model_id, headFile: manifest.head.file, headGrid },
+  reply({ type: 'ready', backend, adapter, threads, lanes: strandRunner.lanes ?? 1, modelId: manifest.model_id,
+    styles: styles === null ? [] : [...styles.names], headFile: manifest.head.file, headGrid },
     [headGrid.bytes.buffer]);
 }
 
@@ -227,10 +234,9 @@ async function serve(request: Exclude<WorkerRequest, InitRequest>): Promise<void
 
 async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest>): Promise<Generation> {
   if (request.type === 'recompose' && current !== null && sameButCurliness(current, request.recipe)) {
-    checkRecipeModel(request.recipe, p.manifest);
-    return recompose(current, request.recipe.curliness, p.head);
+    return { ...recompose(current, request.recipe.curliness, p.head), notice: modelNotice(request.recipe, p.manifest) };
   }
-  return generate(p.runner, p.manifest, p.uv, p.head, request.recipe, {
+  return generate(p.runner, p.manifest, p.uv, p.head, p.styles, request.recipe, {
     onProgress: (stage, fraction) => {
       if (request.id !== newest) throw new Superseded();
       reply({ type: 'stage', id: request.id, stage, fraction });
@@ -241,7 +247,7 @@ async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest>)
 function sameButCurliness(gen: Generation, recipe: Recipe): boolean {
   const a = gen.recipe;
   return a.seed === recipe.seed && a.strands === recipe.strands && a.curl_seed === recipe.curl_seed
-    && a.temperature === recipe.temperature && a.guides === recipe.guides;
+    && a.temperature === recipe.temperature && a.guides === recipe.guides && a.style === recipe.style;
 }
 
 function send(id: number, gen: Generation, withCopy: boolean): void {
@@ -257,6 +263,7 @@ function send(id: number, gen: Generation, withCopy: boolean): void {
   // rootUv is copied, not transferred: recompose and the copy baseline still need gen.denseUv.
   const message: Result = {
     type: 'result', id, recipe: gen.recipe, strands: gen.strands, rootUv: gen.denseUv.slice(), guides, copy, timings,
+    notice: gen.notice,
   };
   const transfer: Transferable[] = [gen.strands.buffer, message.rootUv.buffer, guides.buffer];
   if (copy !== null) transfer.push(copy.buffer);

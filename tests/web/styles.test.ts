@@ -1,0 +1,70 @@
+// The TypeScript style prior against the vectors Python wrote (tests/vectors/sampler.json
+// "styles", docs/sampler.md "Style priors"): z and curl_field's style_curl bit for bit.
+import { describe, expect, it } from 'vitest';
+import { latent } from '../../web/src/hair/sampler';
+import { StylePrior, styleLatents, type StyleSpec } from '../../web/src/hair/styles';
+import { decode, readVectors, type Encoded } from './vectors';
+
+interface StyleVectors {
+  styles: {
+    prior: { manifest: StyleSpec; rows: Encoded };
+    cases: { seed: number; style: string; temperature: number; z: Encoded; style_curl: Encoded }[];
+  };
+}
+
+const { prior: example, cases } = readVectors<StyleVectors>('sampler.json').styles;
+const [components, width] = example.rows.shape;
+const CURL = 3; // the example prior's curl_latent (Python's vectors.py)
+const LATENT = (width - 2 * CURL) / 2;
+const rows = decode(example.rows) as Float32Array;
+const prior = new StylePrior(new Uint8Array(rows.buffer, rows.byteOffset, rows.byteLength), example.manifest, LATENT, CURL);
+
+/** The prior draw e of docs/sampler.md: the float32 normals times the float32 temperature. */
+function draw(seed: number, temperature: number): Float32Array {
+  const e = latent(seed, LATENT);
+  for (let i = 0; i < e.length; i++) e[i] = Math.fround(e[i] * Math.fround(temperature));
+  return e;
+}
+
+describe('styleLatents', () => {
+  it('reads the example prior Python wrote', () => {
+    expect(components).toBe(example.manifest.components.length);
+    expect(prior.choices()).toEqual(['any', ...example.manifest.names, 'prior']);
+  });
+
+  for (const c of cases) {
+    it(`seed ${c.seed}, style ${c.style}, temperature ${c.temperature}: z and style_curl equal Python exactly`, () => {
+      const { z, styleCurl } = styleLatents(prior, c.style, c.seed, draw(c.seed, c.temperature), CURL);
+      expect(Array.from(z)).toEqual(Array.from(decode(c.z)));
+      expect(Array.from(styleCurl)).toEqual(Array.from(decode(c.style_curl)));
+    });
+  }
+
+  it('never picks a component of weight 0', () => {
+    const empty = example.manifest.components.findIndex((component) => component.weight === 0);
+    expect(empty).toBeGreaterThanOrEqual(0);
+    const { style } = example.manifest.components[empty];
+    const emptyCurl = Array.from(prior.component(empty).curlMean);
+    for (let seed = 0; seed < 200; seed++) {
+      expect(Array.from(styleLatents(prior, style, seed, draw(seed, 1), CURL).styleCurl.subarray(0, CURL))).not.toEqual(emptyCurl);
+    }
+  });
+
+  it('runs "prior" as N(0, I) with zero curls, and "any" so without a prior', () => {
+    const e = draw(5, 1);
+    for (const [p, style] of [[prior, 'prior'], [null, 'prior'], [null, 'any']] as const) {
+      const { z, styleCurl } = styleLatents(p, style, 5, e, CURL);
+      expect(z).toEqual(e);
+      expect(Array.from(styleCurl)).toEqual(new Array(2 * CURL).fill(0));
+    }
+  });
+
+  it('refuses unknown styles, naming the ones the models have', () => {
+    const e = draw(0, 1);
+    expect(() => styleLatents(prior, 'mohawk', 0, e, CURL))
+      .toThrow(`Unknown style 'mohawk'; these models have: any, ${example.manifest.names.join(', ')}, prior`);
+    expect(() => styleLatents(null, 'curly', 0, e, CURL))
+      .toThrow("Unknown style 'curly'; these models have no style prior, only 'prior'");
+    expect(() => new StylePrior(new Uint8Array(8), example.manifest, LATENT, CURL)).toThrow('expected 5 components x 22');
+  });
+});

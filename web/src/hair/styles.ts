@@ -1,0 +1,94 @@
+// Style priors: the distribution a recipe's `style` draws the guide latent z from, and the curl
+// input it gives curl_field (docs/sampler.md "Style priors"; training/tress/style_prior.py is the
+// other implementation, tests/vectors/sampler.json checks both).
+import { PCG32, picker, STREAM_STYLE } from './sampler';
+
+export const ANY = 'any';
+export const PRIOR = 'prior';
+
+/** The manifest's `styles` entry (the parts the browser reads). */
+export interface StyleSpec {
+  file: string;
+  names: string[];
+  components: { style: string; weight: number }[];
+}
+
+/** A style's error: the package has no such style. */
+export class StyleError extends Error {
+  override name = 'StyleError';
+}
+
+/** The package's style_prior.bin with its manifest entry. */
+export class StylePrior {
+  readonly names: readonly string[];
+  private readonly rows: Float32Array;
+  private readonly width: number;
+
+  /** @param bytes style_prior.bin: float32 little-endian, component after component. */
+  constructor(bytes: Uint8Array, private readonly spec: StyleSpec, readonly latent: number, readonly curlLatent: number) {
+    this.names = spec.names;
+    this.width = 2 * latent + 2 * curlLatent;
+    const expected = spec.components.length * this.width;
+    if (bytes.byteLength !== 4 * expected) {
+      throw new Error(`${spec.file}: ${bytes.byteLength / 4} float32 values, expected ${spec.components.length} components x ${this.width}`);
+    }
+    // A copy: the bytes may sit at an offset a Float32Array cannot start at.
+    this.rows = new Float32Array(bytes.slice().buffer);
+  }
+
+  /** What a recipe's style may be, in the order Python lists them. */
+  choices(): string[] {
+    return [ANY, ...this.names, PRIOR];
+  }
+
+  /** Indices of the components `style` draws from (every component for `any`), in file order. */
+  candidates(style: string): number[] {
+    const all = this.spec.components.map((_, i) => i);
+    if (style === ANY) return all;
+    if (!this.names.includes(style)) {
+      throw new StyleError(`Unknown style '${style}'; these models have: ${this.choices().join(', ')}`);
+    }
+    return all.filter((i) => this.spec.components[i].style === style);
+  }
+
+  weight(component: number): number {
+    return this.spec.components[component].weight;
+  }
+
+  /** Component c's z_mean, z_scale, curl_mean and curl_precision (views of the file). */
+  component(c: number): { zMean: Float32Array; zScale: Float32Array; curlMean: Float32Array; curlPrecision: Float32Array } {
+    const row = this.rows.subarray(c * this.width, (c + 1) * this.width);
+    const z = this.latent;
+    const k = this.curlLatent;
+    return {
+      zMean: row.subarray(0, z), zScale: row.subarray(z, 2 * z),
+      curlMean: row.subarray(2 * z, 2 * z + k), curlPrecision: row.subarray(2 * z + k, 2 * z + 2 * k),
+    };
+  }
+}
+
+/**
+ * The prior draw `e` of `seed` (normals x temperature, float32) under `style`: the guide latent z
+ * and curl_field's style_curl, 2 * curlLatent float32 (curl_mean, then curl_precision; zeros for
+ * `prior`). As Python's style_prior.latents: a package without a prior runs `any` as `prior`.
+ */
+export function styleLatents(
+  prior: StylePrior | null, style: string, seed: number, e: Float32Array, curlLatent: number,
+): { z: Float32Array; styleCurl: Float32Array } {
+  const none = new Float32Array(2 * curlLatent);
+  if (style === PRIOR || (prior === null && style === ANY)) return { z: e, styleCurl: none };
+  if (prior === null) {
+    throw new StyleError(`Unknown style '${style}'; these models have no style prior, only '${PRIOR}'`);
+  }
+  if (e.length !== prior.latent) throw new Error(`Expected a latent of ${prior.latent} values, got ${e.length}`);
+  const candidates = prior.candidates(style);
+  const pick = picker(candidates.map((c) => prior.weight(c)), 'Style', 'candidate');
+  const { zMean, zScale, curlMean, curlPrecision } = prior.component(candidates[pick(new PCG32(seed, STREAM_STYLE).uniforms(1)[0])]);
+  // Two float32 operations, each rounded once: numpy's float32 z_mean + z_scale * e.
+  const z = new Float32Array(e.length);
+  for (let i = 0; i < e.length; i++) z[i] = Math.fround(zMean[i] + Math.fround(zScale[i] * e[i]));
+  const styleCurl = new Float32Array(2 * curlLatent);
+  styleCurl.set(curlMean);
+  styleCurl.set(curlPrecision, curlLatent);
+  return { z, styleCurl };
+}
