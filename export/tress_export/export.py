@@ -55,8 +55,6 @@ def example_inputs(model: HairModel, graph: Graph, seed: int = 0) -> dict[str, t
             out[t.name] = scalp_points(uv[t.shape[1]])
         elif t.name.endswith("_low"):
             out[t.name] = torch.randn(*shape, generator=g).cumsum(-2) * 0.01
-        elif t.name == "style_curl":  # a mean and a precision (not negative)
-            out[t.name] = torch.randn(*shape, generator=g).abs() * torch.tensor([1.0, 4.0])[:, None]
         elif t.name == "dense_high":
             out[t.name] = torch.randn(*shape, generator=g) * 0.003
         else:

@@ -1,6 +1,7 @@
 """`python -m tress_export.figures`: the model card's pictures, from the shipped model package.
 
-    docs/figures/samples.png          12 prior samples (seeds 0..11), 10,000 strands each
+    docs/figures/samples.png          every style of the style prior as generated (seed 0), and
+                                      the paper's N(0, I) prior beside them, 10,000 strands each
     docs/figures/sample_guides.png    seed 3 with its 512 guides drawn over the dense hair
     docs/figures/densify_vs_copy.png  seed 3's low-pass hair: learned densification vs
                                       nearest-guide copying (the paper's Fig. 7)
@@ -31,7 +32,9 @@ DATA, CHECKPOINT = Path("data/synth450"), Path("checkpoints/small.pt")
 def main(out: str = "docs/figures") -> int:
     out = Path(out)
     package = ModelPackage()
-    samples = [(f"seed {seed}", generate(package, Recipe(seed=seed)).hairstyle()) for seed in range(12)]
+    styles = [*package.style_prior.names, "prior"] if package.style_prior else ["prior"]
+    samples = [(style if style != "prior" else "N(0, I) prior", generate(package, Recipe(seed=0, style=style)).hairstyle())
+               for style in styles]
     contact_sheet(samples, out / "samples.png", columns=6, cell=260)
 
     gen = generate(package, Recipe(seed=3))

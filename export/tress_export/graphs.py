@@ -5,8 +5,7 @@ Generation runs them in this order (docs/export.md has the contract):
     guide_field   z -> guide grid, guide context, density maps
     guide_curves  guide grid + context, guide roots -> guide features, guide low curves
     densify       guide grid, guides (uv, features), dense roots -> dense features, low curves
-    curl_field    z_curl, z, style_curl -> the hairstyle's curl g (log pitch, log radius,
-                  flatness); style_curl: a style's curl mean and precision, 0 for N(0, I)
+    curl_field    z_curl, z -> the hairstyle's curl g (log pitch, log radius, flatness)
     curl_curves   g, dense roots + low curves + features, guides' uv + curl codes -> curl coefficients
 and, for import and edit, guide_encoder. Encoding curls is a least-squares fit
 (HairModel.hairstyle_curl), in Python only.
@@ -65,8 +64,8 @@ class CurlField(nn.Module):
         super().__init__()
         self.model = model
 
-    def forward(self, z_curl, z, style_curl):
-        return self.model.curl_of(z_curl, z, style_curl)
+    def forward(self, z_curl, z):
+        return self.model.curl_of(z_curl, z)
 
 
 class CurlCurves(nn.Module):
@@ -124,7 +123,7 @@ def graphs(model: HairModel) -> list[Graph]:
               (guide_features, t("guide_low", ("B", "G", c.low_points, 3)))),
         Graph("densify", Densify, (t("grid", grid), guide_uv, guide_features, dense_uv, dense_root),
               (dense_features, t("dense_low", ("B", "N", c.low_points, 3)))),
-        Graph("curl_field", CurlField, (z_curl, z, t("style_curl", ("B", 2, c.curl_latent_size))), (curl,)),
+        Graph("curl_field", CurlField, (z_curl, z), (curl,)),
         Graph("curl_curves", CurlCurves,
               (curl, dense_uv, dense_root, t("dense_low", ("B", "N", c.low_points, 3)), dense_features,
                guide_uv, t("guide_codes", ("B", "G", CURL_CODE))),

@@ -79,6 +79,9 @@ def example_styles() -> StylePrior:
                       np.abs(f32(5, 3)))
 
 
+STYLE_CURL_SEED = 7
+
+
 def style_vectors() -> dict:
     """The style prior's draws (docs/sampler.md, Style priors) for an example prior."""
     prior = example_styles()
@@ -87,9 +90,9 @@ def style_vectors() -> dict:
         for style in prior.choices():
             for temperature in (1.0, 0.7):
                 e = sampler.latent(seed, 8) * np.float32(temperature)
-                z, style_curl = latents(prior, style, seed, e, 3)
-                cases.append({"seed": seed, "style": style, "temperature": temperature,
-                              "z": encode(z), "style_curl": encode(style_curl)})
+                z, curl = latents(prior, style, seed, e, sampler.latent(STYLE_CURL_SEED, 3, sampler.STREAM_CURL))
+                cases.append({"seed": seed, "curl_seed": STYLE_CURL_SEED, "style": style, "temperature": temperature,
+                              "z": encode(z), "curl": None if curl is None else encode(curl)})
     return {"prior": {"manifest": prior.manifest("style_prior.bin"), "rows": encode(prior.rows())},
             "cases": cases}
 
@@ -111,23 +114,20 @@ def onnx_vectors(package: ModelPackage) -> dict:
     """Each generation graph run on the inputs one small recipe gives it, and the recipe's
     composed strands."""
     recipe = Recipe(seed=11, strands=GOLDEN_STRANDS, guides=GOLDEN_GUIDES, curl_seed=5,
-                    curliness=1.3, temperature=0.85, style="curly" if package.style_prior else "prior",
+                    curliness=1.3, temperature=0.85, style="prior",  # every graph runs for N(0, I)
                     model_id=package.model_id)
     gen = generate(package, recipe)
     spec = package.manifest["model"]
-    z, style_curl = latents(package.style_prior, recipe.style, recipe.seed,
-                            sampler.latent(recipe.seed, spec["latent"]) * np.float32(recipe.temperature),
-                            spec["curl_latent"])
-    z, style_curl = z[None], style_curl[None]
-    z_curl = sampler.latent(recipe.curl_seed, package.manifest["model"]["curl_latent"],
-                            sampler.STREAM_CURL)[None]
+    z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)
+    z = sampler.latent(recipe.seed, spec["latent"])[None] * np.float32(recipe.temperature)
+    z_curl = z_curl[None]
     field = package.run("guide_field", z=z)
     guides = package.run("guide_curves", grid=field["grid"], context=field["context"],
                          guide_uv=gen.guide_uv[None], guide_root=gen.guide_root[None])
     dense = package.run("densify", grid=field["grid"], guide_uv=gen.guide_uv[None],
                         guide_features=guides["guide_features"], dense_uv=gen.dense_uv[None],
                         dense_root=gen.dense_root[None])
-    curl = package.run("curl_field", z_curl=z_curl, z=z, style_curl=style_curl)["curl"]
+    curl = package.run("curl_field", z_curl=z_curl, z=z)["curl"]
     codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, package.manifest["model"]["curl_code"])[None]
     feeds = {
         "guide_field": {"z": z},
@@ -136,7 +136,7 @@ def onnx_vectors(package: ModelPackage) -> dict:
         "densify": {"grid": field["grid"], "guide_uv": gen.guide_uv[None],
                     "guide_features": guides["guide_features"], "dense_uv": gen.dense_uv[None],
                     "dense_root": gen.dense_root[None]},
-        "curl_field": {"z_curl": z_curl, "z": z, "style_curl": style_curl},
+        "curl_field": {"z_curl": z_curl, "z": z},
         "curl_curves": {"curl": curl, "dense_uv": gen.dense_uv[None], "dense_root": gen.dense_root[None],
                         "dense_low": dense["dense_low"],
                         "dense_features": dense["dense_features"], "guide_uv": gen.guide_uv[None],

@@ -3,7 +3,6 @@ import json
 
 import numpy as np
 import pytest
-import torch
 
 from tress import sampler
 from tress.generate import Recipe, RecipeError, generate
@@ -33,57 +32,43 @@ def test_fit_finds_both_modes_of_a_two_sided_style_and_each_style_curl():
     # A cluster's spread is its own (0.1 or 0.2 here), pulled a little towards the others'.
     assert np.all(prior.z_scale[prior.style == 0] < 0.2)
     np.testing.assert_allclose(prior.curl_mean[prior.style == 1], [[1.0, 2.0, 0.5]] * 2, atol=0.1)
-    assert np.all(1 / np.sqrt(prior.curl_precision) < 0.2)
+    assert np.all(prior.curl_scale < 0.2)
     with pytest.raises(ValueError, match="'curly' has 3 hairstyles"):
         fit(mu[:23], style[:23], curl[:23], ("side_part", "curly"), components=2)
 
 
 def test_latents_follow_the_specification_and_name_what_is_missing():
     prior = example_styles()
-    e = sampler.latent(5, 8)
-    z, style_curl = latents(prior, "bob", 5, e, 3)
+    e, zc = sampler.latent(5, 8), sampler.latent(9, 3, sampler.STREAM_CURL)
+    z, g = latents(prior, "bob", 5, e, zc)
     c = [0, 1][sampler.style_component(prior.weight[[0, 1]], 5)]
     np.testing.assert_array_equal(z, prior.z_mean[c] + prior.z_scale[c] * e)
-    np.testing.assert_array_equal(style_curl, [prior.curl_mean[c], prior.curl_precision[c]])
-    z, style_curl = latents(prior, "prior", 5, e, 3)
-    assert z is e and not style_curl.any()
-    # The weight-0 component of "wavy" is never drawn, over many seeds.
-    assert {tuple(latents(prior, "wavy", s, e, 3)[1][0]) for s in range(200)} == {tuple(prior.curl_mean[4])}
-    drawn = {int(np.flatnonzero((prior.curl_mean == latents(prior, "any", s, e, 3)[1][0]).all(1))[0])
-             for s in range(200)}
-    assert drawn == {0, 1, 2, 4}
+    np.testing.assert_array_equal(g, prior.curl_mean[c] + prior.curl_scale[c] * zc)
+    z, g = latents(prior, "prior", 5, e, zc)
+    assert z is e and g is None
+    # The weight-0 component of "wavy" is never drawn, over many seeds; "any" reaches the others.
+    component = lambda style, s: int(np.flatnonzero(  # noqa: E731
+        (prior.z_mean == latents(prior, style, s, np.zeros(8, np.float32), zc)[0]).all(1))[0])
+    assert {component("wavy", s) for s in range(200)} == {4}
+    assert {component("any", s) for s in range(200)} == {0, 1, 2, 4}
     with pytest.raises(StyleError, match="Unknown style 'coily'; these models have: any, bob, curly, wavy, prior"):
-        latents(prior, "coily", 5, e, 3)
-    assert latents(None, "any", 5, e, 3)[0] is e
+        latents(prior, "coily", 5, e, zc)
+    assert latents(None, "any", 5, e, zc) == (e, None)
     with pytest.raises(StyleError, match="no style prior"):
-        latents(None, "bob", 5, e, 3)
+        latents(None, "bob", 5, e, zc)
 
 
 def test_the_package_file_round_trips(tmp_path):
     prior = example_styles()
     prior.rows().astype("<f4").tofile(tmp_path / "style_prior.bin")
     back = StylePrior.read(tmp_path / "style_prior.bin", prior.manifest("style_prior.bin"), 8, 3)
-    for key in ("style", "weight", "z_mean", "z_scale", "curl_mean", "curl_precision"):
+    for key in ("style", "weight", "z_mean", "z_scale", "curl_mean", "curl_scale"):
         np.testing.assert_array_equal(getattr(back, key), getattr(prior, key))
     assert back.names == prior.names
     state = StylePrior.from_state(json.loads(json.dumps(prior.state())))
     np.testing.assert_array_equal(state.z_scale, prior.z_scale)
     with pytest.raises(ValueError, match="expected 5 components x 24"):
         StylePrior.read(tmp_path / "style_prior.bin", prior.manifest("style_prior.bin"), 9, 3)
-
-
-def test_a_style_curl_of_zero_precision_is_the_plain_curl_prior():
-    from tress.models.config import ModelConfig
-    from tress.models.curl_vae import CurlVAE
-
-    torch.manual_seed(0)
-    curls = CurlVAE(ModelConfig())
-    z, z_curl = torch.randn(4, ModelConfig().latent), torch.randn(4, 3)
-    plain = curls.curl_of(z_curl, z)
-    torch.testing.assert_close(curls.curl_of(z_curl, z, torch.zeros(4, 2, 3)), plain)
-    # A sharp style curl wins over p(g | z).
-    sharp = torch.stack([torch.full((4, 3), 2.0), torch.full((4, 3), 1e8)], 1)
-    torch.testing.assert_close(curls.curl_of(z_curl, z, sharp), torch.full((4, 3), 2.0), atol=1e-3, rtol=0)
 
 
 def test_recipes_carry_a_style_and_read_version_1_as_the_paper_prior():

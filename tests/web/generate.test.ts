@@ -136,7 +136,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
       for (const [name, entry] of Object.entries(inputs)) {
         expect(fed[graph][name].dims, `${graph}.${name}`).toEqual(entry.shape);
         // Latents exactly (docs/sampler.md); model outputs within the vectors' tolerance.
-        if (name === 'z' || name === 'z_curl' || name === 'style_curl') {
+        if (name === 'z' || name === 'z_curl') {
           expect(sameBits(fed[graph][name].data as Float32Array, f32(entry)), `${graph}.${name}`).toBe(true);
         } else {
           expect(maxAbsDiff(fed[graph][name].data, f32(entry)), `${graph}.${name}`).toBeLessThanOrEqual(golden.tolerance);
@@ -230,7 +230,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
     expect(linked.notice).toBe('');
     await expect(generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, style: 'mohawk' })))
       .rejects.toThrow(new RecipeError(`Unknown style 'mohawk'; these models have: any, ${manifest.styles?.names.join(', ')}, prior`));
-    await expect(generate(runner, manifest, table, headGrid, null, goldenRecipe))
+    await expect(generate(runner, manifest, table, headGrid, null, makeRecipe({ ...goldenRecipe, style: 'curly' })))
       .rejects.toThrow("Unknown style 'curly'; these models have no style prior, only 'prior'");
     const fewer = { ...goldenRecipe, guides: manifest.model.min_guides - 1 } as Recipe;
     await expect(generate(runner, manifest, table, headGrid, styles, fewer)).rejects.toThrow('guides must be');

@@ -1,14 +1,14 @@
 // The TypeScript style prior against the vectors Python wrote (tests/vectors/sampler.json
-// "styles", docs/sampler.md "Style priors"): z and curl_field's style_curl bit for bit.
+// "styles", docs/sampler.md "Style priors"): z and the style's curl g bit for bit.
 import { describe, expect, it } from 'vitest';
-import { latent } from '../../web/src/hair/sampler';
+import { latent, STREAM_CURL } from '../../web/src/hair/sampler';
 import { StylePrior, styleLatents, type StyleSpec } from '../../web/src/hair/styles';
 import { decode, readVectors, type Encoded } from './vectors';
 
 interface StyleVectors {
   styles: {
     prior: { manifest: StyleSpec; rows: Encoded };
-    cases: { seed: number; style: string; temperature: number; z: Encoded; style_curl: Encoded }[];
+    cases: { seed: number; curl_seed: number; style: string; temperature: number; z: Encoded; curl: Encoded | null }[];
   };
 }
 
@@ -33,10 +33,10 @@ describe('styleLatents', () => {
   });
 
   for (const c of cases) {
-    it(`seed ${c.seed}, style ${c.style}, temperature ${c.temperature}: z and style_curl equal Python exactly`, () => {
-      const { z, styleCurl } = styleLatents(prior, c.style, c.seed, draw(c.seed, c.temperature), CURL);
+    it(`seed ${c.seed}, style ${c.style}, temperature ${c.temperature}: z and the curl equal Python exactly`, () => {
+      const { z, curl } = styleLatents(prior, c.style, c.seed, draw(c.seed, c.temperature), latent(c.curl_seed, CURL, STREAM_CURL));
       expect(Array.from(z)).toEqual(Array.from(decode(c.z)));
-      expect(Array.from(styleCurl)).toEqual(Array.from(decode(c.style_curl)));
+      expect(curl === null ? null : Array.from(curl)).toEqual(c.curl === null ? null : Array.from(decode(c.curl)));
     });
   }
 
@@ -46,24 +46,24 @@ describe('styleLatents', () => {
     const { style } = example.manifest.components[empty];
     const emptyCurl = Array.from(prior.component(empty).curlMean);
     for (let seed = 0; seed < 200; seed++) {
-      expect(Array.from(styleLatents(prior, style, seed, draw(seed, 1), CURL).styleCurl.subarray(0, CURL))).not.toEqual(emptyCurl);
+      expect(Array.from(styleLatents(prior, style, seed, draw(seed, 1), new Float32Array(CURL)).curl ?? [])).not.toEqual(emptyCurl);
     }
   });
 
-  it('runs "prior" as N(0, I) with zero curls, and "any" so without a prior', () => {
+  it('runs "prior" as N(0, I) with the curl left to p(g | z), and "any" so without a prior', () => {
     const e = draw(5, 1);
     for (const [p, style] of [[prior, 'prior'], [null, 'prior'], [null, 'any']] as const) {
-      const { z, styleCurl } = styleLatents(p, style, 5, e, CURL);
+      const { z, curl } = styleLatents(p, style, 5, e, new Float32Array(CURL));
       expect(z).toEqual(e);
-      expect(Array.from(styleCurl)).toEqual(new Array(2 * CURL).fill(0));
+      expect(curl).toBeNull();
     }
   });
 
   it('refuses unknown styles, naming the ones the models have', () => {
     const e = draw(0, 1);
-    expect(() => styleLatents(prior, 'mohawk', 0, e, CURL))
+    expect(() => styleLatents(prior, 'mohawk', 0, e, new Float32Array(CURL)))
       .toThrow(`Unknown style 'mohawk'; these models have: any, ${example.manifest.names.join(', ')}, prior`);
-    expect(() => styleLatents(null, 'curly', 0, e, CURL))
+    expect(() => styleLatents(null, 'curly', 0, e, new Float32Array(CURL)))
       .toThrow("Unknown style 'curly'; these models have no style prior, only 'prior'");
     expect(() => new StylePrior(new Uint8Array(8), example.manifest, LATENT, CURL)).toThrow('expected 5 components x 22');
   });

@@ -214,6 +214,7 @@ def _train(args):
 
 def _eval(args):
     from tress.evaluate import EvalConfig, evaluate, markdown, write_reports
+    from tress.style_prior import StylePrior
     from tress.train import load_model
 
     cfg = EvalConfig(guides=args.guides, dense=args.dense, sample_strands=args.sample_strands,
@@ -222,8 +223,9 @@ def _eval(args):
     for path in [args.checkpoint, *([args.baseline] if args.baseline else [])]:
         model, ckpt = load_model(path)
         name = ckpt["train"]["config"] if ckpt["train"]["config"] not in reports else str(path)
+        styles = StylePrior.from_state(ckpt["style_prior"]) if "style_prior" in ckpt else None
         reports[name] = {"checkpoint": str(path), "step": ckpt["step"],
-                         **evaluate(model, args.data, cfg)}
+                         **evaluate(model, args.data, cfg, styles)}
     json_path, md_path = write_reports(reports, args.out or Path(args.checkpoint).parent)
     return reports, f"{markdown(reports)}\nwrote {json_path} and {md_path}"
 

@@ -23,6 +23,12 @@ reported x 1e-4 m^2 as in the paper.
   curls of the samples against the test hairstyles': how alike neighbouring strands curl (a clump
   shares its phase) and how many hairstyles are curly (the median strand's share of energy in the
   curl band above 0.3).
+- Styles (with a style prior, tress.style_prior): `style_samples` draws of every style, each
+  recognised as the style of its nearest training hairstyle (RECOGNISER: log chamfer of low-pass
+  curves plus the curl-band share, which tells wavy from straight hair of the same shape; it
+  recognises 44 of the 44 held-out val and test hairstyles), the share recognised as the style
+  asked for; how many of the styles `any` reaches in 4 x 11 draws; and the generation figures
+  above with z from `any` beside those from N(0, I).
 """
 from __future__ import annotations
 
@@ -51,6 +57,7 @@ class EvalConfig:
     samples: int = 0  # prior samples; 0: as many as test hairstyles
     temperature: float = 1.0  # z ~ N(0, T^2 I)
     seed: int = 0
+    style_samples: int = 10  # draws of each style for the recognition figures
 
 
 def world(root: torch.Tensor, low: torch.Tensor) -> np.ndarray:
@@ -183,11 +190,102 @@ def plausibility(gen, strands: np.ndarray) -> dict[str, float]:
     field = lambda strands: CANONICAL_HEAD.field(strands[:, 1:].reshape(-1, 3).astype(np.float64))  # noqa: E731
     inside, inside_raw = field(kept), field(raw)
     off = ~canonical_scalp().is_scalp(gen.dense_uv.reshape(-1, 2).double().numpy())
-    return {"inside_head": float((inside < 0).mean()), "inside_head_1mm": float((inside < -1e-3).mean()),
+    return {"face_crossing": float(np.mean([face_crossing(s) for s in strands])),
+            "inside_head": float((inside < 0).mean()), "inside_head_1mm": float((inside < -1e-3).mean()),
             "inside_head_raw": float((inside_raw < 0).mean()), "roots_off_scalp": float(off.mean())}
 
 
-def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig()) -> dict:
+RECOGNISER_STRANDS = 256  # strands a hairstyle in the recogniser's chamfers
+RECOGNISER_CURL = 5.0  # weight of |sqrt share - sqrt share'| beside the log chamfer
+
+
+class Recogniser:
+    """The style of a hairstyle: that of the nearest training hairstyle (module docstring)."""
+
+    def __init__(self, data, seed: int = 0) -> None:
+        from tress.spectral import compose
+
+        train = HairDataset(data, "train", augment=False)
+        rng = np.random.default_rng([seed, 5])
+        self.styles, self.low, self.share, self.face, style = train.styles, [], [], [], []
+        for i in range(len(train)):
+            shard = train.shard(i)
+            style.append(train.styles.index(shard.style))
+            pick = rng.choice(len(shard), RECOGNISER_STRANDS, replace=False)
+            low = shard.low[pick].astype(np.float32)
+            self.low.append((shard.root[pick][:, None] + low).astype(np.float64))
+            strands = compose(shard.root[pick], low, shard.high[pick].astype(np.float32))
+            self.share.append(curl_share(strands))
+            self.face.append(face_crossing(strands))  # the data's, to compare samples with
+        self.share, self.style, self.face = np.sqrt(self.share), np.array(style), np.array(self.face)
+
+    def __call__(self, gen) -> list[str]:
+        """The style names of a batch of Generated hairstyles."""
+        strands = composed(gen)
+        low = world(gen.dense_root, gen.dense_low).reshape(len(strands), -1, 16, 3)
+        out = []
+        for i in range(len(strands)):
+            d = np.array([chamfer_sum(low[i, :RECOGNISER_STRANDS], ref) for ref in self.low])
+            score = np.log(d) + RECOGNISER_CURL * np.abs(np.sqrt(curl_share(strands[i])) - self.share)
+            out.append(self.styles[self.style[score.argmin()]])
+        return out
+
+
+# In front of the face, below the hairline: the canonical head's face between the temples, from
+# above the brows to the chin (docs/head.md: hairline y 1.80, brows 1.74, chin 1.62; the brow
+# ridge's front z 0.112, the cheeks' about 0.07), the place hair hangs over the eyes.
+FACE_BOX = ((-0.061, 1.62, 0.07), (0.059, 1.78, 0.25))  # (x, y, z) low and high corners, metres
+
+
+def face_crossing(strands: np.ndarray) -> float:
+    """Share of (N, P, 3) strands with a point in front of the face (FACE_BOX)."""
+    lo, hi = (np.array(c) for c in FACE_BOX)
+    return float(((strands > lo) & (strands < hi)).all(-1).any(-1).mean())
+
+
+def chamfer_sum(a: np.ndarray, b: np.ndarray) -> float:
+    d = pairwise_distance(a, b)
+    return float(d.min(1).mean() + d.min(0).mean())
+
+
+@torch.no_grad()
+def style_samples(model: HairModel, prior, style: str, count: int, cfg: EvalConfig, g: torch.Generator):
+    """`count` hairstyles of a style ("any": of a style drawn per hairstyle) from a StylePrior."""
+    candidates = prior.candidates(style)
+    weights = torch.from_numpy(prior.weight[candidates])
+    c = candidates[torch.multinomial(weights, count, replacement=True, generator=g).numpy()]
+    t = lambda a: torch.from_numpy(np.ascontiguousarray(a[c]))  # noqa: E731
+    z = t(prior.z_mean) + t(prior.z_scale) * torch.randn(count, model.cfg.latent, generator=g) * cfg.temperature
+    curl = t(prior.curl_mean) + t(prior.curl_scale) * torch.randn(count, prior.curl_mean.shape[1], generator=g)
+    return generate(model, z, cfg.guides, cfg.sample_strands, g, curl=curl)
+
+
+def style_report(model: HairModel, prior, data, cfg: EvalConfig, references: list[np.ndarray]) -> dict:
+    """Recognition of every style's samples, the styles `any` reaches, and the generation
+    figures of `any`."""
+    recognise = Recogniser(data, cfg.seed)
+    g = torch.Generator().manual_seed(cfg.seed + 1)
+    recognised = {}
+    for k, style in enumerate(prior.names):
+        gen = style_samples(model, prior, style, cfg.style_samples, cfg, g)
+        names = recognise(gen)
+        face = float(np.mean([face_crossing(s) for s in composed(gen)]))
+        recognised[style] = {"recognised": names.count(style) / len(names), "as": names,
+                             "face_crossing": face,
+                             "face_crossing_data": float(recognise.face[recognise.style == k].mean())}
+    count = len(references)
+    gen = style_samples(model, prior, "any", max(count, 4 * len(prior.names)), cfg, g)
+    reached = recognise(gen)
+    samples = list(world(gen.dense_root, gen.dense_low).reshape(len(reached), -1, 16, 3))[:count]
+    return {"recognition": recognised,
+            "recognised_min": min(r["recognised"] for r in recognised.values()),
+            "face_crossing": float(np.mean([face_crossing(s) for s in composed(gen)])),
+            "face_crossing_data": float(recognise.face.mean()),
+            "any_styles_reached": len(set(reached)), "any_draws": len(reached),
+            "any": generation_scores(set_distances(samples + references), count)}
+
+
+def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig(), styles=None) -> dict:
     """Every figure of the module docstring for one model on the test split of `data`."""
     model.eval()
     test = HairDataset(data, "test", n_guides=cfg.guides, n_dense=cfg.dense, augment=False,
@@ -209,6 +307,8 @@ def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig()) -> dict:
     report["generation"] = {"samples": count,
                             **generation_scores(set_distances(samples + references), count),
                             **plausibility(gen, strands), **curl_statistics(gen, strands, test, cfg, rng)}
+    if styles is not None:
+        report["styles"] = style_report(model, styles, data, cfg, references)
     return report
 
 
@@ -259,6 +359,14 @@ TABLE_ROWS = (  # (section, key, label)
     ("generation", "clump_similarity_data", "... in the test hairstyles"),
     ("generation", "curly_share", f"Generation: share of curly samples (curl band > {CURLY_SHARE})"),
     ("generation", "curly_share_data", "... of curly test hairstyles"),
+    ("styles", "recognised_min", "Styles: least share of a style's samples recognised as it"),
+    ("styles", "any_styles_reached", "Styles: styles among 44 draws of any"),
+    ("generation", "face_crossing", "Generation, N(0, I): strands in front of the face"),
+    ("styles", "face_crossing", "Styles, any: strands in front of the face"),
+    ("styles", "face_crossing_data", "... in the training hairstyles"),
+    ("styles_any", "mmd", "Styles, any: MMD-CD (x1e-4)"),
+    ("styles_any", "cov", "Styles, any: COV"),
+    ("styles_any", "one_nna", "Styles, any: 1-NNA (0.5 ideal)"),
 )
 
 
@@ -269,7 +377,8 @@ def markdown(reports: dict[str, dict]) -> str:
     for section, key, label in TABLE_ROWS:
         cells = []
         for name in names:
-            value = reports[name].get(section, {}).get(key)
+            value = (reports[name].get("styles", {}).get("any", {}) if section == "styles_any"
+                     else reports[name].get(section, {})).get(key)
             value = value["mean"] if isinstance(value, dict) else value
             cells.append("" if value is None else f"{value:.4g}")
         lines.append(f"| {label} | " + " | ".join(cells) + " |")

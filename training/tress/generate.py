@@ -6,7 +6,7 @@ The path of docs/generation.md, the one the browser runs:
             maps, grid, context
          -> guide roots (stream 2, guide map) -> UV table -> guide_curves
          -> dense roots (stream 3, dense map) -> UV table -> densify      (in chunks)
-         -> z_curl (curl seed, stream 4), the style's curl -> curl_field -> curl
+         -> z_curl (curl seed, stream 4) -> curl_field -> curl (a style's: from its curls)
          -> guide curl codes (curl seed, stream 5), curl -> curl_curves    (in chunks)
          -> compose(curliness)                                             (in chunks)
          -> keep-out (head grid) -> 100-point polylines
@@ -195,10 +195,10 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
         timings[stage] = timings.get(stage, 0.0) + now - clock
         clock = now
 
+    z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)
     try:
-        z, style_curl = latents(package.style_prior, recipe.style, recipe.seed,
-                                sampler.latent(recipe.seed, spec["latent"]) * np.float32(recipe.temperature),
-                                spec["curl_latent"])
+        z, curl = latents(package.style_prior, recipe.style, recipe.seed,
+                          sampler.latent(recipe.seed, spec["latent"]) * np.float32(recipe.temperature), z_curl)
     except ValueError as exc:
         raise RecipeError(str(exc)) from None
     z = z[None]
@@ -215,8 +215,7 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
                          guide_uv=guide_uv[None], guide_root=guide_root[None])
     lap("guide_curves")
 
-    z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)[None]
-    curl = package.run("curl_field", z_curl=z_curl, z=z, style_curl=style_curl[None])["curl"]
+    curl = package.run("curl_field", z_curl=z_curl[None], z=z)["curl"] if curl is None else curl[None]
     codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, spec["curl_code"])[None]
     lap("curl_field")
     parts = _parts(recipe.strands, package.workers)

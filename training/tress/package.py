@@ -19,7 +19,7 @@ MANIFEST = "manifest.json"
 FORMAT = "tress-models"
 VERSION = 4  # 2: head_grid.bin, the head the keep-out stage pushes strands out of; 3: curls as
 #   helices (curl_field gives the curl g, curl_curves takes the guides' curl codes), no curl_encoder;
-#   4: style priors (styles, style_prior.bin; curl_field takes style_curl)
+#   4: style priors (styles, style_prior.bin)
 MODEL_CARD = "docs/model-card.md"
 
 

@@ -9,10 +9,9 @@ between styles. A style prior is that region, per style, fitted after training:
   either-side styles are two modes, a single Gaussian would average the two sides into a centre
   parting), each cluster a diagonal Gaussian of its means (its own spread, shrunk towards the
   mean spread of all clusters for the few hairstyles a cluster holds);
-- curls: the style's fitted hairstyle curls g (HairModel.hairstyle_curl) as a diagonal Gaussian,
-  combined with the curl prior p(g | z) as a product of experts in curl_field (precision-
-  weighted), so a straight style keeps its curls small and a wavy one waves although its low
-  band (all z sees) looks straight.
+- curls: the style's fitted hairstyle curls g (HairModel.hairstyle_curl) as a diagonal Gaussian
+  that g is drawn from in place of p(g | z), so a straight style keeps its curls small and a
+  wavy one waves although its low band (all z sees) looks straight.
 
 `any` draws every style equally often; `prior` is the paper's N(0, I).
 """
@@ -44,7 +43,7 @@ class StylePrior:
     z_mean: np.ndarray  # (C, Z) float32
     z_scale: np.ndarray  # (C, Z) float32
     curl_mean: np.ndarray  # (C, K) float32: the style's curl g, mean
-    curl_precision: np.ndarray  # (C, K) float32: 1 / variance
+    curl_scale: np.ndarray  # (C, K) float32: and standard deviation
 
     def choices(self) -> list[str]:
         return [ANY, *self.names, PRIOR]
@@ -57,9 +56,9 @@ class StylePrior:
             raise StyleError(f"Unknown style {style!r}; these models have: {', '.join(self.choices())}")
         return np.flatnonzero(self.style == self.names.index(style))
 
-    # -- the package file: component after component, z_mean, z_scale, curl_mean, curl_precision
+    # -- the package file: component after component, z_mean, z_scale, curl_mean, curl_scale
     def rows(self) -> np.ndarray:
-        return np.concatenate([self.z_mean, self.z_scale, self.curl_mean, self.curl_precision], 1)
+        return np.concatenate([self.z_mean, self.z_scale, self.curl_mean, self.curl_scale], 1)
 
     def manifest(self, file: str) -> dict:
         z, k = self.z_mean.shape[1], self.curl_mean.shape[1]
@@ -67,7 +66,7 @@ class StylePrior:
                 "components": [{"style": self.names[s], "weight": float(w)}
                                for s, w in zip(self.style, self.weight)],
                 "layout": f"component after component: z_mean ({z}), z_scale ({z}), curl_mean ({k}), "
-                          f"curl_precision ({k}); little-endian",
+                          f"curl_scale ({k}); little-endian",
                 "sampling": "docs/sampler.md, Style priors"}
 
     @classmethod
@@ -87,27 +86,28 @@ class StylePrior:
     # -- the checkpoint entry (tress fit-styles writes it, tress export reads it)
     def state(self) -> dict:
         return {"names": list(self.names), "style": self.style.tolist(), "weight": self.weight.tolist(),
-                **{k: getattr(self, k).tolist() for k in ("z_mean", "z_scale", "curl_mean", "curl_precision")}}
+                **{k: getattr(self, k).tolist() for k in ("z_mean", "z_scale", "curl_mean", "curl_scale")}}
 
     @classmethod
     def from_state(cls, state: dict) -> StylePrior:
         return cls(tuple(state["names"]), np.array(state["style"]), np.array(state["weight"], np.float64),
-                   *(np.array(state[k], np.float32) for k in ("z_mean", "z_scale", "curl_mean", "curl_precision")))
+                   *(np.array(state[k], np.float32) for k in ("z_mean", "z_scale", "curl_mean", "curl_scale")))
 
 
 def latents(prior: StylePrior | None, style: str, seed: int, z: np.ndarray,
-            curl_latent: int) -> tuple[np.ndarray, np.ndarray]:
-    """The (Z,) float32 prior draw z of `seed` (normals x temperature) under `style`: the
-    guide latent and the (2, K) style_curl input of curl_field (docs/sampler.md)."""
-    none = np.zeros((2, curl_latent), np.float32)
+            z_curl: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+    """The guide latent and the hairstyle's curl g of a hairstyle seed under `style`, from the
+    (Z,) float32 prior draw z (normals x temperature) and the (K,) curl latent z_curl
+    (docs/sampler.md): g is None for `prior`, whose curl comes from p(g | z) (curl_field)."""
     if style == PRIOR or (prior is None and style == ANY):
-        return z, none
+        return z, None
     if prior is None:
         raise StyleError(f"Unknown style {style!r}; these models have no style prior, only {PRIOR!r}")
     candidates = prior.candidates(style)
     c = candidates[sampler.style_component(prior.weight[candidates], seed)]
-    z = (prior.z_mean[c] + prior.z_scale[c] * z).astype(np.float32)  # float32 ops, one rounding each
-    return z, np.stack([prior.curl_mean[c], prior.curl_precision[c]])
+    # float32 operations, one rounding each, as the browser does them
+    return (prior.z_mean[c] + prior.z_scale[c] * z).astype(np.float32), \
+        (prior.curl_mean[c] + prior.curl_scale[c] * z_curl).astype(np.float32)
 
 
 def fit(mu: np.ndarray, style: np.ndarray, curl: np.ndarray, names, components: int = 2,
@@ -135,7 +135,7 @@ def fit(mu: np.ndarray, style: np.ndarray, curl: np.ndarray, names, components: 
         np.stack([mu[m].mean(0) for _, m in clusters]).astype(np.float32),
         np.maximum(np.stack(z_scale), MIN_SCALE).astype(np.float32),
         np.stack([curl[style == s].mean(0) for s, _ in clusters]).astype(np.float32),
-        np.stack([curl_scale[s] ** -2.0 for s, _ in clusters]).astype(np.float32))
+        np.stack([curl_scale[s] for s, _ in clusters]).astype(np.float32))
 
 
 def fit_model(model, data, *, guides: int = 512, components: int = 2, dense: int = 2048) -> StylePrior:

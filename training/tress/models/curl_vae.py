@@ -96,16 +96,10 @@ class CurlVAE(nn.Module):
         mu, logvar = self.prior_of(z)
         return (g - mu) * torch.exp(-0.5 * logvar)
 
-    def curl_of(self, z_curl: torch.Tensor, z: torch.Tensor, style: torch.Tensor | None = None) -> torch.Tensor:
-        """(B, 3) z_curl ~ N(0, I) and (B, Z) guide latent -> g = mu + sigma z_curl; with a
-        (B, 2, 3) style (mean, precision; tress.style_prior), g is drawn from the product of
-        p(g | z) and N(mean, 1 / precision) instead: precision 0 leaves p(g | z)."""
+    def curl_of(self, z_curl: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        """(B, 3) z_curl ~ N(0, I) and (B, Z) guide latent -> g = mu + sigma z_curl."""
         mu, logvar = self.prior_of(z)
-        if style is None:
-            return mu + torch.exp(0.5 * logvar) * z_curl
-        precision = torch.exp(-logvar)
-        total = precision + style[:, 1]
-        return (mu * precision + style[:, 0] * style[:, 1]) / total + z_curl / torch.sqrt(total)
+        return mu + torch.exp(0.5 * logvar) * z_curl
 
     # -- the strands
     def turns(self, g: torch.Tensor, low: torch.Tensor, factor: torch.Tensor | None = None) -> torch.Tensor:

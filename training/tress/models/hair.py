@@ -109,10 +109,9 @@ class HairModel(nn.Module):
         units) -> the hairstyle's curl g (B, 3), its posterior."""
         return self.curls.hairstyle_curl(dense_low, dense_root, dense_high)
 
-    def curl_of(self, z_curl: torch.Tensor, z: torch.Tensor, style: torch.Tensor | None = None) -> torch.Tensor:
-        """(B, 3) z_curl and (B, Z) guide latent -> the hairstyle's curl g under p(g | z), or
-        under its product with a style's (B, 2, 3) curl Gaussian (CurlVAE.curl_of)."""
-        return self.curls.curl_of(z_curl, z, style)
+    def curl_of(self, z_curl: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
+        """(B, 3) z_curl and (B, Z) guide latent -> the hairstyle's curl g under p(g | z)."""
+        return self.curls.curl_of(z_curl, z)
 
     def curl_curves(self, g: torch.Tensor, dense_uv: torch.Tensor, dense_root: torch.Tensor,
                     dense_low: torch.Tensor, dense_features: torch.Tensor, guide_uv: torch.Tensor,

@@ -90,11 +90,12 @@ def root_weights(density: torch.Tensor) -> torch.Tensor:
 def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
              generator: torch.Generator | None = None, *, z_curl: torch.Tensor | None = None,
              codes: torch.Tensor | None = None, guide_uniform: torch.Tensor | None = None, dense_uniform: torch.Tensor | None = None,
-             scalp=None) -> Generated:
+             curl: torch.Tensor | None = None, scalp=None) -> Generated:
     """Hairstyles from (B, Z) guide latents (z ~ N(0, I) for new ones).
 
     guide_uniform (B, n_guides, 3), dense_uniform (B, n_dense, 3), z_curl (B, 3) and codes
-    (B, n_guides, 2) replace the generator's draws where given.
+    (B, n_guides, 2) replace the generator's draws where given; curl (B, 3), the hairstyle's curl g
+    drawn elsewhere (a style's, tress.style_prior), replaces p(g | z z_curl).
     """
     field, density = model.decode(z)
     probs = root_weights(density)  # (B, 2, H, W)
@@ -110,7 +111,9 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
     if codes is None:
         codes = torch.randn(z.shape[0], n_guides, CURL_CODE, generator=generator, device=z.device)
     dense_low = model.curves(dense_features)
-    dense_high = model.curl_curves(model.curl_of(z_curl, z), dense_uv, dense_root, dense_low,
+    if curl is None:
+        curl = model.curl_of(z_curl, z)
+    dense_high = model.curl_curves(curl, dense_uv, dense_root, dense_low,
                                    dense_features, guide_uv, codes)
     return Generated(guide_uv, guide_root, model.curves(guide_features), dense_uv, dense_root,
                      dense_low, dense_high)

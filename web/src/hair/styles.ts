@@ -55,40 +55,37 @@ export class StylePrior {
     return this.spec.components[component].weight;
   }
 
-  /** Component c's z_mean, z_scale, curl_mean and curl_precision (views of the file). */
-  component(c: number): { zMean: Float32Array; zScale: Float32Array; curlMean: Float32Array; curlPrecision: Float32Array } {
+  /** Component c's z_mean, z_scale, curl_mean and curl_scale (views of the file). */
+  component(c: number): { zMean: Float32Array; zScale: Float32Array; curlMean: Float32Array; curlScale: Float32Array } {
     const row = this.rows.subarray(c * this.width, (c + 1) * this.width);
     const z = this.latent;
     const k = this.curlLatent;
     return {
       zMean: row.subarray(0, z), zScale: row.subarray(z, 2 * z),
-      curlMean: row.subarray(2 * z, 2 * z + k), curlPrecision: row.subarray(2 * z + k, 2 * z + 2 * k),
+      curlMean: row.subarray(2 * z, 2 * z + k), curlScale: row.subarray(2 * z + k, 2 * z + 2 * k),
     };
   }
 }
 
 /**
- * The prior draw `e` of `seed` (normals x temperature, float32) under `style`: the guide latent z
- * and curl_field's style_curl, 2 * curlLatent float32 (curl_mean, then curl_precision; zeros for
- * `prior`). As Python's style_prior.latents: a package without a prior runs `any` as `prior`.
+ * The guide latent z and the hairstyle's curl g of `seed` under `style`, from the prior draw `e`
+ * (normals x temperature, float32) and the curl latent `zCurl`; g is null for `prior`, whose curl
+ * comes from p(g | z) (curl_field). As Python's style_prior.latents: a package without a prior
+ * runs `any` as `prior`.
  */
 export function styleLatents(
-  prior: StylePrior | null, style: string, seed: number, e: Float32Array, curlLatent: number,
-): { z: Float32Array; styleCurl: Float32Array } {
-  const none = new Float32Array(2 * curlLatent);
-  if (style === PRIOR || (prior === null && style === ANY)) return { z: e, styleCurl: none };
+  prior: StylePrior | null, style: string, seed: number, e: Float32Array, zCurl: Float32Array,
+): { z: Float32Array; curl: Float32Array | null } {
+  if (style === PRIOR || (prior === null && style === ANY)) return { z: e, curl: null };
   if (prior === null) {
     throw new StyleError(`Unknown style '${style}'; these models have no style prior, only '${PRIOR}'`);
   }
   if (e.length !== prior.latent) throw new Error(`Expected a latent of ${prior.latent} values, got ${e.length}`);
   const candidates = prior.candidates(style);
   const pick = picker(candidates.map((c) => prior.weight(c)), 'Style', 'candidate');
-  const { zMean, zScale, curlMean, curlPrecision } = prior.component(candidates[pick(new PCG32(seed, STREAM_STYLE).uniforms(1)[0])]);
-  // Two float32 operations, each rounded once: numpy's float32 z_mean + z_scale * e.
-  const z = new Float32Array(e.length);
-  for (let i = 0; i < e.length; i++) z[i] = Math.fround(zMean[i] + Math.fround(zScale[i] * e[i]));
-  const styleCurl = new Float32Array(2 * curlLatent);
-  styleCurl.set(curlMean);
-  styleCurl.set(curlPrecision, curlLatent);
-  return { z, styleCurl };
+  const { zMean, zScale, curlMean, curlScale } = prior.component(candidates[pick(new PCG32(seed, STREAM_STYLE).uniforms(1)[0])]);
+  // Two float32 operations, each rounded once: numpy's float32 mean + scale * draw.
+  const affine = (mean: Float32Array, scale: Float32Array, x: Float32Array): Float32Array =>
+    Float32Array.from(x, (value, i) => Math.fround(mean[i] + Math.fround(scale[i] * value)));
+  return { z: affine(zMean, zScale, e), curl: affine(curlMean, curlScale, zCurl) };
 }

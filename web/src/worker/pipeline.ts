@@ -255,7 +255,8 @@ export async function generate(
   const e = latent(checked.seed, latentSize);
   const temperature = Math.fround(checked.temperature);
   for (let i = 0; i < e.length; i++) e[i] = Math.fround(e[i] * temperature);
-  const { z, styleCurl } = asRecipeError(() => styleLatents(styles, checked.style, checked.seed, e, curlLatentSize));
+  const zCurl = latent(checked.curl_seed, curlLatentSize, STREAM_CURL);
+  const { z, curl: styleCurl } = asRecipeError(() => styleLatents(styles, checked.style, checked.seed, e, zCurl));
   const zTensor = tensor(z, [1, latentSize]);
   const field = await runner.run('guide_field', { z: zTensor });
   const grid = output(field, 'guide_field', 'grid');
@@ -281,11 +282,9 @@ export async function generate(
   const guideLow = sized(output(guides, 'guide_curves', 'guide_low'), 'guide_curves', 'guide_low', G * LOW_POINTS * 3);
   lap('guide_curves');
 
-  const zCurl = latent(checked.curl_seed, curlLatentSize, STREAM_CURL);
-  const curlField = await runner.run('curl_field', {
-    z_curl: tensor(zCurl, [1, curlLatentSize]), z: zTensor, style_curl: tensor(styleCurl, [1, 2, curlLatentSize]),
-  });
-  const curl = output(curlField, 'curl_field', 'curl');
+  // A style's curl is the sampler's; the paper's prior draws it from p(g | z).
+  const curl = styleCurl !== null ? tensor(styleCurl, [1, curlLatentSize])
+    : output(await runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatentSize]), z: zTensor }), 'curl_field', 'curl');
   // One curl phase a guide; each strand curls with its nearest guide's (docs/model.md "Curls").
   const guideCodes = tensor(guideCurlCodes(checked.curl_seed, G, curlCode), [1, G, curlCode]);
   lap('curl_field');
