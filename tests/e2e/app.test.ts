@@ -20,7 +20,7 @@ const PYTHON = '.venv/bin/python';
 const FIRST = { seed: 3, strands: 1500, guides: 256 };
 // The most curled of the first 44 prior samples (docs/model-card.md, "Curls"): wavy, not curly;
 // N(0, I) draws of the guide latent seldom give a curly hairstyle (issue 14's style prior).
-const CURLY = { seed: 6, strands: 2000, guides: 512 };
+const CURLY = { seed: 0, strands: 2000, guides: 512, style: 'curly' };
 
 let browser: Browser;
 let page: Page;
@@ -292,7 +292,7 @@ describe('the app on WASM', () => {
 });
 
 describe('curls on WASM', () => {
-  test(`on a wavy recipe (seed ${CURLY.seed}) curliness 0 -> 1 moves the hair by millimetres, and re-rolling curls moves them`, async () => {
+  test(`on a curly recipe (style curly, seed ${CURLY.seed}) curliness 0 -> 1 moves the hair by millimetres, and re-rolling curls moves them`, async () => {
     await page.goto(origin + link({ ...CURLY, curliness: 0 }));
     await waitForHairstyle(page, { strands: CURLY.strands, recipe: { ...CURLY, curliness: 0 } });
     const flat = parse('curly-0.hair', (await saveHair('curly-0.hair')).bytes);
@@ -312,10 +312,10 @@ describe('curls on WASM', () => {
     const moved = displacement(curly, rerolled);
     console.log(`curliness 0 -> 1: mean ${(curled.mean * 1e3).toFixed(2)} mm; re-roll: mean ${(moved.mean * 1e3).toFixed(2)} mm`);
     expect(curled.roots + moved.roots, 'roots moved').toBe(0);
-    // Measured in Python on this recipe: 1.3 mm and 2.5 mm (the issue asks 2 mm of curliness on a
-    // curly recipe; no prior sample of this model is curly).
-    expect(curled.mean, 'curliness 0 -> 1, mean point move (m)').toBeGreaterThanOrEqual(1e-3);
-    expect(moved.mean, 're-roll curls, mean point move (m)').toBeGreaterThanOrEqual(1e-3);
+    // Measured in Python on this recipe: 7.0 mm and 9.3 mm; issue 13 asks 2 mm of curliness on a
+    // curly recipe.
+    expect(curled.mean, 'curliness 0 -> 1, mean point move (m)').toBeGreaterThanOrEqual(2e-3);
+    expect(moved.mean, 're-roll curls, mean point move (m)').toBeGreaterThanOrEqual(2e-3);
   });
 });
 
