@@ -98,3 +98,30 @@ def test_sample_command_writes_dense_strands_and_flagged_guides(trained, tmp_pat
                      "--views", "side"]) == 0
     assert main(args[:-2] + ["--strands", "0", "--out", str(out)]) == 1
     assert "--strands must be" in capsys.readouterr().err
+
+
+def test_face_crossing_counts_strands_that_hang_in_front_of_the_face():
+    from tress.evaluate import face_crossing
+
+    behind = np.stack([np.zeros(10), np.linspace(1.85, 1.6, 10), np.full(10, -0.1)], 1)  # down the back
+    front = np.stack([np.zeros(10), np.linspace(1.85, 1.6, 10), np.full(10, 0.13)], 1)  # over the eyes
+    beside = front + [0.09, 0, 0]  # past the temple
+    assert face_crossing(np.stack([behind, front, beside, behind])) == 0.25
+
+
+def test_evaluate_with_a_style_prior_reports_recognition_and_the_any_prior(trained, tiny_dataset):
+    from tress.style_prior import StylePrior
+    from tress.train import load_model
+
+    model, _ = load_model(trained / "checkpoint.pt")
+    z = model.cfg.latent
+    prior = StylePrior(("a", "b"), np.array([0, 1]), np.ones(2), np.zeros((2, z), np.float32),
+                       np.ones((2, z), np.float32), np.zeros((2, 3), np.float32), np.ones((2, 3), np.float32))
+    report = evaluate(model, tiny_dataset, EvalConfig(guides=16, dense=64, sample_strands=32, style_samples=2),
+                      prior)["styles"]
+    assert set(report["recognition"]) == {"a", "b"}
+    # The tiny dataset's styles are not "a" or "b": nothing is recognised as asked.
+    assert report["recognised_min"] == 0 and all(len(r["as"]) == 2 for r in report["recognition"].values())
+    assert report["any_draws"] == 8 and 1 <= report["any_styles_reached"] <= 4
+    assert 0 <= report["face_crossing"] <= 1 and 0 <= report["any"]["one_nna"] <= 1
+    assert "Styles: styles among 44 draws of any" in markdown({"m": {"styles": report}})

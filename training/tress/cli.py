@@ -218,7 +218,8 @@ def _eval(args):
     from tress.train import load_model
 
     cfg = EvalConfig(guides=args.guides, dense=args.dense, sample_strands=args.sample_strands,
-                     samples=args.samples, temperature=args.temperature, seed=args.seed)
+                     samples=args.samples, temperature=args.temperature, seed=args.seed,
+                     style_samples=args.style_samples)
     reports = {}
     for path in [args.checkpoint, *([args.baseline] if args.baseline else [])]:
         model, ckpt = load_model(path)
@@ -585,6 +586,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--sample-strands", type=int, default=1024,
                    help="strands per hairstyle in the between-hairstyle chamfers")
     p.add_argument("--samples", type=int, default=0, help="prior samples (0: one per test hairstyle)")
+    p.add_argument("--style-samples", type=int, default=10, help="draws of each style (with a style prior)")
     p.add_argument("--temperature", type=float, default=1.0)
     p.add_argument("--seed", type=int, default=0)
 

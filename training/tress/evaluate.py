@@ -219,6 +219,11 @@ class Recogniser:
             self.face.append(face_crossing(strands))  # the data's, to compare samples with
         self.share, self.style, self.face = np.sqrt(self.share), np.array(style), np.array(self.face)
 
+    def face_of(self, style: str) -> float | None:
+        """The training hairstyles' mean face_crossing of a style (None if there are none)."""
+        mine = self.style == self.styles.index(style) if style in self.styles else []
+        return float(self.face[mine].mean()) if np.any(mine) else None
+
     def __call__(self, gen) -> list[str]:
         """The style names of a batch of Generated hairstyles."""
         strands = composed(gen)
@@ -266,13 +271,13 @@ def style_report(model: HairModel, prior, data, cfg: EvalConfig, references: lis
     recognise = Recogniser(data, cfg.seed)
     g = torch.Generator().manual_seed(cfg.seed + 1)
     recognised = {}
-    for k, style in enumerate(prior.names):
+    for style in prior.names:
         gen = style_samples(model, prior, style, cfg.style_samples, cfg, g)
         names = recognise(gen)
         face = float(np.mean([face_crossing(s) for s in composed(gen)]))
         recognised[style] = {"recognised": names.count(style) / len(names), "as": names,
                              "face_crossing": face,
-                             "face_crossing_data": float(recognise.face[recognise.style == k].mean())}
+                             "face_crossing_data": recognise.face_of(style)}
     count = len(references)
     gen = style_samples(model, prior, "any", max(count, 4 * len(prior.names)), cfg, g)
     reached = recognise(gen)
