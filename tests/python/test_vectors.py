@@ -34,6 +34,14 @@ def test_the_python_sampler_reproduces_tests_vectors_exactly():
             np.testing.assert_array_equal(decode(case[key]), decode(again[key]), err_msg=key)
     assert len(decode(stored["cases"][0]["normals_stream_1"])) == 1000
     np.testing.assert_array_equal(decode(stored["density"]), example_density())
+    # The style prior's draws (docs/sampler.md, Style priors): z and a style's curl, bit for bit.
+    assert len(stored["styles"]["cases"]) == len(fresh["styles"]["cases"]) > 0
+    for case, again in zip(stored["styles"]["cases"], fresh["styles"]["cases"]):
+        assert (case["seed"], case["style"]) == (again["seed"], again["style"])
+        np.testing.assert_array_equal(decode(case["z"]), decode(again["z"]), err_msg=case["style"])
+        assert (case["curl"] is None) == (again["curl"] is None) == (case["style"] == "prior")
+        if case["curl"] is not None:
+            np.testing.assert_array_equal(decode(case["curl"]), decode(again["curl"]))
 
 
 def test_compose_vectors_are_current():
