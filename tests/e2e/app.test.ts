@@ -390,6 +390,70 @@ describe('style priors on WASM', () => {
   });
 });
 
+describe('a first visit on WASM', () => {
+  test('the "?" button opens the help panel, which explains the three levels; its button and Escape close it', async () => {
+    const help = page.locator('#help');
+    expect(await help.isVisible()).toBe(false);
+    await page.locator('#help-button').click();
+    expect(await help.isVisible()).toBe(true);
+    const text = (await help.textContent()) ?? '';
+    for (const word of [/guide/i, /densification/i, /curl/i, /NeurIPS 2024/, /temperature/, /backend/]) expect(text).toMatch(word);
+    await screenshot(page, 'help-open');
+    await help.locator('button.close').click();
+    expect(await help.isVisible()).toBe(false);
+    await page.locator('#help-button').click();
+    expect(await help.isVisible()).toBe(true);
+    await page.keyboard.press('Escape');
+    expect(await help.isVisible()).toBe(false);
+  });
+
+  test('every control of the panel has a tooltip', async () => {
+    const titles = await page.locator('.lil-controller').evaluateAll((elements) =>
+      elements.map((e) => ({ name: e.querySelector('.lil-name')?.textContent ?? '', title: e.getAttribute('title') ?? '' })));
+    expect(titles.length).toBeGreaterThan(20);
+    expect(titles.filter((t) => t.title.trim() === '').map((t) => t.name)).toEqual([]);
+  });
+
+  test('an example generates its style with seed 0 and the strand count kept, and the link follows', async () => {
+    const before = await pageStatus(page);
+    const strands = before.strands as number;
+    for (const [label, style] of [['coily', 'coily'], ['long straight', 'long_straight']]) {
+      await page.locator('.lil-gui.examples .lil-controller.lil-function button', { hasText: new RegExp(`^${label}$`) }).click();
+      const status = await waitForHairstyle(page, { strands, recipe: { style, seed: 0, strands, curliness: 1, temperature: 1 } });
+      expect(status.error).toBeNull();
+      expect(status.hash).toMatch(new RegExp(`^#seed=0&strands=${strands}&.*&style=${style}&model=`));
+      expect(await controller('style').locator('select').inputValue()).toBe(style);
+      expect(await controller('hairstyle seed').locator('input').inputValue()).toBe('0');
+      const { image, view } = await screenshot(page, `example-${style}`);
+      expectDrawn(image, view, `the ${label} example`);
+    }
+  });
+
+  test('copying the share link says so for a moment', async () => {
+    await page.context().grantPermissions(['clipboard-read', 'clipboard-write'], { origin });
+    const button = page.locator('.lil-controller.lil-function button', { hasText: /^copy share link$|^copied ✓$/ });
+    await button.click();
+    await expect.poll(() => button.textContent()).toBe('copied ✓');
+    expect(await page.evaluate(() => navigator.clipboard.readText())).toBe(page.url());
+    await expect.poll(() => button.textContent(), { timeout: 5_000 }).toBe('copy share link');
+  });
+
+  test('a typed strand count generates that many strands; one past the page\'s cap is refused', async () => {
+    const field = controller('strand count').locator('input');
+    await field.fill('1234');
+    await field.press('Enter');
+    const status = await waitForHairstyle(page, { strands: 1234 });
+    expect(status.hash).toContain('strands=1234&');
+    expect(await densityLabel()).toBe(1234);
+    await field.fill('250000');
+    await field.press('Enter');
+    await expect.poll(async () => (await pageStatus(page)).error).toContain('strands must be an integer in 1..200,000, got 250000');
+    // The hairstyle on screen stays.
+    expect((await pageStatus(page)).strands).toBe(1234);
+    await page.locator('#error button').click();
+  });
+});
+
 describe('the blankness check', () => {
   test('tells an empty view from a drawn one', async () => {
     const empty = await newPage(browser);

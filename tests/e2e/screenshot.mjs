@@ -3,10 +3,10 @@
 //
 //   node tests/e2e/screenshot.mjs [--out shot.png] [--page '?backend=wasm#seed=3&...']
 //                                 [--view 'side by side'] [--open tests/fixtures/hairutil/Bangs_100.data]
-//                                 [--port 4173]
+//                                 [--help] [--port 4173]
 //
 // --view picks a view mode in the panel and --open gives the page a file, both after the first
-// hairstyle is drawn. Prints window.__tress; exits 1 when the page ends in an error instead of a
+// hairstyle is drawn; --help opens the about/help panel before the shot. Prints window.__tress; exits 1 when the page ends in an error instead of a
 // hairstyle. CHROMIUM overrides the browser path (/usr/bin/chromium).
 import { parseArgs } from 'node:util';
 import { launchBrowser, newPage, pageStatus, settled, startPreview } from './harness.mjs';
@@ -17,6 +17,7 @@ const { values: options } = parseArgs({
     page: { type: 'string', default: '?backend=wasm' },
     view: { type: 'string' },
     open: { type: 'string' },
+    help: { type: 'boolean', default: false },
     port: { type: 'string', default: '4173' },
   },
 });
@@ -43,6 +44,7 @@ try {
     await page.waitForFunction(() => (document.body.dataset.state === 'ready' && window.__tress.recipe === null)
       || !document.getElementById('error')?.hidden, null, { timeout: 60_000, polling: 250 });
   }
+  if (options.help) await page.locator('#help-button').click();
   const status = await pageStatus(page);
   console.log(JSON.stringify({ seconds: (Date.now() - started) / 1000, ...status }, null, 2));
   await page.screenshot({ path: options.out });

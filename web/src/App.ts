@@ -16,6 +16,7 @@ import { Viewer } from './render/Viewer';
 import { ControlPanel } from './ui/ControlPanel';
 import { ErrorBanner } from './ui/ErrorBanner';
 import { FileIntake } from './ui/FileIntake';
+import { HelpPanel } from './ui/HelpPanel';
 import { publish } from './ui/pageState';
 import { ProgressBar } from './ui/ProgressBar';
 import { saveFile } from './ui/saveFile';
@@ -36,6 +37,9 @@ export interface AppElements {
   error: HTMLElement;
   /** A line like the error's for what is not an error: a recipe run on other models. */
   notice: HTMLElement;
+  /** The about/help panel and the header button that opens it. */
+  help: HTMLElement;
+  helpButton: HTMLButtonElement;
 }
 
 /** The hairstyle on screen. */
@@ -58,6 +62,7 @@ export class App {
   private readonly errors: ErrorBanner;
   private readonly notice: ErrorBanner;
   private readonly intake: FileIntake;
+  private readonly help: HelpPanel;
   private readonly stats: HTMLElement;
   private backend = '';
   private head: Promise<void> = Promise.resolve();
@@ -75,6 +80,7 @@ export class App {
     this.errors = new ErrorBanner(elements.error);
     this.notice = new ErrorBanner(elements.notice);
     this.viewer = new Viewer(elements.viewport);
+    this.help = new HelpPanel(elements.help, elements.helpButton);
 
     const recipe = this.linkedRecipe() ?? DEFAULT_RECIPE;
     const settings = { ...recipe, colour: DEFAULT_COLOUR, view: 'dense' as const, backend: engine.backend };
@@ -86,9 +92,9 @@ export class App {
       save: (format) => this.save(format),
       saveRecipe: () => this.saveRecipe(),
       open: () => this.intake.pick(),
-      copyLink: () => void this.copyLink(),
+      copyLink: () => this.copyLink(),
       backend: () => this.switchBackend(),
-    });
+    }, PAGE_MAX_STRANDS);
     this.viewer.setViews(viewsOf(this.panel.settings.view));
     this.intake = new FileIntake(document.body, [...READ_FORMATS, '.json'], (name, bytes) => this.open(name, bytes),
       (message) => this.errors.show(message));
@@ -108,6 +114,7 @@ export class App {
   dispose(): void {
     this.client.dispose();
     this.intake.dispose();
+    this.help.dispose();
     this.panel.dispose();
     this.viewer.dispose();
   }
@@ -267,11 +274,13 @@ export class App {
     location.assign(url.href);
   }
 
-  private async copyLink(): Promise<void> {
+  private async copyLink(): Promise<boolean> {
     try {
       await navigator.clipboard.writeText(location.href);
+      return true;
     } catch (error) {
       this.errors.show(`Could not copy the link (${message(error)}); the address bar holds it`);
+      return false;
     }
   }
 

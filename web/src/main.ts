@@ -43,7 +43,8 @@ window.addEventListener('unhandledrejection', (event) => {
 try {
   new App(
     { viewport: element('viewport'), panel: element('panel'), stats: element('stats'), progress: element('progress'),
-      error: element('error'), notice: noticeElement() },
+      error: element('error'), notice: noticeElement(), help: element('help'),
+      helpButton: element('help-button') as HTMLButtonElement },
     new URL('models/', document.baseURI),
     engineChoice(),
   );

@@ -1,11 +1,14 @@
-// The lil-gui panel: the recipe's fields, the hair colour, the view mode, files, the share link and
-// the backend.
+// The lil-gui panel: the recipe's fields, the example hairstyles, the hair colour, the view mode,
+// files, the share link and the backend. Every controller carries its line of helpText.ts as a
+// tooltip.
 // It keeps its own copy of the settings and says which kind of change happened; the page decides
 // what to run.
 import GUI, { type Controller } from 'lil-gui';
 import { makeRecipe, MAX_GUIDES, MIN_GUIDES, type Recipe } from '../hair/recipe';
 import { ANY, PRIOR } from '../hair/styles';
 import type { BackendChoice } from '../worker/messages';
+import { EXAMPLES, exampleFields } from './examples';
+import { CONTROL_HELP, type HelpKey } from './helpText';
 import { VIEW_MODES, type ViewMode } from './viewModes';
 
 export interface PanelSettings {
@@ -33,13 +36,17 @@ export interface PanelActions {
   save(format: string): void;
   saveRecipe(): void;
   open(): void;
-  copyLink(): void;
+  /** Copies the share link; resolves to whether it was copied (the page reports a failure). */
+  copyLink(): Promise<boolean>;
   /** Another backend was chosen. */
   backend(): void;
 }
 
 const MIN_STRANDS = 1_000;
 const MAX_STRANDS = 100_000;
+/** How long "copy share link" reads "copied ✓" after a copy. */
+const COPIED_MS = 2_000;
+const COPY_LABEL = 'copy share link';
 
 export class ControlPanel {
   readonly settings: PanelSettings;
@@ -47,12 +54,15 @@ export class ControlPanel {
   private readonly density: { log10: number };
   private readonly densityController: Controller;
   private readonly styleController: Controller;
+  private copiedTimer: ReturnType<typeof setTimeout> | undefined;
 
   /**
    * @param container the element the panel fills.
    * @param formats the hairstyle formats offered under "save".
+   * @param maxStrands the most strands the page runs (makeRecipe's cap for the panel's recipe).
    */
-  constructor(container: HTMLElement, settings: PanelSettings, formats: readonly string[], actions: PanelActions) {
+  constructor(container: HTMLElement, settings: PanelSettings, formats: readonly string[], actions: PanelActions,
+    private readonly maxStrands: number) {
     this.settings = settings;
     this.gui = new GUI({ container, title: 'Tress', width: container.clientWidth });
     const s = this.settings;
@@ -64,39 +74,64 @@ export class ControlPanel {
       .onChange(() => {
         s.strands = strandsAt(this.density.log10);
         this.nameDensity();
+        strandCount.updateDisplay();
       })
       .onFinishChange(() => actions.generate());
     // Its number box would show log10; the label carries the count instead (style.css hides the box).
     this.densityController.domElement.classList.add('log-slider');
+    tip(this.densityController, 'strands');
+    // The slider cannot hit an exact count nor go past 100,000: a field takes one typed. No min or
+    // max here, so an out-of-range count reaches makeRecipe and its message, as a link's would.
+    const strandCount = tip(hairstyle.add(s, 'strands').step(1).name('strand count'), 'strands')
+      .onFinishChange(() => {
+        this.density.log10 = Math.log10(Math.min(Math.max(s.strands, MIN_STRANDS), MAX_STRANDS));
+        this.refresh();
+        actions.generate();
+      });
     this.nameDensity();
     // The package's names arrive with the models (setStyles); until then the linked style stands alone.
-    this.styleController = hairstyle.add(s, 'style', styleOptions([s.style].filter((name) => name !== ANY && name !== PRIOR)))
-      .onChange(() => actions.generate());
+    this.styleController = tip(hairstyle.add(s, 'style', styleOptions([s.style].filter((name) => name !== ANY && name !== PRIOR)))
+      .onChange(() => actions.generate()), 'style');
     // Seeds get number fields, not sliders: 2^32 values do not fit a slider; makeRecipe checks the range.
-    hairstyle.add(s, 'seed').min(0).step(1).name('hairstyle seed').onFinishChange(() => actions.generate());
+    tip(hairstyle.add(s, 'seed').min(0).step(1).name('hairstyle seed').onFinishChange(() => actions.generate()), 'seed');
     this.addReroll(hairstyle, 'seed', 'new hairstyle', actions);
-    hairstyle.add(s, 'temperature', 0, 2, 0.01).onFinishChange(() => actions.generate());
-    hairstyle.add(s, 'guides', MIN_GUIDES, MAX_GUIDES, 1).name('guide count').onFinishChange(() => actions.generate());
+    tip(hairstyle.add(s, 'temperature', 0, 2, 0.01).onFinishChange(() => actions.generate()), 'temperature');
+    tip(hairstyle.add(s, 'guides', MIN_GUIDES, MAX_GUIDES, 1).name('guide count').onFinishChange(() => actions.generate()), 'guides');
 
     const curls = this.gui.addFolder('curls');
-    curls.add(s, 'curliness', 0, 2, 0.01).onChange(() => actions.recompose());
-    curls.add(s, 'curl_seed').min(0).step(1).name('curl seed').onFinishChange(() => actions.generate());
+    tip(curls.add(s, 'curliness', 0, 2, 0.01).onChange(() => actions.recompose()), 'curliness');
+    tip(curls.add(s, 'curl_seed').min(0).step(1).name('curl seed').onFinishChange(() => actions.generate()), 'curl_seed');
     this.addReroll(curls, 'curl_seed', 're-roll curls', actions);
 
+    // Two buttons a row (style.css), so eight styles take four rows of the panel.
+    const examples = this.gui.addFolder('examples');
+    examples.domElement.classList.add('examples');
+    for (const example of EXAMPLES) {
+      tip(examples.add({ load: () => {
+        // The example's fields replace the panel's, then it generates as any change does, so the
+        // page checks the recipe (a typed strand count may be out of range) and the link follows.
+        Object.assign(s, exampleFields(example));
+        this.refresh();
+        actions.generate();
+      } }, 'load').name(example.label), 'examples');
+    }
+
     const look = this.gui.addFolder('view');
-    look.addColor(s, 'colour').name('hair colour').onChange(() => actions.colour());
-    look.add(s, 'view', [...VIEW_MODES]).name('show').onChange(() => actions.view());
+    tip(look.addColor(s, 'colour').name('hair colour').onChange(() => actions.colour()), 'colour');
+    tip(look.add(s, 'view', [...VIEW_MODES]).name('show').onChange(() => actions.view()), 'view');
 
     const files = this.gui.addFolder('files');
     const savers: Record<string, () => void> = {};
     for (const format of formats) savers[format] = () => actions.save(format);
-    for (const format of formats) files.add(savers, format).name(`save ${format}`);
-    files.add({ saveRecipe: () => actions.saveRecipe() }, 'saveRecipe').name('save recipe .json');
-    files.add({ open: () => actions.open() }, 'open').name('open file… (or drop it)');
-    files.add({ copyLink: () => actions.copyLink() }, 'copyLink').name('copy share link');
+    for (const format of formats) tip(files.add(savers, format).name(`save ${format}`), 'files');
+    tip(files.add({ saveRecipe: () => actions.saveRecipe() }, 'saveRecipe').name('save recipe .json'), 'files');
+    tip(files.add({ open: () => actions.open() }, 'open').name('open file… (or drop it)'), 'files');
+    const copy: Controller = tip(files.add({ copyLink: () => void actions.copyLink().then((copied) => {
+      if (copied) this.confirmCopy(copy);
+    }) }, 'copyLink').name(COPY_LABEL), 'files');
 
     const engine = this.gui.addFolder('engine');
-    engine.add(s, 'backend', ['auto', 'wasm', 'webgpu']).onChange(() => actions.backend());
+    tip(engine.add(s, 'backend', ['auto', 'wasm', 'webgpu']).onChange(() => actions.backend()), 'backend');
   }
 
   /** Offers the package's styles (manifest order) between 'any' and 'prior'. */
@@ -121,20 +156,28 @@ export class ControlPanel {
   /** The recipe the fields describe, for whatever models are installed; throws RecipeError when out of range. */
   recipe(): Recipe {
     const { seed, curl_seed, strands, curliness, temperature, guides, style } = this.settings;
-    return makeRecipe({ seed, curl_seed, strands, curliness, temperature, guides, style, model_id: '' });
+    return makeRecipe({ seed, curl_seed, strands, curliness, temperature, guides, style, model_id: '' }, this.maxStrands);
   }
 
   dispose(): void {
+    clearTimeout(this.copiedTimer);
     this.gui.destroy();
+  }
+
+  /** The copy button says it copied for a while: a clipboard write shows nothing by itself. */
+  private confirmCopy(button: Controller): void {
+    clearTimeout(this.copiedTimer);
+    button.name('copied ✓');
+    this.copiedTimer = setTimeout(() => button.name(COPY_LABEL), COPIED_MS);
   }
 
   /** A button that draws a new random `key` seed and generates. */
   private addReroll(folder: GUI, key: 'seed' | 'curl_seed', name: string, actions: PanelActions): void {
-    folder.add({ roll: () => {
+    tip(folder.add({ roll: () => {
       this.settings[key] = randomSeed();
       this.refresh();
       actions.generate();
-    } }, 'roll').name(name);
+    } }, 'roll').name(name), key);
   }
 
   private refresh(): void {
@@ -145,6 +188,12 @@ export class ControlPanel {
   private nameDensity(): void {
     this.densityController.name(`strands ${this.settings.strands.toLocaleString('en-US')}`);
   }
+}
+
+/** Gives the controller its tooltip (the help panel's line for `key`) and returns it, for chaining. */
+function tip(controller: Controller, key: HelpKey): Controller {
+  controller.domElement.title = CONTROL_HELP[key];
+  return controller;
 }
 
 /** The style dropdown's labels and values: 'prior' says what it is, the paper's N(0, I). */

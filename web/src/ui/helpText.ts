@@ -1,0 +1,28 @@
+// What each control of the panel does, in one line: the panel's tooltips and the help panel's list
+// read the same texts, so the two never disagree. Facts from docs/generation.md ("The path") and
+// docs/model.md ("Style priors", "Curls").
+
+/** The help panel's entries, in the panel's order: a label and its line. */
+export const CONTROL_HELP = {
+  strands: 'How many dense strands to grow: the slider spans 1,000 to 100,000, the strand count field takes 1 to 200,000. More strands keep the first ones.',
+  style: 'Which style prior z is drawn from: one of the training set\'s styles, "any" (a style at random) or "prior", the paper\'s N(0, I), whose draws mostly look medium straight.',
+  seed: 'Seeds the guide latent z and the guide and dense roots: another seed is another hairstyle of the style. "new hairstyle" picks one at random.',
+  temperature: 'Scales the latent draw (N(0, T² I), then moved and scaled to one of the style\'s two clusters): 0 gives the cluster\'s mean (z = 0 for "prior"), higher values vary more and look less plausible.',
+  guides: 'How many guide strands the VAE decodes (8 to 4,096); each dense strand is densified from its 8 nearest guides.',
+  curliness: 'Scales the curls, the high-frequency detail added to every strand: 0 leaves the smooth low-pass hair, 1 the model\'s curls. Roots never move.',
+  curl_seed: 'Seeds the curls (their shape and each guide\'s phase): another seed changes only the curls. "re-roll curls" picks one at random.',
+  colour: 'The colour the strands are drawn in; not part of the recipe.',
+  view: 'What the view draws: the dense strands, the guides, both overlaid or side by side, or the learned densification against copying the nearest guide.',
+  files: 'Save the hairstyle (.hair .data .obj .ply .usda) or its recipe .json, open or drop a hairstyle or recipe, or copy the share link that regenerates this hairstyle.',
+  backend: 'Where the networks run: auto (WebGPU on a hardware GPU, else WASM), wasm or webgpu; changing it reloads the page.',
+  examples: 'One click generates that style with hairstyle seed 0 and the default settings, keeping the strand count.',
+} as const;
+
+export type HelpKey = keyof typeof CONTROL_HELP;
+
+/** The labels the help panel gives the entries: the panel's own names. */
+export const HELP_LABELS: Record<HelpKey, string> = {
+  strands: 'strands', style: 'style', seed: 'hairstyle seed', temperature: 'temperature', guides: 'guide count',
+  curliness: 'curliness', curl_seed: 'curl seed', colour: 'hair colour', view: 'show', files: 'files',
+  backend: 'backend', examples: 'examples',
+};
