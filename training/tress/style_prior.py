@@ -131,7 +131,7 @@ def fit(mu: np.ndarray, style: np.ndarray, curl: np.ndarray, names, components: 
     curl_scale = {s: np.maximum(curl[style == s].std(0, ddof=1), MIN_SCALE) for s in range(len(names))}
     return StylePrior(
         tuple(names), np.array([s for s, _ in clusters]),
-        np.array([len(m) / (style == s).sum() for s, m in clusters], np.float64),
+        np.array([len(m) / sum(len(k) for t, k in clusters if t == s) for s, m in clusters], np.float64),
         np.stack([mu[m].mean(0) for _, m in clusters]).astype(np.float32),
         np.maximum(np.stack(z_scale), MIN_SCALE).astype(np.float32),
         np.stack([curl[style == s].mean(0) for s, _ in clusters]).astype(np.float32),
