@@ -11,7 +11,7 @@ NODE_STAMP := node_modules/.installed
 export CHROMIUM ?= /usr/bin/chromium
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: test test-python test-web test-e2e chromium bench bench-web demo clean
+.PHONY: test test-python test-web test-e2e chromium bench bench-web demo wheels clean
 
 $(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
@@ -61,6 +61,12 @@ demo: $(NODE_STAMP)
 	npm run build
 	@echo "Tress demo: http://localhost:4173/ (Ctrl-C stops it)"
 	npx vite preview --port 4173 --strictPort
+
+# What an accelerator machine's Python 3.12 lacks, as wheels for scripts/accelerator.sh (.whl/).
+wheels: $(STAMP)
+	$(VENV)/bin/python -m pip download -q --no-deps --only-binary=:all: --python-version 3.12 \
+	  --implementation cp --platform manylinux_2_28_x86_64 --platform manylinux_2_17_x86_64 \
+	  -d .whl kmedoids==0.5.5
 
 clean:
 	rm -rf $(VENV) node_modules test-artifacts *.egg-info training/*.egg-info export/*.egg-info

@@ -33,8 +33,11 @@ def test_fit_finds_both_modes_of_a_two_sided_style_and_each_style_curl():
     assert np.all(prior.z_scale[prior.style == 0] < 0.2)
     np.testing.assert_allclose(prior.curl_mean[prior.style == 1], [[1.0, 2.0, 0.5]] * 2, atol=0.1)
     assert np.all(prior.curl_scale < 0.2)
-    with pytest.raises(ValueError, match="'curly' has 3 hairstyles"):
-        fit(mu[:23], style[:23], curl[:23], ("side_part", "curly"), components=2)
+    # Too few hairstyles for two clusters: one; for any cluster: the style is left out.
+    few = fit(mu[:23], style[:23], curl[:23], ("side_part", "curly"), components=2)
+    assert few.names == ("side_part", "curly") and list(few.style) == [0, 0, 1]
+    with pytest.warns(UserWarning, match="'curly' has 1 training hairstyles"):
+        assert fit(mu[:21], style[:21], curl[:21], ("side_part", "curly")).names == ("side_part",)
 
 
 def test_latents_follow_the_specification_and_name_what_is_missing():

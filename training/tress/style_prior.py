@@ -113,24 +113,32 @@ def latents(prior: StylePrior | None, style: str, seed: int, z: np.ndarray,
 def fit(mu: np.ndarray, style: np.ndarray, curl: np.ndarray, names, components: int = 2,
         seed: int = 0) -> StylePrior:
     """A StylePrior from the training hairstyles' (N, Z) posterior means, (N,) style indices
-    and (N, K) fitted curls g."""
+    and (N, K) fitted curls g. A style gets as many components as it has pairs of hairstyles, up
+    to `components`; one with fewer than 2 hairstyles is left out, with a warning."""
+    import warnings
+
     from scipy.cluster.vq import kmeans2
 
     clusters = []  # (style, members)
+    kept = []
     for s in range(len(names)):
         members = np.flatnonzero(style == s)
-        if len(members) < 2 * components:
-            raise ValueError(f"Style {names[s]!r} has {len(members)} hairstyles; fitting "
-                             f"{components} components takes at least {2 * components}")
-        _, label = kmeans2(mu[members].astype(np.float64), components, seed=np.random.default_rng(seed),
-                           minit="++")
-        clusters += [(s, members[label == k]) for k in range(components) if (label == k).sum() >= 2]
+        k = min(components, len(members) // 2)
+        if k == 0:
+            warnings.warn(f"Style {names[s]!r} has {len(members)} training hairstyles: left out of the style prior")
+            continue
+        kept.append(s)
+        _, label = kmeans2(mu[members].astype(np.float64), k, seed=np.random.default_rng(seed), minit="++")
+        clusters += [(s, members[label == c]) for c in range(k) if (label == c).sum() >= 2]
+    if not clusters:
+        raise ValueError("No style has 2 training hairstyles: there is no style prior to fit")
     variance = [mu[m].var(0, ddof=1) for _, m in clusters]
     pooled = np.mean(variance, 0)
     z_scale = [np.sqrt((len(m) * v + SHRINK * pooled) / (len(m) + SHRINK)) for (_, m), v in zip(clusters, variance)]
-    curl_scale = {s: np.maximum(curl[style == s].std(0, ddof=1), MIN_SCALE) for s in range(len(names))}
+    curl_scale = {s: np.maximum(curl[style == s].std(0, ddof=1), MIN_SCALE) for s in kept}
+    index = {s: i for i, s in enumerate(kept)}
     return StylePrior(
-        tuple(names), np.array([s for s, _ in clusters]),
+        tuple(names[s] for s in kept), np.array([index[s] for s, _ in clusters]),
         np.array([len(m) / sum(len(k) for t, k in clusters if t == s) for s, m in clusters], np.float64),
         np.stack([mu[m].mean(0) for _, m in clusters]).astype(np.float32),
         np.maximum(np.stack(z_scale), MIN_SCALE).astype(np.float32),
