@@ -25,12 +25,15 @@ const CURLY = { seed: 0, strands: 2000, guides: 512, style: 'curly' };
 let browser: Browser;
 let page: Page;
 const log: string[] = [];
+/** The camera as the page first showed it (window.__tress.camera), before any test moved it. */
+let startCamera: Camera;
 
 beforeAll(async () => {
   browser = await launchBrowser();
   page = await newPage(browser, (line) => log.push(line));
   await page.goto(origin + link(FIRST));
   await waitForHairstyle(page, { strands: FIRST.strands });
+  startCamera = await camera();
 });
 
 afterAll(async () => {
@@ -451,6 +454,176 @@ describe('a first visit on WASM', () => {
     // The hairstyle on screen stays.
     expect((await pageStatus(page)).strands).toBe(1234);
     await page.locator('#error button').click();
+  });
+});
+
+type Camera = { position: number[]; target: number[]; damping: boolean };
+type Vec = number[];
+const sub = (a: Vec, b: Vec): Vec => a.map((v, i) => v - b[i]);
+const norm = (a: Vec): number => Math.hypot(...a);
+const unit = (a: Vec): Vec => a.map((v) => v / norm(a));
+
+/** The camera's position and target now (the page keeps window.__tress.camera up to date). */
+async function camera(): Promise<Camera> {
+  const state = await page.evaluate(() => window.__tress.camera);
+  if (state === null) throw new Error('The page publishes no camera');
+  return state;
+}
+
+/** Where the camera looks from: the unit vector from the target to the camera. */
+async function direction(): Promise<Vec> {
+  const c = await camera();
+  return unit(sub(c.position, c.target));
+}
+
+/** The middle of the view (the canvas). */
+async function viewCentre(): Promise<{ x: number; y: number }> {
+  const box = await page.locator('#viewport canvas').boundingBox();
+  if (box === null) throw new Error('The page has no visible #viewport canvas');
+  return { x: box.x + box.width / 2, y: box.y + box.height / 2 };
+}
+
+/** Drags across the view from its middle by `dx` pixels (orbits), in 10 steps; resolves after mouse up. */
+async function drag(dx: number): Promise<void> {
+  const { x, y } = await viewCentre();
+  await page.mouse.move(x, y);
+  await page.mouse.down();
+  await page.mouse.move(x + dx, y, { steps: 10 });
+  await page.mouse.up();
+}
+
+/** Presses a camera key with the focus on nothing (the page's body), as after a click into the view. */
+async function cameraKey(key: string): Promise<void> {
+  await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+  await page.keyboard.press(key);
+}
+
+/**
+ * Runs `act` (input that moves the camera), then polls the camera until it has not moved for
+ * `quiet` ms; returns how long after `act` resolved the camera last moved (0 if it never did).
+ */
+async function settleTime(act: () => Promise<void>, quiet = 4_000): Promise<number> {
+  await act();
+  const released = Date.now();
+  let last = await camera();
+  let moved = released;
+  let settledAt = Date.now();
+  while (Date.now() - settledAt < quiet && Date.now() - released < 180_000) {
+    await new Promise((resolve) => setTimeout(resolve, 100));
+    const now = await camera();
+    if (norm(sub(now.position, last.position)) > 1e-7 || norm(sub(now.target, last.target)) > 1e-7) {
+      moved = Date.now();
+      settledAt = moved;
+    }
+    last = now;
+  }
+  return moved - released;
+}
+
+function expectClose(actual: Vec, expected: Vec, tolerance: number, what: string): void {
+  expect(norm(sub(actual, expected)), `${what}: ${JSON.stringify(actual)} against ${JSON.stringify(expected)}`)
+    .toBeLessThanOrEqual(tolerance);
+}
+
+describe('the camera on WASM', () => {
+  test('reset view (the R key and the button) returns the camera to the start view after an orbit', async () => {
+    await drag(-300);
+    const orbited = await camera();
+    expect(norm(sub(orbited.position, startCamera.position))).toBeGreaterThan(0.1);
+    await cameraKey('r');
+    await expect.poll(async () => norm(sub((await camera()).position, startCamera.position))).toBeLessThan(1e-6);
+    expectClose((await camera()).target, startCamera.target, 1e-9, 'target');
+    await drag(200);
+    const button = page.locator('.lil-gui.camera .lil-controller.lil-function button', { hasText: /^reset view \(R\)$/ });
+    expect(await button.locator('..').locator('..').getAttribute('title')).toMatch(/reset view \(R\)/);
+    await button.click();
+    expectClose((await camera()).position, startCamera.position, 1e-6, 'position after the button');
+  });
+
+  test('F, S and B look at the head from the front, the left side and the back, at the same distance', async () => {
+    const distance = norm(sub(startCamera.position, startCamera.target));
+    for (const [key, expected] of [['f', [0, 0, 1]], ['s', [1, 0, 0]], ['b', [0, 0, -1]], ['F', [0, 0, 1]]] as const) {
+      await cameraKey(key);
+      expectClose(await direction(), [...expected], 1e-6, `direction after ${key}`);
+      const c = await camera();
+      expect(norm(sub(c.position, c.target))).toBeCloseTo(distance, 6);
+    }
+    await screenshot(page, 'camera-front');
+    await page.locator('.lil-gui.camera button', { hasText: /^back \(B\)$/ }).click();
+    expectClose(await direction(), [0, 0, -1], 1e-6, 'direction after the back button');
+  });
+
+  test('keys typed into the seed field do not move the camera', async () => {
+    await cameraKey('r');
+    const before = await camera();
+    const recipe = (await pageStatus(page)).recipe;
+    const field = controller('hairstyle seed').locator('input');
+    await field.focus();
+    for (const key of ['r', 'f', 's', 'b', 'B']) await field.press(key);
+    expect(await camera()).toEqual(before);
+    await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+    await nextFrames(page);
+    const status = await pageStatus(page);
+    expect(status.state).toBe('ready');
+    expect(status.recipe).toEqual(recipe);
+  });
+
+  test('double-click on the view fits the camera to the hair\'s bounding box, keeping the direction', async () => {
+    const show = controller('show').locator('select');
+    if (await show.inputValue() !== 'dense') {
+      await show.selectOption('dense');
+      await nextFrames(page);
+    }
+    await cameraKey('s');
+    // Zoom out first, so the framing has something to do.
+    await page.mouse.move((await viewCentre()).x, (await viewCentre()).y);
+    await page.mouse.wheel(0, 600);
+    await expect.poll(async () => { const c = await camera(); return norm(sub(c.position, c.target)); })
+      .toBeGreaterThan(norm(sub(startCamera.position, startCamera.target)) * 1.2);
+    const { x, y } = await viewCentre();
+    await page.mouse.dblclick(x, y);
+    await nextFrames(page);
+    // The hair's box from the saved hairstyle (the points drawn).
+    const hair = parse('framed.hair', (await saveHair()).bytes);
+    const low = [Infinity, Infinity, Infinity];
+    const high = [-Infinity, -Infinity, -Infinity];
+    for (let i = 0; i < hair.points.length; i++) {
+      low[i % 3] = Math.min(low[i % 3], hair.points[i]);
+      high[i % 3] = Math.max(high[i % 3], hair.points[i]);
+    }
+    const centre = low.map((v, i) => (v + high[i]) / 2);
+    const radius = norm(sub(high, low)) / 2;
+    const box = await page.locator('#viewport canvas').boundingBox();
+    const vertical = (30 / 2) * (Math.PI / 180);
+    const half = Math.min(vertical, Math.atan(Math.tan(vertical) * box!.width / box!.height));
+    const c = await camera();
+    expectClose(c.target, centre, 1e-4, 'target');
+    expect(norm(sub(c.position, c.target))).toBeCloseTo((1.1 * radius) / Math.sin(half), 3);
+    expectClose(unit(sub(c.position, c.target)), [1, 0, 0], 1e-6, 'direction');
+    const { image, view } = await screenshot(page, 'camera-framed');
+    expectDrawn(image, view, 'the framed hair');
+  });
+
+  test('at 10,000 strands a 300 px orbit and a wheel zoom settle within 2 s of the input ending', async () => {
+    await page.goto(origin + link({ ...FIRST, strands: 10_000 }));
+    await waitForHairstyle(page, { strands: 10_000 });
+    await nextFrames(page);
+    const before = await camera();
+    const orbit = await settleTime(() => drag(-300));
+    const moved = await camera();
+    expect(norm(sub(moved.position, before.position))).toBeGreaterThan(0.1);
+    const zoom = await settleTime(async () => {
+      const { x, y } = await viewCentre();
+      await page.mouse.move(x, y);
+      await page.mouse.wheel(0, -300);
+    });
+    const zoomed = await camera();
+    expect(norm(sub(zoomed.position, zoomed.target))).toBeLessThan(norm(sub(moved.position, moved.target)));
+    const frame = await page.evaluate(() => window.__tressFrameTime?.(1) ?? NaN);
+    console.log(`camera at 10,000 strands: a 300 px orbit settled ${orbit} ms after mouse up, a wheel zoom ${zoom} ms`
+      + ` after the wheel; one frame ${frame.toFixed(0)} ms, damping ${(await camera()).damping ? 'on' : 'off'}`);
+    expect(orbit).toBeLessThanOrEqual(2_000);
+    expect(zoom).toBeLessThanOrEqual(2_000);
   });
 });
 

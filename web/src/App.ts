@@ -13,6 +13,7 @@ import { GuideLines } from './render/GuideLines';
 import { HairMesh } from './render/HairMesh';
 import { HeadMesh } from './render/HeadMesh';
 import { Viewer } from './render/Viewer';
+import { CameraKeys } from './ui/cameraKeys';
 import { ControlPanel } from './ui/ControlPanel';
 import { ErrorBanner } from './ui/ErrorBanner';
 import { FileIntake } from './ui/FileIntake';
@@ -63,6 +64,7 @@ export class App {
   private readonly notice: ErrorBanner;
   private readonly intake: FileIntake;
   private readonly help: HelpPanel;
+  private readonly cameraKeys: CameraKeys;
   private readonly stats: HTMLElement;
   private backend = '';
   private head: Promise<void> = Promise.resolve();
@@ -79,7 +81,8 @@ export class App {
     this.progress = new ProgressBar(elements.progress);
     this.errors = new ErrorBanner(elements.error);
     this.notice = new ErrorBanner(elements.notice);
-    this.viewer = new Viewer(elements.viewport);
+    this.viewer = new Viewer(elements.viewport, (camera) => publish({ camera }));
+    this.cameraKeys = new CameraKeys((view) => this.viewer.setCamera(view));
     this.help = new HelpPanel(elements.help, elements.helpButton);
 
     const recipe = this.linkedRecipe() ?? DEFAULT_RECIPE;
@@ -89,6 +92,7 @@ export class App {
       recompose: () => this.fromPanel('recompose'),
       colour: () => this.recolour(),
       view: () => this.changeView(),
+      camera: (view) => this.viewer.setCamera(view),
       save: (format) => this.save(format),
       saveRecipe: () => this.saveRecipe(),
       open: () => this.intake.pick(),
@@ -115,6 +119,7 @@ export class App {
     this.client.dispose();
     this.intake.dispose();
     this.help.dispose();
+    this.cameraKeys.dispose();
     this.panel.dispose();
     this.viewer.dispose();
   }

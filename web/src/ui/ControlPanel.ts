@@ -1,11 +1,12 @@
 // The lil-gui panel: the recipe's fields, the example hairstyles, the hair colour, the view mode,
-// files, the share link and the backend. Every controller carries its line of helpText.ts as a
+// camera views, files, the share link and the backend. Every controller carries its line of helpText.ts as a
 // tooltip.
 // It keeps its own copy of the settings and says which kind of change happened; the page decides
 // what to run.
 import GUI, { type Controller } from 'lil-gui';
 import { makeRecipe, MAX_GUIDES, MIN_GUIDES, type Recipe } from '../hair/recipe';
 import { ANY, PRIOR } from '../hair/styles';
+import type { CameraView } from '../render/Viewer';
 import type { BackendChoice } from '../worker/messages';
 import { EXAMPLES, exampleFields } from './examples';
 import { CONTROL_HELP, type HelpKey } from './helpText';
@@ -33,6 +34,8 @@ export interface PanelActions {
   recompose(): void;
   colour(): void;
   view(): void;
+  /** A camera button: the viewer moves the camera (keys and double-click do the same). */
+  camera(view: CameraView): void;
   save(format: string): void;
   saveRecipe(): void;
   open(): void;
@@ -119,6 +122,19 @@ export class ControlPanel {
     const look = this.gui.addFolder('view');
     tip(look.addColor(s, 'colour').name('hair colour').onChange(() => actions.colour()), 'colour');
     tip(look.add(s, 'view', [...VIEW_MODES]).name('show').onChange(() => actions.view()), 'view');
+
+    // The keys are ui/cameraKeys.ts's; double-click is the viewer's.
+    const camera = this.gui.addFolder('camera');
+    camera.domElement.classList.add('camera');
+    const moves: Record<CameraView, () => void> = {
+      reset: () => actions.camera('reset'), front: () => actions.camera('front'), side: () => actions.camera('side'),
+      back: () => actions.camera('back'), frame: () => actions.camera('frame'),
+    };
+    tip(camera.add(moves, 'reset').name('reset view (R)'), 'camera');
+    tip(camera.add(moves, 'front').name('front (F)'), 'camera');
+    tip(camera.add(moves, 'side').name('side (S)'), 'camera');
+    tip(camera.add(moves, 'back').name('back (B)'), 'camera');
+    tip(camera.add(moves, 'frame').name('frame hair (double-click)'), 'camera');
 
     const files = this.gui.addFolder('files');
     const savers: Record<string, () => void> = {};

@@ -12,6 +12,7 @@ export const CONTROL_HELP = {
   curliness: 'Scales the curls, the high-frequency detail added to every strand: 0 leaves the smooth low-pass hair, 1 the model\'s curls. Roots never move.',
   curl_seed: 'Seeds the curls (their shape and each guide\'s phase): another seed changes only the curls. "re-roll curls" picks one at random.',
   colour: 'The colour the strands are drawn in; not part of the recipe.',
+  camera: 'Move the camera: reset view (R) back to the start, front (F), side (S) or back (B) views of the head at the present distance; double-click the view to fit the hair in it. Drag to orbit, right-drag to pan, wheel to zoom.',
   view: 'What the view draws: the dense strands, the guides, both overlaid or side by side, or the learned densification against copying the nearest guide.',
   files: 'Save the hairstyle (.hair .data .obj .ply .usda) or its recipe .json, open or drop a hairstyle or recipe, or copy the share link that regenerates this hairstyle.',
   backend: 'Where the networks run: auto (WebGPU on a hardware GPU, else WASM), wasm or webgpu; changing it reloads the page.',
@@ -23,6 +24,6 @@ export type HelpKey = keyof typeof CONTROL_HELP;
 /** The labels the help panel gives the entries: the panel's own names. */
 export const HELP_LABELS: Record<HelpKey, string> = {
   strands: 'strands', style: 'style', seed: 'hairstyle seed', temperature: 'temperature', guides: 'guide count',
-  curliness: 'curliness', curl_seed: 'curl seed', colour: 'hair colour', view: 'show', files: 'files',
+  curliness: 'curliness', curl_seed: 'curl seed', colour: 'hair colour', camera: 'camera', view: 'show', files: 'files',
   backend: 'backend', examples: 'examples',
 };

@@ -1,6 +1,7 @@
 // What the page is doing, for people (the stats line) and for scripts: `document.body.dataset.state`
 // and `window.__tress`, which the end-to-end tests wait on.
 import type { Recipe } from '../hair/recipe';
+import type { CameraState } from '../render/Viewer';
 
 /** loading the models, generating, drawing a hairstyle (generated or opened), ready, or failed. */
 export type PageState = 'loading' | 'generating' | 'drawing' | 'ready' | 'error';
@@ -15,6 +16,8 @@ export interface PageStatus {
   /** The recipe on screen; null for a hairstyle opened from a file. */
   recipe: Recipe | null;
   timings: Record<string, number>;
+  /** Where the camera is and looks, kept up to date as it moves (null before the viewer starts). */
+  camera: CameraState | null;
 }
 
 declare global {
@@ -29,7 +32,7 @@ declare global {
   }
 }
 
-const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {} };
+const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {}, camera: null };
 window.__tress = status;
 
 export function publish(update: Partial<PageStatus>): void {
