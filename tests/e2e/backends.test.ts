@@ -53,6 +53,7 @@ function pointDistances(a: Float32Array, b: Float32Array): Float64Array {
 
 describe('backends', () => {
   let withAdapter: Browser;
+  let without: Browser;
 
   test('WebGPU (SwiftShader) and WASM draw the same hairstyle within 1 mm', async () => {
     withAdapter = await browser(true);
@@ -81,7 +82,7 @@ describe('backends', () => {
   });
 
   test('with no adapter at all, the page falls back to WASM and says so', async () => {
-    const without = await browser(false);
+    without = await browser(false);
     const probe = await newPage(without, () => {});
     // Any page of the origin (not the app, which would start generating); the app's worker asks
     // for the adapter, so ask the same way, from a worker.
@@ -100,6 +101,16 @@ describe('backends', () => {
     const { status } = await generate(without, link(TINY, null), 'auto-no-adapter');
     expect(status.backend).toBe('wasm');
     expect(status.error).toBeNull();
+    expect(status.stats).toMatch(/ · WASM, \d+ threads?( \+ \d+ strand lanes)? · /);
+  });
+
+  test('with no adapter, ?backend=webgpu runs on WASM, draws, and says why', async () => {
+    without ??= await browser(false);
+    const { status } = await generate(without, link(TINY, 'webgpu'), 'webgpu-no-adapter');
+    expect(status.backend).toBe('wasm');
+    expect(status.error).toBeNull();
+    // The line's text ends with its dismiss button's ×.
+    expect(status.notice).toMatch(/^WebGPU could not start here \(no adapter\): running on WASM instead×?$/);
     expect(status.stats).toMatch(/ · WASM, \d+ threads?( \+ \d+ strand lanes)? · /);
   });
 });

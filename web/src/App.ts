@@ -67,7 +67,10 @@ export class App {
   private readonly cameraKeys: CameraKeys;
   private readonly stats: HTMLElement;
   private backend = '';
-  private head: Promise<void> = Promise.resolve();
+  /** Why WebGPU, asked for, is not running (Ready.fallback): shown with every hairstyle's notice. */
+  private engineNotice = '';
+  /** The head mesh on screen (or its failure reported): a hairstyle is drawn with it. */
+  private readonly head: Promise<void>;
   /** The package's head grid, once the worker has it: opened files are fitted onto the scalp with it. */
   private headGrid: HeadGrid | null = null;
   private shown: Shown | null = null;
@@ -84,6 +87,8 @@ export class App {
     this.viewer = new Viewer(elements.viewport, (camera) => publish({ camera }));
     this.cameraKeys = new CameraKeys((view) => this.viewer.setCamera(view));
     this.help = new HelpPanel(elements.help, elements.helpButton);
+    // The head comes first, drawn while the worker loads the models (several seconds).
+    this.head = this.showHead();
 
     const recipe = this.linkedRecipe() ?? DEFAULT_RECIPE;
     const settings = { ...recipe, colour: DEFAULT_COLOUR, view: 'dense' as const, backend: engine.backend };
@@ -151,9 +156,25 @@ export class App {
     this.panel.setStyles(ready.styles);
     this.headGrid = new HeadGrid(ready.headGrid.bytes, ready.headGrid.spec);
     this.progress.show('Generating…', null);
-    this.head = HeadMesh.load(new URL(ready.headFile, this.models).href)
-      .then((head) => this.viewer.set('head', head))
-      .catch((error: unknown) => this.errors.show(`Could not load the head mesh: ${message(error)}`));
+    this.engineNotice = ready.fallback;
+    if (ready.fallback !== '') this.showNotice('');
+  }
+
+  private async showHead(): Promise<void> {
+    try {
+      this.viewer.set('head', await HeadMesh.load(this.models));
+      await this.viewer.drawn();
+      publish({ headDrawn: performance.now() });
+    } catch (error) {
+      this.errors.show(`Could not load the head mesh: ${message(error)}`);
+    }
+  }
+
+  /** The notice line: the engine's fallback, if any, and what `text` says of the hairstyle. */
+  private showNotice(text: string): void {
+    const lines = [this.engineNotice, text].filter((line) => line !== '');
+    if (lines.length === 0) this.notice.clear();
+    else this.notice.show(lines.join('. '));
   }
 
   private fail(text: string): void {
@@ -180,8 +201,7 @@ export class App {
     this.writtenHash = recipeToHash(r);
     history.replaceState(null, '', this.writtenHash);
     // A recipe made with other models still runs; the user is told it is not the hairstyle it was made as.
-    if (result.notice === '') this.notice.clear();
-    else this.notice.show(result.notice);
+    this.showNotice(result.notice);
     await this.drawn(timings);
   }
 
@@ -205,7 +225,7 @@ export class App {
     this.viewer.set('hair', this.hairMesh(hairstyle.points, hairstyle.offsets));
     this.viewer.set('guides', null);
     this.viewer.set('copy', null);
-    this.notice.clear();
+    this.showNotice('');
     this.shown = { hairstyle, recipe: null, name: name.replace(/\.[^.]*$/, ''), hasCopy: false, note };
     // The link described the generated hairstyle, not this one.
     this.writtenHash = '';

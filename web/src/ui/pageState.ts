@@ -18,6 +18,8 @@ export interface PageStatus {
   timings: Record<string, number>;
   /** Where the camera is and looks, kept up to date as it moves (null before the viewer starts). */
   camera: CameraState | null;
+  /** performance.now() (ms since navigation) when the head mesh was first drawn; null before. */
+  headDrawn: number | null;
 }
 
 declare global {
@@ -32,7 +34,8 @@ declare global {
   }
 }
 
-const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {}, camera: null };
+const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {}, camera: null,
+  headDrawn: null };
 window.__tress = status;
 
 export function publish(update: Partial<PageStatus>): void {

@@ -65,11 +65,11 @@ export interface Ready {
   modelId: string;
   /** The style prior's style names, in the manifest's order ([] for a package without one). */
   styles: string[];
-  /** The package's head mesh file name, relative to the models folder. */
-  headFile: string;
   /** The package's head grid (a copy of head_grid.bin and its manifest entry): opened files
    * are fitted onto the scalp with it. */
   headGrid: { bytes: Uint8Array; spec: HeadGridSpec };
+  /** Why WebGPU, asked for by name, did not start and WASM runs instead ('' when it did, or was not asked for). */
+  fallback: string;
 }
 
 /** A stage of request `id` is `fraction` done (a key of Generation.timings). */

@@ -8,6 +8,7 @@ import { StylePrior } from '../hair/styles';
 import { UVTable } from '../hair/uvtable';
 import type { Backend, BackendChoice, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
 import { loadOrt, OrtRunner } from './ortRunner';
+import { declaredSize, download, fetchOk, verify } from './packageFiles';
 import { LANE_GRAPHS, StrandLanes } from './StrandLanes';
 import {
   generate, modelNotice, nearestGuideCopy, parseManifest, recompose, type Generation, type GraphRunner, type Manifest,
@@ -100,14 +101,15 @@ async function init(request: InitRequest): Promise<void> {
     ort.env.wasm.numThreads = threads;
     return new OrtRunner(ort, manifest.graphs, load, [chosen]);
   };
-  let { backend, adapter } = await pickBackend(request.engine.backend);
+  let { backend, adapter, fallback } = await pickBackend(request.engine.backend);
   let runner = await runnerFor(backend);
   try {
     await warmUp(runner, manifest);
   } catch (error) {
     // An adapter that cannot run the graphs (a driver or browser short of a kernel they need): WASM can.
-    if (backend !== 'webgpu' || request.engine.backend !== 'auto') throw error;
+    if (backend !== 'webgpu') throw error;
     await runner.release();
+    if (request.engine.backend === 'webgpu') fallback = `WebGPU could not start here (${describe(error)})`;
     backend = 'wasm';
     adapter = '';
     runner = await runnerFor(backend);
@@ -117,7 +119,8 @@ async function init(request: InitRequest): Promise<void> {
   pkg = { manifest, uv, head, styles, runner: strandRunner };
   const headGrid = { bytes: downloads[1].slice(), spec: manifest.head_grid };
   reply({ type: 'ready', backend, adapter, threads, lanes: strandRunner.lanes ?? 1, modelId: manifest.model_id,
-    styles: styles === null ? [] : [...styles.names], headFile: manifest.head.file, headGrid },
+    styles: styles === null ? [] : [...styles.names], headGrid,
+    fallback: fallback === '' ? '' : `${fallback}: running on WASM instead` },
     [headGrid.bytes.buffer]);
 }
 
@@ -143,78 +146,33 @@ interface Adapter {
   info?: { isFallbackAdapter?: boolean; vendor?: string; architecture?: string };
 }
 
-async function pickBackend(choice: BackendChoice): Promise<{ backend: Backend; adapter: string }> {
-  const wasm = { backend: 'wasm' as const, adapter: '' };
+/**
+ * The backend to run on. `fallback` says why WebGPU, asked for by name, is not it ('' when it is,
+ * or when 'auto' chose WASM: that is no surprise to tell the user of).
+ */
+async function pickBackend(choice: BackendChoice): Promise<{ backend: Backend; adapter: string; fallback: string }> {
+  const wasm = (fallback = '') => ({ backend: 'wasm' as const, adapter: '', fallback: choice === 'webgpu' ? fallback : '' });
+  if (choice === 'wasm') return wasm();
   const gpu = (navigator as { gpu?: { requestAdapter(): Promise<Adapter | null> } }).gpu;
-  if (choice === 'wasm' || gpu === undefined) return wasm;
+  if (gpu === undefined) return wasm('WebGPU could not start here (this browser has no WebGPU)');
   let adapter: Adapter | null;
   try {
     adapter = await gpu.requestAdapter();
   } catch {
     adapter = null;
   }
-  if (adapter === null) return choice === 'webgpu' ? { backend: 'webgpu', adapter: '' } : wasm;
+  if (adapter === null) return wasm('WebGPU could not start here (no adapter)');
   // A fallback adapter is the CPU standing in for a GPU (SwiftShader): measured here about 100
   // times slower than WASM on the same cores, so 'auto' leaves it alone.
-  if (choice === 'auto' && adapter.info?.isFallbackAdapter === true) return wasm;
+  if (choice === 'auto' && adapter.info?.isFallbackAdapter === true) return wasm();
   const { vendor = '', architecture = '' } = adapter.info ?? {};
-  return { backend: 'webgpu', adapter: `${vendor} ${architecture}`.trim() };
+  return { backend: 'webgpu', adapter: `${vendor} ${architecture}`.trim(), fallback: '' };
 }
 
 /** Makes guide_field's session (the first every generation needs) on a zero latent. */
 async function warmUp(runner: OrtRunner, manifest: Manifest): Promise<void> {
   const size = manifest.model.latent;
   await runner.run('guide_field', { z: { data: new Float32Array(size), dims: [1, size] } });
-}
-
-function declaredSize(manifest: Manifest, file: string): number {
-  const entry = manifest.files[file];
-  if (entry === undefined) throw new Error(`manifest.json lists no size and checksum for ${file}`);
-  return entry.bytes;
-}
-
-async function fetchOk(url: URL): Promise<Response> {
-  // no-cache revalidates: a replaced package must not mix with files cached from the old one.
-  const response = await fetch(url, { cache: 'no-cache' });
-  if (!response.ok) throw new Error(`Could not download ${url.pathname}: HTTP ${response.status} ${response.statusText}`);
-  return response;
-}
-
-async function download(url: URL, onBytes: (bytes: number) => void): Promise<Uint8Array<ArrayBuffer>> {
-  const response = await fetchOk(url);
-  if (response.body === null) throw new Error(`Could not download ${url.pathname}: the response has no body`);
-  const reader = response.body.getReader();
-  const chunks: Uint8Array[] = [];
-  let size = 0;
-  for (;;) {
-    const { done, value } = await reader.read();
-    if (done) break;
-    chunks.push(value);
-    size += value.byteLength;
-    onBytes(value.byteLength);
-  }
-  const bytes = new Uint8Array(size);
-  let at = 0;
-  for (const chunk of chunks) {
-    bytes.set(chunk, at);
-    at += chunk.byteLength;
-  }
-  return bytes;
-}
-
-/** The file's size and sha256 against the manifest, as tress.package does in Python. */
-async function verify(manifest: Manifest, file: string, bytes: Uint8Array<ArrayBuffer>): Promise<void> {
-  const entry = manifest.files[file];
-  if (bytes.byteLength !== entry.bytes) {
-    throw new Error(`${file} has ${bytes.byteLength} bytes but manifest.json says ${entry.bytes}: the model package is incomplete or mixed`);
-  }
-  // Web Crypto exists only in secure contexts (https, localhost); elsewhere the size check stands alone.
-  if (crypto.subtle === undefined) return;
-  const digest = new Uint8Array(await crypto.subtle.digest('SHA-256', bytes));
-  const hex = Array.from(digest, (b) => b.toString(16).padStart(2, '0')).join('');
-  if (hex !== entry.sha256) {
-    throw new Error(`${file} does not match its sha256 in manifest.json: the model package is corrupt or mixed`);
-  }
 }
 
 // ---------------------------------------------------------------------- requests
