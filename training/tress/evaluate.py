@@ -150,10 +150,16 @@ def set_distances(sets: list[np.ndarray]) -> np.ndarray:
     with tqdm(total=n * (n - 1) // 2, desc="hairstyle chamfers", unit="pair", disable=None) as bar:
         for i in range(n):
             for j in range(i + 1, n):
-                d = pairwise_distance(sets[i], sets[j])
-                out[i, j] = out[j, i] = d.min(1).mean() + d.min(0).mean()
+                out[i, j] = out[j, i] = set_chamfer(sets[i], sets[j])
                 bar.update(1)
     return out
+
+
+def set_chamfer(a: np.ndarray, b: np.ndarray) -> float:
+    """The bidirectional chamfer of two sets small enough for one distance matrix (one pass,
+    where tress.metrics.chamfer goes in blocks, once each way, for sets of any size)."""
+    d = pairwise_distance(a, b)
+    return float(d.min(1).mean() + d.min(0).mean())
 
 
 def generation_scores(distance: np.ndarray, n_samples: int) -> dict[str, float]:
@@ -224,13 +230,12 @@ class Recogniser:
         mine = self.style == self.styles.index(style) if style in self.styles else []
         return float(self.face[mine].mean()) if np.any(mine) else None
 
-    def __call__(self, gen) -> list[str]:
-        """The style names of a batch of Generated hairstyles."""
-        strands = composed(gen)
+    def __call__(self, gen, strands: np.ndarray) -> list[str]:
+        """The style names of a batch of Generated hairstyles, with their strands (composed())."""
         low = world(gen.dense_root, gen.dense_low).reshape(len(strands), -1, 16, 3)
         out = []
         for i in range(len(strands)):
-            d = np.array([chamfer_sum(low[i, :RECOGNISER_STRANDS], ref) for ref in self.low])
+            d = np.array([set_chamfer(low[i, :RECOGNISER_STRANDS], ref) for ref in self.low])
             score = np.log(d) + RECOGNISER_CURL * np.abs(np.sqrt(curl_share(strands[i])) - self.share)
             out.append(self.styles[self.style[score.argmin()]])
         return out
@@ -246,11 +251,6 @@ def face_crossing(strands: np.ndarray) -> float:
     """Share of (N, P, 3) strands with a point in front of the face (FACE_BOX)."""
     lo, hi = (np.array(c) for c in FACE_BOX)
     return float(((strands > lo) & (strands < hi)).all(-1).any(-1).mean())
-
-
-def chamfer_sum(a: np.ndarray, b: np.ndarray) -> float:
-    d = pairwise_distance(a, b)
-    return float(d.min(1).mean() + d.min(0).mean())
 
 
 @torch.no_grad()
@@ -273,18 +273,20 @@ def style_report(model: HairModel, prior, data, cfg: EvalConfig, references: lis
     recognised = {}
     for style in prior.names:
         gen = style_samples(model, prior, style, cfg.style_samples, cfg, g)
-        names = recognise(gen)
-        face = float(np.mean([face_crossing(s) for s in composed(gen)]))
+        strands = composed(gen)
+        names = recognise(gen, strands)
+        face = float(np.mean([face_crossing(s) for s in strands]))
         recognised[style] = {"recognised": names.count(style) / len(names), "as": names,
                              "face_crossing": face,
                              "face_crossing_data": recognise.face_of(style)}
     count = len(references)
     gen = style_samples(model, prior, "any", max(count, 4 * len(prior.names)), cfg, g)
-    reached = recognise(gen)
+    strands = composed(gen)
+    reached = recognise(gen, strands)
     samples = list(world(gen.dense_root, gen.dense_low).reshape(len(reached), -1, 16, 3))[:count]
     return {"recognition": recognised,
             "recognised_min": min(r["recognised"] for r in recognised.values()),
-            "face_crossing": float(np.mean([face_crossing(s) for s in composed(gen)])),
+            "face_crossing": float(np.mean([face_crossing(s) for s in strands])),
             "face_crossing_data": float(recognise.face.mean()),
             "any_styles_reached": len(set(reached)), "any_draws": len(reached),
             "any": generation_scores(set_distances(samples + references), count)}
@@ -341,7 +343,7 @@ def curl_statistics(gen, strands: np.ndarray, test: HairDataset, cfg: EvalConfig
             "curl_share_median": float(np.median(generated[:, 1]))}
 
 
-TABLE_ROWS = (  # (section, key, label)
+TABLE_ROWS = (  # (section, key, label); a section "a.b" is report["a"]["b"]
     ("reconstruction", "guide_to_input_guides", "Table 2: guide CD to input guides (x1e-4)"),
     ("reconstruction", "guide_to_dense_hair", "Table 2: guide CD to GT dense hair (x1e-4)"),
     ("reconstruction", "dense_learned", "Table 3: densified CD to GT dense, learned (x1e-4)"),
@@ -369,10 +371,18 @@ TABLE_ROWS = (  # (section, key, label)
     ("generation", "face_crossing", "Generation, N(0, I): strands in front of the face"),
     ("styles", "face_crossing", "Styles, any: strands in front of the face"),
     ("styles", "face_crossing_data", "... in the training hairstyles"),
-    ("styles_any", "mmd", "Styles, any: MMD-CD (x1e-4)"),
-    ("styles_any", "cov", "Styles, any: COV"),
-    ("styles_any", "one_nna", "Styles, any: 1-NNA (0.5 ideal)"),
+    ("styles.any", "mmd", "Styles, any: MMD-CD (x1e-4)"),
+    ("styles.any", "cov", "Styles, any: COV"),
+    ("styles.any", "one_nna", "Styles, any: 1-NNA (0.5 ideal)"),
 )
+
+
+def lookup(report: dict, section: str, key: str):
+    """report[a][b][key] for a section "a.b"; None where a part is missing."""
+    node = report
+    for part in (*section.split("."), key):
+        node = node.get(part) if isinstance(node, dict) else None
+    return node
 
 
 def markdown(reports: dict[str, dict]) -> str:
@@ -382,8 +392,7 @@ def markdown(reports: dict[str, dict]) -> str:
     for section, key, label in TABLE_ROWS:
         cells = []
         for name in names:
-            value = (reports[name].get("styles", {}).get("any", {}) if section == "styles_any"
-                     else reports[name].get(section, {})).get(key)
+            value = lookup(reports[name], section, key)
             value = value["mean"] if isinstance(value, dict) else value
             cells.append("" if value is None else f"{value:.4g}")
         lines.append(f"| {label} | " + " | ".join(cells) + " |")

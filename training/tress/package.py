@@ -152,7 +152,6 @@ class ModelPackage:
             self._head_grid = SmoothHeadGrid.read(self.root / spec["file"], spec)
         return self._head_grid
 
-
     @property
     def style_prior(self):
         """The package's tress.style_prior.StylePrior, or None for a package without styles."""

@@ -12,17 +12,6 @@ function element(id: string): HTMLElement {
   return found;
 }
 
-/** The notice line: the error line's markup (index.html) in a milder style (style.css .notice). */
-function noticeElement(): HTMLElement {
-  const error = element('error');
-  const notice = error.cloneNode(true) as HTMLElement;
-  notice.id = 'notice';
-  notice.classList.add('notice');
-  notice.setAttribute('role', 'status');
-  error.after(notice);
-  return notice;
-}
-
 function engineChoice(): EngineChoice {
   const query = new URLSearchParams(location.search);
   const backend = query.get('backend');
@@ -43,7 +32,7 @@ window.addEventListener('unhandledrejection', (event) => {
 try {
   new App(
     { viewport: element('viewport'), panel: element('panel'), stats: element('stats'), progress: element('progress'),
-      error: element('error'), notice: noticeElement(), help: element('help'),
+      error: element('error'), notice: element('notice'), help: element('help'),
       helpButton: element('help-button') as HTMLButtonElement },
     new URL('models/', document.baseURI),
     engineChoice(),

@@ -8,6 +8,7 @@ import { makeRecipe, MAX_GUIDES, MIN_GUIDES, type Recipe } from '../hair/recipe'
 import { ANY, PRIOR } from '../hair/styles';
 import type { CameraView } from '../render/Viewer';
 import type { BackendChoice } from '../worker/messages';
+import { CAMERA_KEYS } from './cameraKeys';
 import { EXAMPLES, exampleFields } from './examples';
 import { CONTROL_HELP, type HelpKey } from './helpText';
 import { VIEW_MODES, type ViewMode } from './viewModes';
@@ -50,6 +51,9 @@ const MAX_STRANDS = 100_000;
 /** How long "copy share link" reads "copied ✓" after a copy. */
 const COPIED_MS = 2_000;
 const COPY_LABEL = 'copy share link';
+const CAMERA_BUTTONS: readonly [CameraView, string][] = [
+  ['reset', 'reset view'], ['front', 'front'], ['side', 'side'], ['back', 'back'], ['frame', 'frame hair'],
+];
 
 export class ControlPanel {
   readonly settings: PanelSettings;
@@ -123,18 +127,14 @@ export class ControlPanel {
     tip(look.addColor(s, 'colour').name('hair colour').onChange(() => actions.colour()), 'colour');
     tip(look.add(s, 'view', [...VIEW_MODES]).name('show').onChange(() => actions.view()), 'view');
 
-    // The keys are ui/cameraKeys.ts's; double-click is the viewer's.
+    // Each button names its key (ui/cameraKeys.ts); framing is the viewer's double-click.
     const camera = this.gui.addFolder('camera');
     camera.domElement.classList.add('camera');
-    const moves: Record<CameraView, () => void> = {
-      reset: () => actions.camera('reset'), front: () => actions.camera('front'), side: () => actions.camera('side'),
-      back: () => actions.camera('back'), frame: () => actions.camera('frame'),
-    };
-    tip(camera.add(moves, 'reset').name('reset view (R)'), 'camera');
-    tip(camera.add(moves, 'front').name('front (F)'), 'camera');
-    tip(camera.add(moves, 'side').name('side (S)'), 'camera');
-    tip(camera.add(moves, 'back').name('back (B)'), 'camera');
-    tip(camera.add(moves, 'frame').name('frame hair (double-click)'), 'camera');
+    for (const [view, label] of CAMERA_BUTTONS) {
+      const key = Object.keys(CAMERA_KEYS).find((k) => CAMERA_KEYS[k] === view);
+      const name = `${label} (${key === undefined ? 'double-click' : key.toUpperCase()})`;
+      tip(camera.add({ move: () => actions.camera(view) }, 'move').name(name), 'camera');
+    }
 
     const files = this.gui.addFolder('files');
     const savers: Record<string, () => void> = {};

@@ -83,7 +83,7 @@ async function init(request: InitRequest): Promise<void> {
   const head = new HeadGrid(downloads[1], manifest.head_grid);
   const { latent, curl_latent: curlLatent } = manifest.model;
   const styles = manifest.styles === undefined ? null
-    : new StylePrior(downloads[files.length - 1], manifest.styles, latent, curlLatent);
+    : new StylePrior(bytes.get(manifest.styles.file)!, manifest.styles, latent, curlLatent);
 
   // Threads need SharedArrayBuffer, which only a cross-origin isolated page has.
   // One core is left to the page and the browser's GPU process: on the 2-core test machine one
