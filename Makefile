@@ -6,12 +6,18 @@ STAMP  := $(VENV)/.installed
 
 NODE_STAMP := node_modules/.installed
 
+# Blender as a Python module (bpy, about 1 GB installed) for the interoperability tests and .abc
+# output, in a venv of its own: bpy 4.5 needs Python 3.11 and numpy < 2 (docs/interop.md).
+BLENDER_VENV  := .venv-blender
+BLENDER_STAMP := $(BLENDER_VENV)/.installed
+export TRESS_BLENDER_PYTHON ?= $(CURDIR)/$(BLENDER_VENV)/bin/python
+
 # The browser of the end-to-end tests and the web benchmark (Debian's package; playwright-core
 # drives it). The harness reads CHROMIUM too.
 export CHROMIUM ?= /usr/bin/chromium
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: test test-python test-web test-e2e chromium bench bench-web demo wheels clean
+.PHONY: test test-python test-web test-e2e chromium venv-blender bench bench-web demo wheels clean
 
 $(STAMP): pyproject.toml requirements.lock
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +26,13 @@ $(STAMP): pyproject.toml requirements.lock
 
 venv: $(STAMP)
 
+$(BLENDER_STAMP): requirements-blender.lock
+	$(PYTHON) -m venv $(BLENDER_VENV)
+	$(BLENDER_VENV)/bin/python -m pip install -q -r requirements-blender.lock
+	touch $(BLENDER_STAMP)
+
+venv-blender: $(BLENDER_STAMP)
+
 $(NODE_STAMP): package.json package-lock.json
 	npm ci --no-audit --no-fund
 	touch $(NODE_STAMP)
@@ -27,8 +40,9 @@ $(NODE_STAMP): package.json package-lock.json
 # In this order: one e2e test reads a saved file with the Python reader in $(VENV).
 test: test-python test-web test-e2e
 
-test-python: $(STAMP)
-	$(PY) -m pytest
+# TRESS_REQUIRE_BLENDER: the Blender checks fail instead of skipping when bpy is missing.
+test-python: $(STAMP) $(BLENDER_STAMP)
+	TRESS_REQUIRE_BLENDER=1 $(PY) -m pytest
 
 # vitest: TypeScript against the Python-written vectors (onnxruntime-web in Node, WASM).
 test-web: $(NODE_STAMP)
@@ -69,4 +83,4 @@ wheels: $(STAMP)
 	  -d .whl kmedoids==0.5.5
 
 clean:
-	rm -rf $(VENV) node_modules test-artifacts *.egg-info training/*.egg-info export/*.egg-info
+	rm -rf $(VENV) $(BLENDER_VENV) node_modules test-artifacts *.egg-info training/*.egg-info export/*.egg-info

@@ -8,6 +8,7 @@
                    composed strands that reach into the head
     files/         one small hairstyle in every format Python writes (sample.hair, .data, .obj,
                    .ply, .usda) and its strands (sample.json), for the web writers and readers
+    closest_guides.json  hairstyles' closest guides and weights (tress.closest_guides), with ties
 
 Arrays travel as {"dtype", "shape", "base64"} of little-endian bytes: exact and compact.
 """
@@ -203,11 +204,38 @@ def format_files(out: Path) -> list[Path]:
     return [*paths, out / "sample.json"]
 
 
+def closest_guide_vectors() -> dict:
+    """Three hairstyles' closest guides: 40 guides among 300 strands on a coarse uv grid (so
+    many distances tie, and some strands sit on a guide), the same without root uv (roots in
+    3D), and 2 guides (the padded slots)."""
+    from tress.closest_guides import closest_guides
+    from tress.hairstyle import Hairstyle
+
+    rng = np.random.default_rng(17)
+    cases = []
+    for n, g, with_uv in ((300, 40, True), (300, 40, False), (30, 2, True)):
+        uv = (rng.integers(0, 12, (n, 2)) / 11).astype(np.float32)
+        strands = np.cumsum(rng.normal(0, 0.01, (n, 4, 3)), axis=1).astype(np.float32)
+        strands[:, :, 1] += 1.6
+        strands[:, 0, :2] = np.round(strands[:, 0, :2] * 50) / 50  # ties in 3D too
+        hair = Hairstyle.from_dense(strands, root_uv=uv if with_uv else None,
+                                    guide=np.isin(np.arange(n), rng.choice(n, g, replace=False)))
+        near = closest_guides(hair)
+        case = {"points": encode(hair.points), "offsets": [int(o) for o in hair.offsets],
+                "guide": [bool(v) for v in hair.guide], "strand": encode(near.strand.astype(np.uint32)),
+                "guides": encode(near.guides.astype(np.uint32)), "weights": encode(near.weights)}
+        if with_uv:
+            case["root_uv"] = encode(uv)
+        cases.append(case)
+    return {"spec": "tress.closest_guides", "cases": cases}
+
+
 def write_vectors(out, package: ModelPackage | None = None) -> list[Path]:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = format_files(out / "files")
-    parts = {"sampler.json": sampler_vectors(), "compose.json": compose_vectors()}
+    parts = {"sampler.json": sampler_vectors(), "compose.json": compose_vectors(),
+             "closest_guides.json": closest_guide_vectors()}
     if package is not None:
         parts["onnx.json"] = onnx_vectors(package)
         parts["keep_out.json"] = keep_out_vectors(package)

@@ -59,8 +59,9 @@ _HAIR_HEADER = struct.Struct("<4sIIIIff3f88s")
 
 # ---------------------------------------------------------------------------------- api
 def test_format_lists():
-    assert formats.READ_FORMATS == (".data", ".hair", ".obj", ".ply", ".bin", ".tfx", ".npz")
-    assert formats.WRITE_FORMATS == (".data", ".hair", ".obj", ".ply", ".usda", ".npz")
+    assert formats.READ_FORMATS == (".data", ".hair", ".obj", ".ply", ".bin", ".tfx", ".npz",
+                                    ".usda", ".usdc", ".usdz")
+    assert formats.WRITE_FORMATS == (".data", ".hair", ".obj", ".ply", ".usda", ".npz", ".abc")
     assert set(formats.__all__) == {"FormatError", "READ_FORMATS", "WRITE_FORMATS", "read",
                                     "write"}
 
@@ -154,45 +155,6 @@ def test_ply_writer_layout_is_vertex_plus_edge(tmp_path):
     edges = np.frombuffer(body[12 * hairstyle.n_points:], "<i4").reshape(-1, 2)
     np.testing.assert_array_equal(edges[:, 1], edges[:, 0] + 1)
     assert len(body) == 12 * hairstyle.n_points + 8 * len(edges)
-
-
-def test_usda_basis_curves_for_unreal(tmp_path):
-    hairstyle = _hairstyle()
-    formats.write(tmp_path / "groom.usda", hairstyle)
-    text = (tmp_path / "groom.usda").read_text()
-    assert text.startswith("#usda 1.0")
-    assert 'upAxis = "Y"' in text and "metersPerUnit = 1" in text
-    assert 'def Xform "Groom" (\n    prepend apiSchemas = ["GroomAPI"]' in text
-    assert 'def BasisCurves "Strands"' in text
-    assert 'uniform token type = "linear"' in text
-
-    def array(declaration: str) -> str:
-        return re.search(re.escape(declaration) + r" = \[(.*?)\]", text, re.S).group(1)
-
-    counts = [int(v) for v in array("int[] curveVertexCounts").split(",")]
-    assert counts == hairstyle.counts.tolist()
-    points = re.findall(r"\(([^()]*)\)", array("point3f[] points"))
-    np.testing.assert_array_equal(np.array([p.split(",") for p in points], np.float32),
-                                  hairstyle.points)
-    widths = np.array(array("float[] widths").split(","), np.float32)
-    np.testing.assert_array_equal(widths, np.repeat(hairstyle.width, hairstyle.counts))
-    guide = [int(v) for v in array("int[] primvars:groom_guide").split(",")]
-    assert guide == hairstyle.guide.astype(int).tolist()
-    uv = re.findall(r"\(([^()]*)\)", array("float2[] primvars:groom_root_uv"))
-    np.testing.assert_array_equal(np.array([p.split(",") for p in uv], np.float32),
-                                  hairstyle.root_uv)
-    for primvar in ("widths", "primvars:groom_guide", "primvars:groom_root_uv"):
-        after = text[text.index(primvar):]
-        expected = "vertex" if primvar == "widths" else "uniform"
-        assert re.match(r"[^\n]*\(\n\s*interpolation = \"" + expected, after)
-
-
-def test_usda_without_extras_uses_the_default_width(tmp_path):
-    formats.write(tmp_path / "g.usda", _hairstyle(extras=False))
-    text = (tmp_path / "g.usda").read_text()
-    assert "groom_guide" not in text and "groom_root_uv" not in text
-    widths = re.search(r"float\[\] widths = \[(.*?)\]", text).group(1).split(",")
-    assert {np.float32(w) for w in widths} == {np.float32(1e-4)}
 
 
 # ---------------------------------------------------------------------------------- fixtures

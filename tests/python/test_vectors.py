@@ -78,6 +78,13 @@ def test_streams_are_independent_and_seeds_checked():
         sampler.sample_roots(np.zeros((4, 4)), np.zeros((1, 3)))
 
 
+def test_closest_guide_vectors_are_current():
+    from tress_export.vectors import closest_guide_vectors
+
+    stored = json.loads((VECTORS / "closest_guides.json").read_text())
+    assert stored == json.loads(json.dumps(closest_guide_vectors()))
+
+
 def test_format_files_are_current(tmp_path):
     from tress_export.vectors import FILE_FORMATS, format_files
 

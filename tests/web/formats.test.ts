@@ -214,8 +214,9 @@ describe('reference files written by Python', () => {
     const usda = text(writeHairstyle('plain.usda', plain));
     expect(usda).not.toContain('groom_guide');
     expect(usda).not.toContain('groom_root_uv');
+    expect(usda).not.toContain('groom_closest_guides');
     const widths = /float\[\] widths = \[(.*?)\]/.exec(usda)?.[1].split(', ');
-    expect(new Set(widths)).toEqual(new Set(['9.99999975e-05'])); // float32(1e-4), as Python
+    expect(widths?.[0]).toBe('9.99999975e-05'); // float32(1e-4) at the root, as Python
     expect(text(writeHairstyle('w.usda', plain, { defaultWidth: 2e-5 }))).toContain('widths = [1.99999995e-05, ');
   });
 });

@@ -10,14 +10,16 @@ os.replace, so a failed write never leaves a half-written file. docs/formats.md 
 format.
 
 Every format module has read(data: bytes, path, **options) -> Hairstyle and/or
-write(f: BinaryIO, hairstyle, path, **options); `path` only names the file in errors.
+write(f: BinaryIO, hairstyle, path, **options); `path` only names the file in errors. USD is
+read by usd-core, which opens the file itself (read_path), and Alembic is written by Blender's
+bpy in another process (tress.formats.alembic), which writes a file itself (write_path).
 """
 from __future__ import annotations
 
 from pathlib import Path
 
 from tress.atomic import atomic_path
-from tress.formats import ct2hair, cyhair, npz, obj, ply, tressfx, usc, usda
+from tress.formats import alembic, ct2hair, cyhair, npz, obj, ply, tressfx, usc, usd, usda
 from tress.formats.errors import FormatError
 from tress.hairstyle import Hairstyle
 
@@ -30,6 +32,7 @@ _READERS = {
     ".tfx": tressfx.read,
     ".npz": npz.read,
 }
+_PATH_READERS = {".usda": usd.read_path, ".usdc": usd.read_path, ".usdz": usd.read_path}
 _WRITERS = {
     ".data": usc.write,
     ".hair": cyhair.write,
@@ -38,8 +41,9 @@ _WRITERS = {
     ".usda": usda.write,
     ".npz": npz.write,
 }
-READ_FORMATS = tuple(_READERS)
-WRITE_FORMATS = tuple(_WRITERS)
+_PATH_WRITERS = {".abc": alembic.write_path}
+READ_FORMATS = (*_READERS, *_PATH_READERS)
+WRITE_FORMATS = (*_WRITERS, *_PATH_WRITERS)
 
 __all__ = ["FormatError", "READ_FORMATS", "WRITE_FORMATS", "read", "write"]
 
@@ -50,7 +54,10 @@ def read(path, **options) -> Hairstyle:
     options go to the reader (only .ply takes one: points_per_strand). OSError (a missing file)
     passes through; everything wrong with the content is a FormatError.
     """
-    reader = _READERS.get(Path(path).suffix.lower())
+    suffix = Path(path).suffix.lower()
+    if suffix in _PATH_READERS:
+        return _PATH_READERS[suffix](path, **options)
+    reader = _READERS.get(suffix)
     if reader is None:
         raise FormatError(path, None, f"cannot read {Path(path).suffix!r} files; readable: "
                           f"{', '.join(READ_FORMATS)}")
@@ -60,14 +67,18 @@ def read(path, **options) -> Hairstyle:
 def write(path, hairstyle: Hairstyle, **options) -> None:
     """Write a valid hairstyle to `path`, the writer chosen by extension.
 
-    options go to the writer (.ply: ascii; .usda: default_width). Raises HairstyleError for an
-    invalid hairstyle, FormatError for one the format cannot hold.
+    options go to the writer (.ply: ascii; .usda, .abc: default_width). Raises HairstyleError for
+    an invalid hairstyle, FormatError for one the format cannot hold.
     """
     path = Path(path)
-    writer = _WRITERS.get(path.suffix.lower())
-    if writer is None:
+    suffix = path.suffix.lower()
+    if suffix not in _WRITERS and suffix not in _PATH_WRITERS:
         raise FormatError(path, None, f"cannot write {path.suffix!r} files; writable: "
                           f"{', '.join(WRITE_FORMATS)}")
     hairstyle.validate()
-    with atomic_path(path) as temp, open(temp, "wb") as f:
-        writer(f, hairstyle, path, **options)
+    with atomic_path(path) as temp:
+        if suffix in _PATH_WRITERS:
+            _PATH_WRITERS[suffix](temp, hairstyle, path, **options)
+        else:
+            with open(temp, "wb") as f:
+                _WRITERS[suffix](f, hairstyle, path, **options)

@@ -1,19 +1,24 @@
-"""USD ASCII (.usda) BasisCurves for Unreal Engine's groom importer, write only.
+"""USD ASCII (.usda) grooms for Unreal Engine's groom importer, Blender and usd-core (write).
 
 The stage holds one Xform "Groom" with the "GroomAPI" applied schema, which is how Unreal's
 USD importer recognises a groom (UnrealIdentifiers::GroomAPI; FUsdGroomTranslator::IsGroomPrim),
-and under it one BasisCurves "Strands":
-    type "linear", wrap "nonperiodic", curveVertexCounts, points,
-    widths            per vertex (interpolation "vertex"): hairstyle.width repeated along each
-                      strand, else `default_width` (0.0001 m, a 0.1 mm hair);
-    primvars:groom_guide    int per curve (interpolation "uniform"), 1 for guide strands;
-    primvars:groom_root_uv  float2 per curve (interpolation "uniform"), the scalp uv.
-Unreal's UsdToUnreal::ConvertGroomHierarchy (USDGroomConversion.cpp) reads widths from the
-curves' widths attribute and takes every primvar named groom_* as the groom attribute of that
-name, per strand for uniform interpolation, per vertex for vertex -- the same names as its
-Alembic groom schema (groom_guide, groom_root_uv, groom_width). The guide and root-uv primvars
-are written only when the hairstyle has them. The stage is upAxis "Y", metersPerUnit 1: Tress's
-canonical frame, so align a hairstyle (metres, +Y up) before writing it.
+and under it a BasisCurves "Strands" with the dense strands and, when the hairstyle flags guide
+strands, a BasisCurves "Guides" with those, each in hairstyle order:
+    type "linear", wrap "nonperiodic", extent, curveVertexCounts, points,
+    widths            per vertex: the strand's width (else `default_width`, a 0.1 mm hair) at
+                      the root, tapering linearly to TIP_WIDTH of it at the tip;
+    primvars:groom_id             int per curve, the strand's index in the hairstyle;
+    primvars:groom_guide          int per curve, 1 in "Guides", 0 in "Strands" (with guides);
+    primvars:groom_root_uv        float2 per curve, the scalp uv (when the hairstyle has it);
+    primvars:groom_closest_guides float3 per dense curve, the groom_id of its closest guides,
+    primvars:groom_guide_weights  float3 per dense curve, their weights (tress.closest_guides).
+Per curve is interpolation "uniform". Unreal's UsdToUnreal::ConvertGroomHierarchy
+(USDGroomConversion.cpp) walks the groom prim's children, reads the curves' widths attribute and
+takes every primvar named groom_* as the groom attribute of that name, in the types int, float,
+float2 and float3 only: the guide triplets are float3, which is the type its groom builder reads
+them in (FVector3f, indices of groom_id) -- the Alembic groom schema's names and arity. The stage
+is upAxis "Y", metersPerUnit 1: Tress's canonical frame, so align a hairstyle (metres, +Y up)
+before writing it. web/src/io/usda.ts writes the same bytes.
 """
 from __future__ import annotations
 
@@ -21,45 +26,74 @@ from typing import BinaryIO
 
 import numpy as np
 
+from tress.closest_guides import closest_guides
 from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
+
+TIP_WIDTH = 0.25  # tip width over root width: hair thins towards its tip
 
 
 def write(f: BinaryIO, hairstyle: Hairstyle, path, default_width: float = DEFAULT_WIDTH) -> None:
-    counts = hairstyle.counts
     width = np.full(hairstyle.n_strands, default_width, np.float32) if hairstyle.width is None \
         else hairstyle.width
-    lo, hi = hairstyle.points.min(axis=0), hairstyle.points.max(axis=0)
-    out = [
-        "#usda 1.0\n(\n"
-        '    defaultPrim = "Groom"\n'
-        "    metersPerUnit = 1\n"
-        '    upAxis = "Y"\n'
-        '    doc = "Written by Tress"\n'
-        ")\n\n"
-        'def Xform "Groom" (\n    prepend apiSchemas = ["GroomAPI"]\n)\n{\n'
-        '    def BasisCurves "Strands"\n    {\n'
-        '        uniform token type = "linear"\n'
-        '        uniform token wrap = "nonperiodic"\n',
-        f"        float3[] extent = [{_tuple(lo)}, {_tuple(hi)}]\n",
-        f"        int[] curveVertexCounts = [{', '.join(map(str, counts.tolist()))}]\n",
-        f"        point3f[] points = [{', '.join(map(_tuple, hairstyle.points.tolist()))}]\n",
-        f"        float[] widths = [{_floats(np.repeat(width, counts))}] (\n"
-        '            interpolation = "vertex"\n        )\n',
-    ]
+    near = closest_guides(hairstyle)
+    header = ("#usda 1.0\n(\n"
+              '    defaultPrim = "Groom"\n'
+              "    metersPerUnit = 1\n"
+              '    upAxis = "Y"\n'
+              '    doc = "Written by Tress"\n'
+              ")\n\n"
+              'def Xform "Groom" (\n    prepend apiSchemas = ["GroomAPI"]\n)\n{\n')
+    prims = []
+    if near is None:
+        prims.append(_curves("Strands", hairstyle, np.arange(hairstyle.n_strands), width))
+    else:
+        if len(near.strand):  # `tress guides` writes guides alone
+            prims.append(_curves("Strands", hairstyle, near.strand, width, near))
+        prims.append(_curves("Guides", hairstyle, np.flatnonzero(hairstyle.guide), width))
+    f.write((header + "\n".join(prims) + "}\n").encode("ascii"))
+
+
+def _curves(name: str, hairstyle: Hairstyle, index: np.ndarray, width: np.ndarray, near=None) -> str:
+    """One BasisCurves of the strands at `index`; `near` (closest_guides) for dense strands."""
+    part = hairstyle.subset(index)
+    lo, hi = part.points.min(axis=0), part.points.max(axis=0)
+    counts = part.counts
+    out = [f'    def BasisCurves "{name}"\n    {{\n'
+           '        uniform token type = "linear"\n'
+           '        uniform token wrap = "nonperiodic"\n',
+           f"        float3[] extent = [{_tuple(lo)}, {_tuple(hi)}]\n",
+           f"        int[] curveVertexCounts = [{', '.join(map(str, counts.tolist()))}]\n",
+           f"        point3f[] points = [{', '.join(map(_tuple, part.points.tolist()))}]\n",
+           f"        float[] widths = [{_floats(tapered(width[index], counts))}] (\n"
+           '            interpolation = "vertex"\n        )\n',
+           _uniform("int[]", "groom_id", map(str, index.tolist()))]
     if hairstyle.guide is not None:
-        guide = ", ".join(map(str, hairstyle.guide.astype(int).tolist()))
-        out.append(f"        int[] primvars:groom_guide = [{guide}] (\n"
-                   '            interpolation = "uniform"\n        )\n')
+        out.append(_uniform("int[]", "groom_guide", map(str, part.guide.astype(int).tolist())))
     if hairstyle.root_uv is not None:
-        uv = ", ".join("(%.9g, %.9g)" % tuple(p) for p in hairstyle.root_uv.tolist())
-        out.append(f"        float2[] primvars:groom_root_uv = [{uv}] (\n"
-                   '            interpolation = "uniform"\n        )\n')
-    out.append("    }\n}\n")
-    f.write("".join(out).encode("ascii"))
+        out.append(_uniform("float2[]", "groom_root_uv", map(_tuple, part.root_uv.tolist())))
+    if near is not None:
+        out.append(_uniform("float3[]", "groom_closest_guides", map(_tuple, near.guides.tolist())))
+        out.append(_uniform("float3[]", "groom_guide_weights", map(_tuple, near.weights.tolist())))
+    out.append("    }\n")
+    return "".join(out)
+
+
+def tapered(width: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """(P,) float32 per-vertex widths: each strand's width at its root, falling linearly with
+    the point index to TIP_WIDTH of it at the tip. width (N,), counts (N,)."""
+    strand = np.repeat(np.arange(len(counts)), counts)
+    start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    t = (np.arange(counts.sum()) - start[strand]) / (counts[strand] - 1)
+    return (width[strand].astype(np.float64) * (1 - (1 - TIP_WIDTH) * t)).astype(np.float32)
+
+
+def _uniform(kind: str, name: str, values) -> str:
+    return (f"        {kind} primvars:{name} = [{', '.join(values)}] (\n"
+            '            interpolation = "uniform"\n        )\n')
 
 
 def _tuple(p) -> str:
-    return "(%.9g, %.9g, %.9g)" % tuple(p)
+    return "(" + ", ".join("%.9g" % v for v in p) + ")"
 
 
 def _floats(values: np.ndarray) -> str:

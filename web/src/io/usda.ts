@@ -1,15 +1,21 @@
-// USD ASCII (.usda) BasisCurves for Unreal Engine's groom importer, write only;
+// USD ASCII (.usda) grooms for Unreal Engine's groom importer, Blender and usd-core, write only;
 // training/tress/formats/usda.py, where the layout and Unreal's reading of it are explained.
 //
-// One Xform "Groom" with the "GroomAPI" applied schema and under it one BasisCurves "Strands":
-// linear, nonperiodic, curveVertexCounts, points, per-vertex widths (the strand width repeated,
-// else defaultWidth), and, when the hairstyle has them, per-curve primvars:groom_guide (int)
-// and primvars:groom_root_uv (float2). The stage is upAxis "Y", metersPerUnit 1.
+// One Xform "Groom" with the "GroomAPI" applied schema and under it a BasisCurves "Strands" with
+// the dense strands and, when the hairstyle flags guides, a BasisCurves "Guides" with those:
+// linear, nonperiodic, curveVertexCounts, points, per-vertex widths tapering from the strand's
+// width (else defaultWidth) at the root to TIP_WIDTH of it at the tip, and per curve (uniform)
+// primvars groom_id (the hairstyle index), groom_guide, groom_root_uv (when the hairstyle has
+// them) and, on the dense curves, groom_closest_guides / groom_guide_weights (closestGuides.ts).
+// The stage is upAxis "Y", metersPerUnit 1.
 
-import { DEFAULT_WIDTH, type Hairstyle, pointCount, strandCount } from './hairstyle';
+import { type ClosestGuides, closestGuides, K } from './closestGuides';
+import { DEFAULT_WIDTH, type Hairstyle, strandCount } from './hairstyle';
 import { formatG } from './printf';
 import { encodeText } from './text';
 
+/** Tip width over root width: hair thins towards its tip. */
+export const TIP_WIDTH = 0.25;
 
 /** The .usda bytes of a valid hairstyle (metres, +Y up: align it first).
  *
@@ -17,51 +23,72 @@ import { encodeText } from './text';
  * does). */
 export function writeUsda(h: Hairstyle, defaultWidth = DEFAULT_WIDTH): Uint8Array {
   const n = strandCount(h);
-  const p = pointCount(h);
-  const lo = [Infinity, Infinity, Infinity];
-  const hi = [-Infinity, -Infinity, -Infinity];
-  const points: string[] = [];
-  const widths: string[] = [];
-  const counts: number[] = [];
-  for (let i = 0; i < p; i++) {
-    const xyz = h.points.subarray(3 * i, 3 * i + 3);
-    xyz.forEach((v, c) => { lo[c] = Math.min(lo[c], v); hi[c] = Math.max(hi[c], v); });
-    points.push(tuple(xyz));
-  }
-  for (let s = 0; s < n; s++) {
-    const count = h.offsets[s + 1] - h.offsets[s];
-    counts.push(count);
-    const width = formatG(h.width ? h.width[s] : Math.fround(defaultWidth), 9);
-    for (let q = 0; q < count; q++) widths.push(width);
-  }
-  const out = [
-    '#usda 1.0\n(\n'
+  const near = closestGuides(h);
+  const header = '#usda 1.0\n(\n'
     + '    defaultPrim = "Groom"\n'
     + '    metersPerUnit = 1\n'
     + '    upAxis = "Y"\n'
     + '    doc = "Written by Tress"\n'
     + ')\n\n'
-    + 'def Xform "Groom" (\n    prepend apiSchemas = ["GroomAPI"]\n)\n{\n'
-    + '    def BasisCurves "Strands"\n    {\n'
+    + 'def Xform "Groom" (\n    prepend apiSchemas = ["GroomAPI"]\n)\n{\n';
+  const width = (s: number): number => (h.width ? h.width[s] : Math.fround(defaultWidth));
+  const prims: string[][] = [];
+  if (near === null) {
+    prims.push(curves('Strands', h, Array.from({ length: n }, (_, s) => s), width, null));
+  } else {
+    const guides: number[] = [];
+    for (let s = 0; s < n; s++) if (h.guide?.[s]) guides.push(s);
+    // `tress guides` writes guides alone
+    if (near.strand.length > 0) prims.push(curves('Strands', h, Array.from(near.strand), width, near));
+    prims.push(curves('Guides', h, guides, width, null));
+  }
+  return encodeText([header, ...prims.flatMap((p, i) => (i > 0 ? ['\n', ...p] : p)), '}\n']);
+}
+
+/** One BasisCurves of the strands at `index`; `near` for dense strands. */
+function curves(name: string, h: Hairstyle, index: number[], width: (s: number) => number,
+  near: ClosestGuides | null): string[] {
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  const points: string[] = [];
+  const widths: string[] = [];
+  const counts: number[] = [];
+  for (const s of index) {
+    const count = h.offsets[s + 1] - h.offsets[s];
+    counts.push(count);
+    for (let q = 0; q < count; q++) {
+      const xyz = h.points.subarray(3 * (h.offsets[s] + q), 3 * (h.offsets[s] + q) + 3);
+      xyz.forEach((v, c) => { lo[c] = Math.min(lo[c], v); hi[c] = Math.max(hi[c], v); });
+      points.push(tuple(xyz));
+      widths.push(formatG(Math.fround(width(s) * (1 - (1 - TIP_WIDTH) * (q / (count - 1)))), 9));
+    }
+  }
+  const out = [
+    `    def BasisCurves "${name}"\n    {\n`
     + '        uniform token type = "linear"\n'
     + '        uniform token wrap = "nonperiodic"\n',
     `        float3[] extent = [${tuple(lo)}, ${tuple(hi)}]\n`,
     `        int[] curveVertexCounts = [${counts.join(', ')}]\n`,
     `        point3f[] points = [${points.join(', ')}]\n`,
     `        float[] widths = [${widths.join(', ')}] (\n            interpolation = "vertex"\n        )\n`,
+    uniform('int[]', 'groom_id', index.map(String)),
   ];
-  if (h.guide) {
-    out.push(`        int[] primvars:groom_guide = [${Array.from(h.guide, (g) => (g ? 1 : 0)).join(', ')}] (\n`
-      + '            interpolation = "uniform"\n        )\n');
-  }
+  if (h.guide) out.push(uniform('int[]', 'groom_guide', index.map((s) => (h.guide?.[s] ? '1' : '0'))));
   if (h.rootUv) {
-    const uv: string[] = [];
-    for (let s = 0; s < n; s++) uv.push(tuple(h.rootUv.subarray(2 * s, 2 * s + 2)));
-    out.push(`        float2[] primvars:groom_root_uv = [${uv.join(', ')}] (\n`
-      + '            interpolation = "uniform"\n        )\n');
+    const uv = h.rootUv;
+    out.push(uniform('float2[]', 'groom_root_uv', index.map((s) => tuple(uv.subarray(2 * s, 2 * s + 2)))));
   }
-  out.push('    }\n}\n');
-  return encodeText(out);
+  if (near) {
+    const triplets = (values: ArrayLike<number>): string[] => Array.from(near.strand, (_, m) => tuple(Array.from({ length: K }, (_, q) => values[K * m + q])));
+    out.push(uniform('float3[]', 'groom_closest_guides', triplets(near.guides)),
+      uniform('float3[]', 'groom_guide_weights', triplets(near.weights)));
+  }
+  out.push('    }\n');
+  return out;
+}
+
+function uniform(kind: string, name: string, values: string[]): string {
+  return `        ${kind} primvars:${name} = [${values.join(', ')}] (\n            interpolation = "uniform"\n        )\n`;
 }
 
 function tuple(values: ArrayLike<number>): string {

@@ -1,0 +1,64 @@
+// Each dense strand's closest guides and their weights, as Unreal's groom keeps them
+// (groom_closest_guides / groom_guide_weights); training/tress/closest_guides.py, where the rule
+// is explained, computes the same numbers (tests/vectors/closest_guides.json):
+//
+// the K = 3 guides nearest in root uv (squared float64 distances, ties to the lower strand
+// index), w_j = 1 / (d_j + EPS) normalised to sum 1 (float64, stored float32); root positions
+// where there is no root uv; with fewer than three guides the last slots repeat the nearest
+// guide with weight 0.
+
+import { type Hairstyle, strandCount } from './hairstyle';
+
+/** Unreal's triplet of closest guides. */
+export const K = 3;
+/** The densifier's distance_eps: a strand on a guide gets almost all its weight. */
+export const EPS = 1e-6;
+
+/** strand: (M) hairstyle indices of the dense (not guide) strands, in order; guides: (M * K)
+ * hairstyle indices of each one's closest guides, nearest first; weights: (M * K) summing to 1
+ * per strand. */
+export interface ClosestGuides {
+  strand: Uint32Array;
+  guides: Uint32Array;
+  weights: Float32Array;
+}
+
+/** The rule above for a hairstyle with guide flags; null when it has no guide strand. */
+export function closestGuides(h: Hairstyle): ClosestGuides | null {
+  const n = strandCount(h);
+  const flags = h.guide;
+  if (!flags || !flags.some((g) => g !== 0)) return null;
+  const dims = h.rootUv ? 2 : 3;
+  const key = (s: number, c: number): number => (h.rootUv ? h.rootUv[2 * s + c] : h.points[3 * h.offsets[s] + c]);
+  const guide: number[] = [];
+  const strand: number[] = [];
+  for (let s = 0; s < n; s++) (flags[s] ? guide : strand).push(s);
+  const out: ClosestGuides = {
+    strand: Uint32Array.from(strand), guides: new Uint32Array(K * strand.length), weights: new Float32Array(K * strand.length),
+  };
+  const best = new Float64Array(K);
+  const index = new Uint32Array(K);
+  strand.forEach((s, m) => {
+    best.fill(Infinity);
+    index.fill(0);
+    guide.forEach((g, j) => {
+      let d2 = 0;
+      for (let c = 0; c < dims; c++) {
+        const diff = key(s, c) - key(g, c);
+        d2 += diff * diff;
+      }
+      let slot = 0; // after every stored one not farther
+      while (slot < K && best[slot] <= d2) slot++;
+      for (let q = K - 1; q > slot; q--) { best[q] = best[q - 1]; index[q] = index[q - 1]; }
+      if (slot < K) { best[slot] = d2; index[slot] = j; }
+    });
+    const inverse = Array.from(best, (d2) => 1 / (Math.sqrt(d2) + EPS)); // 0 in the empty slots
+    let total = inverse[0];
+    for (let q = 1; q < K; q++) total += inverse[q];
+    for (let q = 0; q < K; q++) {
+      out.guides[K * m + q] = guide[best[q] === Infinity ? index[0] : index[q]];
+      out.weights[K * m + q] = inverse[q] / total;
+    }
+  });
+  return out;
+}
