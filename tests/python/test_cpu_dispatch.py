@@ -20,6 +20,7 @@ def test_vectors_reproduce_with_numpys_cpu_dispatch_disabled():
                           check=True).stdout.strip() == "0"
     run = subprocess.run(
         [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-         str(TESTS / "test_vectors.py"), str(TESTS / "test_shipped_models.py")],
+         str(TESTS / "test_vectors.py"), str(TESTS / "test_shipped_models.py"),
+         str(TESTS / "test_resample.py")],
         env=env, capture_output=True, text=True)
     assert run.returncode == 0, run.stdout[-4000:] + run.stderr[-2000:]

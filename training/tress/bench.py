@@ -113,6 +113,37 @@ def stage_chamfer_100k():
     return result
 
 
+RESAMPLE = (11_400, 16, 100)  # strands, points in, points out: a TressFX groom's size
+
+
+def stage_resample():
+    """Hairstyle.resample against the one-scipy-spline-a-strand loop it replaced (the baseline,
+    same machine and run)."""
+    from scipy.interpolate import CubicSpline
+
+    from tress.hairstyle import Hairstyle
+
+    n_strands, p, n = RESAMPLE
+    hair = Hairstyle.from_dense(_features(n_strands)[:, :p])
+    result = {}
+    with _measured(result):  # tracemalloc slows the many small allocations: memory only
+        out = hair.resample(n).dense()
+    seconds = []
+    for _ in range(5):
+        start = time.perf_counter()
+        hair.resample(n)
+        seconds.append(time.perf_counter() - start)
+    start = time.perf_counter()
+    for i, strand in enumerate(hair.dense().astype(np.float64)):
+        chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(strand, axis=0), axis=1))])
+        spline = CubicSpline(chord, strand, axis=0)
+        s = np.linspace(0.0, chord[-1], 8 * n)
+        fine = spline(s)
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(fine, axis=0), axis=1))])
+        assert np.abs(spline(np.interp(np.linspace(0.0, arc[-1], n), arc, s)) - out[i]).max() < 1e-6
+    return {**result, "seconds": min(seconds), "baseline_seconds": time.perf_counter() - start}
+
+
 def stage_synth():
     from tress.synth import bench_styles
 
@@ -222,6 +253,7 @@ def main() -> int:
         "kmedoids_sampled_100k": _run(ctx, stage_kmedoids_sampled, 100_000, 12_000),
         "chamfer_100k_x_10k": _run(ctx, stage_chamfer_100k),
     }
+    r["resample"] = _run(ctx, stage_resample)
     synth = _run(ctx, stage_synth)
     r["dataset_item"] = _run(ctx, stage_dataset_item)
     train = {f"{config}, {threads} thread{'s' * (threads > 1)}": _run(ctx, stage_train, config, threads)
@@ -250,6 +282,10 @@ def main() -> int:
               + (f"{(loss / full - 1) * 100:+12.2f}% " if same_set else " " * 14)
               + (f"{work:8.0f} " if work is not None else " " * 9)
               + f"{row['peak_mb']:8.0f}")
+    row, (n_strands, p, n) = r["resample"], RESAMPLE
+    print(f"\nresample {n_strands} strands of {p} points to {n}: {row['seconds']:.3f} s, "
+          f"{row['baseline_seconds'] / row['seconds']:.0f} x faster than a scipy spline a strand "
+          f"({row['baseline_seconds']:.2f} s); work {row['work_mb']:.0f} MB")
     print(f"\ngroom one {N_STRANDS}-strand hairstyle (seconds, one process):")
     for style, seconds in synth.items():
         print(f"  {style:<18} {seconds:6.3f}")

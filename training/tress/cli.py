@@ -13,7 +13,6 @@ from tress import formats
 from tress.hairstyle import Hairstyle, HairstyleError
 
 SPECTRUM_CUTS = (4, 6, 8, 10, 12, 16, 20, 32)  # Fig. 6 / Table 6 cut-offs
-_PROGRESS_STRANDS = 2000  # resampling more strands than this takes over ~0.5 s: show a bar
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -333,7 +332,7 @@ def _dataset_gallery(args):
 def _resampled(hair: Hairstyle, n: int) -> Hairstyle:
     if np.all(hair.counts == n):
         return hair
-    return hair.resample(n, progress=hair.n_strands > _PROGRESS_STRANDS)
+    return hair.resample(n)
 
 
 def _spectrum(hair: Hairstyle):

@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from tqdm import tqdm
 
 DEFAULT_WIDTH = 1e-4  # metres, a strand's width where a hairstyle has none: a typical human hair
 #   is 0.05-0.1 mm across (the .usda widths and the .hair header's default thickness)
@@ -213,19 +212,19 @@ class Hairstyle:
             raise HairstyleError(f"Strand {s} has zero length (all its points coincide)")
         return self
 
-    def resample(self, n: int = 100, progress: bool = False) -> Hairstyle:
+    def resample(self, n: int = 100) -> Hairstyle:
         """Every strand resampled to n points equally spaced in arc length (cubic spline).
 
         Consecutive duplicate points are removed first; the spline is parameterised by chord
-        length, then evaluated finely to place the n points at equal arc length along it.
+        length, then evaluated finely to place the n points at equal arc length along it
+        (tress.resample, all strands of a point count at once).
         """
+        from tress.resample import resample_strands  # scipy.linalg: only when resampling
+
         if n < 2:
             raise HairstyleError(f"Cannot resample to {n} points; at least 2 are needed")
         self.validate()
-        out = np.empty((self.n_strands, n, 3), np.float32)
-        for i, strand in enumerate(tqdm(self.strands(), desc="resample", unit="strand",
-                                        disable=not progress, leave=False)):
-            out[i] = _resample_strand(strand.astype(np.float64), n)
+        out = resample_strands(self.points, self.offsets, n)
         return Hairstyle.from_dense(out, root_uv=self.root_uv, guide=self.guide, width=self.width)
 
     def stats(self) -> HairstyleStats:
@@ -264,23 +263,3 @@ def _optional(value, dtype, shape, name):
     if value.shape != shape:
         raise HairstyleError(f"Expected {name} of shape {shape}, got {value.shape}")
     return value
-
-
-_FINE = 8  # evaluation points per output point when measuring the spline's arc length
-
-
-def _resample_strand(strand: np.ndarray, n: int) -> np.ndarray:
-    from scipy.interpolate import CubicSpline  # ~0.3 s of import: only when resampling
-
-    seg = np.linalg.norm(np.diff(strand, axis=0), axis=1)
-    keep = np.concatenate([[True], seg > 1e-9 * seg.sum()])
-    strand = strand[keep]
-    chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(strand, axis=0), axis=1))])
-    if len(strand) == 2:
-        t = np.linspace(0.0, 1.0, n)[:, None]
-        return (1 - t) * strand[0] + t * strand[1]
-    spline = CubicSpline(chord, strand, axis=0)
-    s = np.linspace(0.0, chord[-1], _FINE * n)
-    fine = spline(s)
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(fine, axis=0), axis=1))])
-    return spline(np.interp(np.linspace(0.0, arc[-1], n), arc, s))
