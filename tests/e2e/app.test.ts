@@ -215,6 +215,23 @@ describe('the app on WASM', () => {
     expect(out.tip).toEqual([...h.points.subarray(h.points.length - 3)]);
   });
 
+  test('a saved .usda holds the guides apart and opens in usd-core as a valid groom', async () => {
+    if (!existsSync(PYTHON)) throw new Error(`${PYTHON} is missing: \`make venv\` (make test-e2e does it) makes it`);
+    const status = await pageStatus(page);
+    const file = await download(page, 'save .usda');
+    const path = keep(file.name, file.bytes);
+    const script = 'import json, sys; from pxr import Usd, UsdValidation; from tress import formats; '
+      + 'h = formats.read(sys.argv[1]); s = Usd.Stage.Open(sys.argv[1]); '
+      + 'v = UsdValidation.ValidationContext(UsdValidation.ValidationRegistry().GetOrLoadAllValidators()); '
+      + 'print(json.dumps({"strands": h.n_strands, "guides": int(h.guide.sum()), "errors": len(v.Validate(s)), '
+      + '"prims": [c.GetName() for c in s.GetDefaultPrim().GetChildren()]}))';
+    const out = JSON.parse(execFileSync(PYTHON, ['-c', script, path], { encoding: 'utf8' })) as {
+      strands: number; guides: number; errors: number; prims: string[];
+    };
+    const guides = (status.recipe as Recipe).guides;
+    expect(out).toEqual({ strands: status.strands + guides, guides, errors: 0, prims: ['Strands', 'Guides'] });
+  });
+
   test("the page's recipe equals `tress generate --recipe` within docs/generation.md's bound", async () => {
     if (!existsSync(PYTHON)) throw new Error(`${PYTHON} is missing: \`make venv\` (make test-e2e does it) makes it`);
     const status = await pageStatus(page);

@@ -6,7 +6,7 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { FormatError } from '../../web/src/io/errors';
 import { READ_FORMATS, WRITE_FORMATS, readHairstyle, writeHairstyle } from '../../web/src/io/formats';
-import { DEFAULT_WIDTH, type Hairstyle, HairstyleError, fromDense, pointCount, strandCount, validate } from '../../web/src/io/hairstyle';
+import { DEFAULT_WIDTH, type Hairstyle, HairstyleError, fromDense, pointCount, strandCount, validate, withGuides } from '../../web/src/io/hairstyle';
 import { formatG } from '../../web/src/io/printf';
 import { pyBytesRepr, pyFloat, pyFloatRepr, pySplit, pyStrRepr } from '../../web/src/io/pytext';
 import { ROOT, decode, readVectors, type Encoded } from './vectors';
@@ -218,6 +218,19 @@ describe('reference files written by Python', () => {
     const widths = /float\[\] widths = \[(.*?)\]/.exec(usda)?.[1].split(', ');
     expect(widths?.[0]).toBe('9.99999975e-05'); // float32(1e-4) at the root, as Python
     expect(text(writeHairstyle('w.usda', plain, { defaultWidth: 2e-5 }))).toContain('widths = [1.99999995e-05, ');
+  });
+});
+
+describe('withGuides', () => {
+  it('appends the guides after the strands, flagged, with their uv, as tress generate --with-guides', () => {
+    const dense = fromDense(2, 3, Float32Array.from({ length: 18 }, (_, i) => i), { rootUv: Float32Array.from([0, 1, 2, 3]) });
+    const h = withGuides(dense, Float32Array.from({ length: 9 }, (_, i) => 100 + i), Float32Array.from([4, 5]), 3);
+    expect(Array.from(h.offsets)).toEqual([0, 3, 6, 9]);
+    expect(Array.from(h.guide ?? [])).toEqual([0, 0, 1]);
+    expect(Array.from(h.rootUv ?? [])).toEqual([0, 1, 2, 3, 4, 5]);
+    expect(h.points[18]).toBe(100);
+    expect(text(writeHairstyle('g.usda', h))).toContain('def BasisCurves "Guides"');
+    expect(() => withGuides({ ...dense, rootUv: undefined }, new Float32Array(9), new Float32Array(2), 3)).toThrow(HairstyleError);
   });
 });
 

@@ -7,8 +7,8 @@ import { HeadGrid } from './hair/headGrid';
 import { keepOut } from './hair/keepOut';
 import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe } from './hair/recipe';
 import { FormatError } from './io/errors';
-import { READ_FORMATS, readHairstyle, WRITE_FORMATS, writeHairstyle } from './io/formats';
-import { fromDense, pointCount, strandCount, type Hairstyle } from './io/hairstyle';
+import { GUIDE_FORMATS, READ_FORMATS, readHairstyle, WRITE_FORMATS, writeHairstyle } from './io/formats';
+import { fromDense, pointCount, strandCount, type Hairstyle, withGuides } from './io/hairstyle';
 import { GuideLines } from './render/GuideLines';
 import { HairMesh } from './render/HairMesh';
 import { HeadMesh } from './render/HeadMesh';
@@ -53,6 +53,8 @@ interface Shown {
   hasCopy: boolean;
   /** What the stats line says first: '' for a generated hairstyle. */
   note: string;
+  /** A generated hairstyle's guides (G * N_POINTS * 3) and their root uv, saved in GUIDE_FORMATS. */
+  guides: { points: Float32Array; uv: Float32Array } | null;
 }
 
 export class App {
@@ -197,7 +199,8 @@ export class App {
     // total: the worker's stages and the meshes, from request to something to draw.
     const timings = { ...result.timings, meshes, total: (result.timings.total ?? 0) + meshes };
     const r = result.recipe;
-    this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy: result.copy !== null, note: '' };
+    this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy: result.copy !== null, note: '',
+      guides: { points: result.guides, uv: result.guideUv } };
     this.writtenHash = recipeToHash(r);
     history.replaceState(null, '', this.writtenHash);
     // A recipe made with other models still runs; the user is told it is not the hairstyle it was made as.
@@ -226,7 +229,7 @@ export class App {
     this.viewer.set('guides', null);
     this.viewer.set('copy', null);
     this.showNotice('');
-    this.shown = { hairstyle, recipe: null, name: name.replace(/\.[^.]*$/, ''), hasCopy: false, note };
+    this.shown = { hairstyle, recipe: null, name: name.replace(/\.[^.]*$/, ''), hasCopy: false, note, guides: null };
     // The link described the generated hairstyle, not this one.
     this.writtenHash = '';
     history.replaceState(null, '', location.pathname + location.search);
@@ -329,9 +332,12 @@ export class App {
       this.errors.show('There is no hairstyle to save yet');
       return;
     }
+    const { guides, hairstyle } = this.shown;
     const name = `${this.shown.name}${format}`;
     try {
-      saveFile(name, writeHairstyle(name, this.shown.hairstyle));
+      const saved = guides !== null && GUIDE_FORMATS.has(format)
+        ? withGuides(hairstyle, guides.points, guides.uv, N_POINTS) : hairstyle;
+      saveFile(name, writeHairstyle(name, saved));
     } catch (error) {
       this.errors.show(`Could not save ${name}: ${message(error)}`);
     }

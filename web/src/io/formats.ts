@@ -45,6 +45,9 @@ const WRITERS = new Map<string, Writer>([
   ['.usda', (h, _file, options) => writeUsda(h, options.defaultWidth ?? DEFAULT_WIDTH)],
 ]);
 
+/** The written formats that flag guide strands: the page saves its guides in them. */
+export const GUIDE_FORMATS: ReadonlySet<string> = new Set(['.usda']);
+
 export const READ_FORMATS: readonly string[] = [...READERS.keys()];
 export const WRITE_FORMATS: readonly string[] = [...WRITERS.keys()];
 

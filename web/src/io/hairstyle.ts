@@ -161,3 +161,25 @@ export function validate(h: Hairstyle): Hairstyle {
   }
   return h;
 }
+
+/** h's strands, then G guides of p points each (guides: G * p * 3, guideUv: G * 2) flagged in
+ * `guide`: a generation as Python's tress.generate.dense_and_guides lays it out (`tress generate
+ * --with-guides`). h must have root uv. */
+export function withGuides(h: Hairstyle, guides: Float32Array, guideUv: Float32Array, p: number): Hairstyle {
+  const n = strandCount(h);
+  const g = guideUv.length / 2;
+  if (!h.rootUv || guides.length !== g * p * 3) {
+    throw new HairstyleError(`Expected root uv and ${g} x ${p} x 3 guide coordinates, got ${guides.length}`);
+  }
+  const points = new Float32Array(h.points.length + guides.length);
+  points.set(h.points);
+  points.set(guides, h.points.length);
+  const offsets = new Uint32Array(n + g + 1);
+  offsets.set(h.offsets);
+  for (let i = 1; i <= g; i++) offsets[n + i] = h.offsets[n] + i * p;
+  const rootUv = new Float32Array(2 * (n + g));
+  rootUv.set(h.rootUv);
+  rootUv.set(guideUv, 2 * n);
+  const guide = new Uint8Array(n + g).fill(1, n);
+  return { points, offsets, rootUv, guide, dropped: h.dropped };
+}

@@ -92,6 +92,8 @@ export interface Result {
   rootUv: Float32Array;
   /** G * N_POINTS * 3: the guides' low-pass curves composed at their roots. */
   guides: Float32Array;
+  /** G * 2 the guides' root uv. */
+  guideUv: Float32Array;
   /** N * N_POINTS * 3 nearest-guide copy strands, when the request asked for them. */
   copy: Float32Array | null;
   /** Stage times (ms) of this request alone, with its total. */

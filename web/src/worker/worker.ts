@@ -218,12 +218,12 @@ function send(id: number, gen: Generation, withCopy: boolean): void {
     timings.total += timings.copy;
   }
   const guides = compose(gen.guideRoot, gen.guideLow, null, 0);
-  // rootUv is copied, not transferred: recompose and the copy baseline still need gen.denseUv.
+  // The uv are copied, not transferred: recompose and the copy baseline still need them.
   const message: Result = {
-    type: 'result', id, recipe: gen.recipe, strands: gen.strands, rootUv: gen.denseUv.slice(), guides, copy, timings,
-    notice: gen.notice,
+    type: 'result', id, recipe: gen.recipe, strands: gen.strands, rootUv: gen.denseUv.slice(), guides,
+    guideUv: gen.guideUv.slice(), copy, timings, notice: gen.notice,
   };
-  const transfer: Transferable[] = [gen.strands.buffer, message.rootUv.buffer, guides.buffer];
+  const transfer: Transferable[] = [gen.strands.buffer, message.rootUv.buffer, guides.buffer, message.guideUv.buffer];
   if (copy !== null) transfer.push(copy.buffer);
   reply(message, transfer);
 }
