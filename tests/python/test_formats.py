@@ -421,8 +421,8 @@ def test_negative_counts(tmp_path):
         assert (error.offset, error.reason) == (4, "strand 0: negative point count -5")
 
 
-@pytest.mark.parametrize("suffix", formats.READ_FORMATS)
-def test_empty_files(tmp_path, suffix):
+@pytest.mark.parametrize("suffix", [s for s in formats.READ_FORMATS if not s.startswith(".usd")])
+def test_empty_files(tmp_path, suffix):  # USD, read by usd-core, has no offsets: test_usd.py
     error = _raises(_write(tmp_path / f"empty{suffix}", b""))
     assert error.offset is not None
     name = re.escape(str(tmp_path / f"empty{suffix}"))

@@ -165,6 +165,10 @@ def test_a_stage_without_curves_and_a_broken_file_are_format_errors(tmp_path):
         formats.read(tmp_path / "short.usda")
     with pytest.raises(OSError):
         formats.read(tmp_path / "missing.usdc")
+    for ext in (".usda", ".usdc", ".usdz"):
+        (tmp_path / f"empty{ext}").write_bytes(b"")
+        with pytest.raises(formats.FormatError, match=f"empty\\{ext}: "):
+            formats.read(tmp_path / f"empty{ext}")
 
 
 def test_cli_inspect_convert_and_guides_take_usd(tmp_path, capsys):

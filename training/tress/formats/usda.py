@@ -61,19 +61,19 @@ def _curves(name: str, hairstyle: Hairstyle, index: np.ndarray, width: np.ndarra
     out = [f'    def BasisCurves "{name}"\n    {{\n'
            '        uniform token type = "linear"\n'
            '        uniform token wrap = "nonperiodic"\n',
-           f"        float3[] extent = [{_tuple(lo)}, {_tuple(hi)}]\n",
+           f"        float3[] extent = [{_tuples(np.stack([lo, hi]))}]\n",
            f"        int[] curveVertexCounts = [{', '.join(map(str, counts.tolist()))}]\n",
-           f"        point3f[] points = [{', '.join(map(_tuple, part.points.tolist()))}]\n",
+           f"        point3f[] points = [{_tuples(part.points)}]\n",
            f"        float[] widths = [{_floats(tapered(width[index], counts))}] (\n"
            '            interpolation = "vertex"\n        )\n',
-           _uniform("int[]", "groom_id", map(str, index.tolist()))]
+           _uniform("int[]", "groom_id", ", ".join(map(str, index.tolist())))]
     if hairstyle.guide is not None:
-        out.append(_uniform("int[]", "groom_guide", map(str, part.guide.astype(int).tolist())))
+        out.append(_uniform("int[]", "groom_guide", ", ".join(map(str, part.guide.astype(int).tolist()))))
     if hairstyle.root_uv is not None:
-        out.append(_uniform("float2[]", "groom_root_uv", map(_tuple, part.root_uv.tolist())))
+        out.append(_uniform("float2[]", "groom_root_uv", _tuples(part.root_uv)))
     if near is not None:
-        out.append(_uniform("float3[]", "groom_closest_guides", map(_tuple, near.guides.tolist())))
-        out.append(_uniform("float3[]", "groom_guide_weights", map(_tuple, near.weights.tolist())))
+        out.append(_uniform("float3[]", "groom_closest_guides", _tuples(near.guides)))
+        out.append(_uniform("float3[]", "groom_guide_weights", _tuples(near.weights)))
     out.append("    }\n")
     return "".join(out)
 
@@ -87,14 +87,18 @@ def tapered(width: np.ndarray, counts: np.ndarray) -> np.ndarray:
     return (width[strand].astype(np.float64) * (1 - (1 - TIP_WIDTH) * t)).astype(np.float32)
 
 
-def _uniform(kind: str, name: str, values) -> str:
-    return (f"        {kind} primvars:{name} = [{', '.join(values)}] (\n"
+def _uniform(kind: str, name: str, values: str) -> str:
+    return (f"        {kind} primvars:{name} = [{values}] (\n"
             '            interpolation = "uniform"\n        )\n')
 
 
-def _tuple(p) -> str:
-    return "(" + ", ".join("%.9g" % v for v in p) + ")"
+def _tuples(rows: np.ndarray) -> str:
+    """(n, d) values as "(a, b, c), ..." with %.9g; one % over all of them (a call per value
+    would take most of the writer's time)."""
+    rows = np.asarray(rows)
+    row = "(" + ", ".join(["%.9g"] * rows.shape[1]) + ")"
+    return ", ".join([row] * len(rows)) % tuple(rows.ravel().tolist())
 
 
 def _floats(values: np.ndarray) -> str:
-    return ", ".join("%.9g" % v for v in values.tolist())
+    return ", ".join(["%.9g"] * len(values)) % tuple(values.tolist())
