@@ -36,6 +36,14 @@ def _z_up(points: np.ndarray) -> np.ndarray:
     return np.stack([points[:, 0], -points[:, 2], points[:, 1]], 1)
 
 
+def test_alembic_without_blender_says_what_to_do_and_writes_nothing(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("TRESS_BLENDER_PYTHON", str(tmp_path / "no-python"))
+    formats.write(tmp_path / "h.hair", groom("buzz", 0, n_strands=10))
+    assert main(["convert", str(tmp_path / "h.hair"), str(tmp_path / "h.abc")]) == 1
+    assert "TRESS_BLENDER_PYTHON=" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["h.hair"]
+
+
 @pytest.fixture(scope="module")
 def blender(tmp_path_factory):
     """(workdir, the groom written, Blender's report)."""

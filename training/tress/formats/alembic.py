@@ -32,6 +32,8 @@ def blender_python() -> str:
     """The interpreter that has bpy (see the module docstring); RuntimeError saying how to get
     one when there is none."""
     if os.environ.get(ENV):
+        if not os.access(os.environ[ENV], os.X_OK):
+            raise RuntimeError(f"{ENV}={os.environ[ENV]} is not an executable Python")
         return os.environ[ENV]
     if importlib.util.find_spec("bpy") is not None:
         return sys.executable
