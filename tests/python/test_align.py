@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 
 from tress import formats
-from tress.align import ROOT_Y_MIN, _basis, _yaw, align, guess_axes
+from tress.align import MIN_COVERAGE, ROOT_Y_MIN, _basis, _yaw, align, guess_axes
 from tress.hairstyle import Hairstyle
-from tress.head import CANONICAL_HEAD, canonical_scalp
+from tress.head import canonical_scalp
+from tress.shape import shape_report
 
 HAIRUTIL = Path(__file__).resolve().parents[1] / "fixtures" / "hairutil"
 
@@ -84,17 +85,43 @@ def test_fixture_roots_land_on_the_scalp(request, name, front, median_mm, p95_mm
     assert canonical_scalp().is_scalp(uv).mean() > 0.85
 
 
-def test_snap_roots_puts_roots_on_the_surface(bangs):
-    fitted = align(bangs, up="+x", front="-y", yaw=True)
-    snapped = align(bangs, up="+x", front="-y", yaw=True, snap_roots=True)
-    assert np.abs(CANONICAL_HEAD.sdf(snapped.hairstyle.roots)).max() < 1e-6
-    np.testing.assert_allclose(snapped.hairstyle.root_uv, fitted.hairstyle.root_uv)
-    # Each strand moves rigidly: its points relative to its root are unchanged.
-    relative = [h.points - np.repeat(h.roots, h.counts, axis=0)
-                for h in (snapped.hairstyle, fitted.hairstyle)]
-    np.testing.assert_allclose(*relative, atol=1e-6)
-    moved = np.linalg.norm(snapped.hairstyle.roots - fitted.hairstyle.roots, axis=1) * 1e3
-    assert np.median(moved) == pytest.approx(fitted.root_distance_mm.median, rel=0.2)
+@pytest.mark.parametrize("name, front", [("bangs", "-y"), ("curly", "+z")])
+def test_conform_keeps_the_shape(request, name, front):
+    # Issue 16's targets: kinks over 60 degrees <= 0.5 % of strands, mean curvature within 10 %
+    # of the input, roots within 2 mm of the skin, < 1 % of points inside the head. Measured:
+    # no kinked strand (a rigid snap and follow-the-leader push-out kinked 7 and 16 %), curvature
+    # 1.04 and 1.02 x, roots on the skin, no point inside.
+    source = request.getfixturevalue(name)
+    result = align(source, up="+x", front=front, conform=True)
+    before, after = shape_report(source, scale=result.scale), shape_report(result.hairstyle)
+    assert before.kinked_fraction == 0.0 and after.kinked_fraction <= 0.005
+    assert after.mean_curvature == pytest.approx(before.mean_curvature, rel=0.1)
+    assert after.root_max_mm < 2.0
+    assert after.inside_fraction < 0.01 and result.inside_fraction == after.inside_fraction
+    np.testing.assert_allclose(result.hairstyle.root_uv,
+                               canonical_scalp().to_uv(result.hairstyle.roots), atol=1e-6)
+    # The similarity alone left hair inside: inside_fraction means the same thing for both.
+    assert align(source, up="+x", front=front).inside_fraction > 0.05
+    assert result.warnings == () and result.coverage > 0.9
+
+
+@pytest.mark.parametrize("name, front", [("bangs", "-y"), ("curly", "+z")])
+def test_a_partial_hairstyle_is_aligned_with_a_warning(request, name, front):
+    source = request.getfixturevalue(name)
+    near = np.argsort(np.linalg.norm(source.roots - source.roots[0], axis=1))[:20]
+    result = align(source.subset(near), up="+x", front=front, conform=True)
+    assert result.coverage < MIN_COVERAGE
+    assert any("cover" in w and "partial" in w for w in result.warnings)
+    assert np.isfinite(result.hairstyle.points).all()
+
+
+def test_an_implausible_scale_is_named():
+    # The roots on the scalp, the strands 2 m long: no human hair.
+    hair = _synthetic()
+    roots = np.repeat(hair.roots, hair.counts, axis=0)
+    result = align(Hairstyle(roots + 50 * (hair.points - roots), hair.offsets))
+    assert result.scale == pytest.approx(1.0, rel=1e-3)
+    assert [w for w in result.warnings if "median length of 2.02 m" in w and "implausible" in w]
 
 
 def test_summary_is_json_ready(curly):

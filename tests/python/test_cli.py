@@ -83,7 +83,8 @@ def test_align_puts_the_millimetre_fixture_on_the_scalp(tmp_path, capsys):
     assert (report["up"], report["front"]) == ("+x", "-y")  # guessed from the hair
     hair = formats.read(out)
     assert np.abs(CANONICAL_HEAD.sdf(hair.roots.astype(np.float64))).max() < 2e-3
-    assert report["inside_after_resolve"] < 0.005
+    assert report["inside_fraction"] < 0.01 and report["kinked_after"] <= 0.005
+    assert report["warnings"] == []
     assert hair.root_uv is not None and hair.n_strands == 100
 
 

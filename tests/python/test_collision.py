@@ -40,7 +40,8 @@ def test_hair_already_outside_is_untouched():
 
 def test_aligned_fixture_ends_outside_the_head():
     aligned = align(formats.read(FIXTURES / "hairutil" / "Curly_100.ply"), up="+x", front="+z",
-                    yaw=True, snap_roots=True).hairstyle
+                    yaw=True).hairstyle
     result = resolve_collisions(aligned)
-    assert result.inside_before > 0.05 and result.inside_after < 0.001
-    assert np.abs(CANONICAL_HEAD.sdf(result.hairstyle.roots.astype(np.float64))).max() < 2e-3
+    # Roots the similarity left inside stay there, and hold their first points in: 15 % -> 1.9 %.
+    assert result.inside_before > 0.05 and result.inside_after < 0.15 * result.inside_before
+    np.testing.assert_array_equal(result.hairstyle.roots, aligned.roots)

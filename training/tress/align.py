@@ -13,8 +13,12 @@ an optional yaw about +Y is fitted on top. The fit is a least-squares problem (d
 
 A similarity cannot reshape the source's head into the canonical one: roots keep whatever
 scatter they had about their own scalp plus the difference between the two heads' shapes
-(measured on the fixtures in docs/head.md). `snap_roots` then moves each strand rigidly so its
-root lies on the canonical surface, as the strand representation assumes.
+(measured on the fixtures in docs/head.md). `conform` then brings the roots onto the canonical
+skin and the hair out of the head by smooth deformations that bend strands instead of kinking
+them (tress.conform), as the strand representation assumes.
+
+A file that does not look like a whole hairstyle (its roots cover little of the scalp, or the
+fit gives strands no human has) is still aligned, with warnings saying why the result is doubtful.
 """
 from __future__ import annotations
 
@@ -24,14 +28,20 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from tress.conform import conform as conform_to_head
 from tress.hairstyle import Hairstyle
 from tress.head import CANONICAL_HEAD, check_points, canonical_scalp
+from tress.shape import inside_fraction
 
 _AXES = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0),
          "+z": (0, 0, 1), "-z": (0, 0, -1)}
 ROOT_Y_MIN = 1.689  # lowest root height in the canonical frame (USC-HairSalon)
 CAP_WEIGHT = 0.3  # weak: real napes (the CT2Hair scans') can dip below USC's root range
 INSIDE_WEIGHT = 1.0  # per sampled point, scaled so the sample weighs like the roots
+COVERAGE_GRID = 8  # scalp uv cells a side for the roots' coverage
+MIN_COVERAGE = 0.5  # share of scalp cells holding a root below which a file looks partial (the
+#   100-strand fixtures cover 96-98 %, a 20-strand swatch of them 2-25 %)
+LENGTH_RANGE = (0.003, 1.5)  # metres: median strand lengths of human hair
 
 
 @dataclass(frozen=True)
@@ -48,13 +58,15 @@ class Alignment:
     """A hairstyle moved into the canonical frame: p' = scale * rotation @ p + translation.
 
     hairstyle:   the aligned Hairstyle (float32 metres), root_uv set on the canonical scalp
-                 (and roots moved onto the surface with snap_roots).
+                 (and conformed to the head with conform).
     scale:       uniform scale (about 0.001 for millimetre files).
     rotation:    (3, 3) float64 proper rotation (the up/front axis change, then the yaw).
     translation: (3,) float64 metres.
     root_distance_mm: how far the transformed roots are from the head surface (before
-                 snapping: the quality of the similarity fit).
-    inside_fraction:  fraction of all hair points inside the head after alignment.
+                 conforming: the quality of the similarity fit).
+    inside_fraction:  tress.shape.inside_fraction of the result.
+    coverage:    share of the scalp's uv cells (COVERAGE_GRID a side) holding a fitted root.
+    warnings:    why the file may not be a whole hairstyle (empty when it looks like one).
     up, front:   the input axes used (given, or guessed with "auto").
     """
 
@@ -64,6 +76,8 @@ class Alignment:
     translation: np.ndarray
     root_distance_mm: RootDistance
     inside_fraction: float
+    coverage: float = 1.0
+    warnings: tuple[str, ...] = ()
     up: str = "+y"
     front: str = "+z"
 
@@ -79,6 +93,8 @@ class Alignment:
             "root_p95_mm": round(self.root_distance_mm.p95, 3),
             "root_max_mm": round(self.root_distance_mm.max, 3),
             "inside_fraction": round(self.inside_fraction, 4),
+            "coverage": round(self.coverage, 3),
+            "warnings": list(self.warnings),
         }
 
     def apply(self, points) -> np.ndarray:
@@ -155,15 +171,15 @@ def _scalp_box() -> np.ndarray:
 
 
 def align(hairstyle: Hairstyle, *, up: str = "+y", front: str = "+z", yaw: bool = False,
-          snap_roots: bool = False, max_points: int = 20000, seed: int = 0) -> Alignment:
+          conform: bool = False, max_points: int = 20000, seed: int = 0) -> Alignment:
     """Fit a similarity transform putting the hairstyle's roots on the canonical scalp.
 
     up, front: the input axes that point up and toward the face ("+x", "-y", ...), or "auto"
         (see guess_axes). The canonical default suits USC-HairSalon; the hairutil/CT2Hair
         fixtures are up="+x".
     yaw: also fit a rotation about +Y (for a front axis known only roughly).
-    snap_roots: after the fit, translate each strand so its root is the surface point on its
-        ray from the cranium centre (the point its root_uv maps back to).
+    conform: after the fit, bring the roots onto the skin and the hair out of the head by
+        smooth deformations (tress.conform); root_uv is then that of the conformed roots.
     max_points: size of the seeded sample of hair points kept outside the head.
 
     Initialisation: the roots' horizontal extent against the scalp's gives the scale (so the
@@ -220,17 +236,42 @@ def align(hairstyle: Hairstyle, *, up: str = "+y", front: str = "+z", yaw: bool 
     roots_fit = moved[hairstyle.offsets[:-1]]
     distance = np.abs(head.sdf(roots_fit)) * 1e3  # the fit's own quality, before any snapping
     scalp = canonical_scalp()
-    root_uv = scalp.to_uv(roots_fit)
-    if snap_roots:
-        moved += np.repeat(scalp.from_uv(root_uv).points - roots_fit, hairstyle.counts, axis=0)
     width = None if hairstyle.width is None else hairstyle.width * scale
-    aligned = Hairstyle(moved, hairstyle.offsets.copy(), root_uv=root_uv, guide=hairstyle.guide,
-                        width=width, dropped=hairstyle.dropped)
+    aligned = Hairstyle(moved, hairstyle.offsets.copy(), guide=hairstyle.guide, width=width,
+                        dropped=hairstyle.dropped)
+    if conform:
+        aligned = conform_to_head(aligned, head, seed=seed)
+    aligned.root_uv = scalp.to_uv(aligned.roots.astype(np.float64)).astype(np.float32)
+    coverage = _coverage(scalp, aligned.root_uv)
     return Alignment(
         hairstyle=aligned, scale=scale, rotation=rotation, translation=translation,
         root_distance_mm=RootDistance(float(np.median(distance)),
                                       float(np.percentile(distance, 95)), float(distance.max())),
-        inside_fraction=float(np.mean(head.field(moved) < 0)),
+        inside_fraction=inside_fraction(aligned, head),
+        coverage=coverage,
+        warnings=_doubts(coverage, float(np.median(aligned.lengths()))),
         up=up,
         front=front,
     )
+
+
+def _coverage(scalp, root_uv: np.ndarray) -> float:
+    """Share of the scalp's uv cells (those at least half inside the hairline) holding a root."""
+    cells = scalp.coverage(COVERAGE_GRID) >= 0.5  # (G, G), rows v
+    ij = np.clip((root_uv * COVERAGE_GRID).astype(int), 0, COVERAGE_GRID - 1)
+    held = np.zeros_like(cells)
+    held[ij[:, 1], ij[:, 0]] = True
+    return float((held & cells).sum() / cells.sum())
+
+
+def _doubts(coverage: float, median_length: float) -> tuple[str, ...]:
+    """Why an aligned file may not be a whole hairstyle."""
+    doubts = []
+    if coverage < MIN_COVERAGE:
+        doubts.append(f"the roots cover {coverage:.0%} of the scalp (a whole hairstyle covers "
+                      f"{MIN_COVERAGE:.0%} or more): a partial hairstyle is scaled to fill the scalp")
+    lo, hi = LENGTH_RANGE
+    if not lo <= median_length <= hi:
+        doubts.append(f"the fit gives strands a median length of {median_length:.3g} m (human "
+                      f"hair: {lo:g} to {hi:g} m): the scale is implausible")
+    return tuple(doubts)

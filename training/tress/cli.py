@@ -64,17 +64,19 @@ def _convert(args):
 
 def _align(args):
     from tress.align import align
-    from tress.collision import resolve_collisions
+    from tress.shape import shape_report
 
-    result = align(formats.read(args.input), up=args.up, front=args.front, yaw=args.yaw,
-                   snap_roots=not args.no_snap)
+    source = formats.read(args.input)
+    result = align(source, up=args.up, front=args.front, yaw=args.yaw, conform=not args.no_snap)
     hair = result.hairstyle
-    data = {"input": str(args.input), "output": str(args.output), **result.summary()}
-    if not args.no_snap:
-        resolved = resolve_collisions(hair)
-        hair = resolved.hairstyle
-        data.update(roots_snapped=True, inside_after_resolve=round(resolved.inside_after, 5),
-                    max_depth_after_resolve_mm=round(resolved.max_depth_mm, 3))
+    for doubt in result.warnings:
+        print(f"warning: {args.input} may not be a whole hairstyle: {doubt}", file=sys.stderr)
+    before, after = shape_report(source, scale=result.scale), shape_report(hair)
+    data = {"input": str(args.input), "output": str(args.output), **result.summary(),
+            "kinked_before": round(before.kinked_fraction, 4),
+            "kinked_after": round(after.kinked_fraction, 4),
+            "curvature_ratio": round(after.mean_curvature / before.mean_curvature, 4),
+            "root_max_mm_after": round(after.root_max_mm, 3)}
     formats.write(args.output, hair)
     text = "\n".join(f"{k:<22} {v}" for k, v in data.items())
     return data, text
@@ -443,7 +445,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("output", type=Path)
     p.add_argument("--resample", type=int, metavar="N", help="resample every strand to N points")
     p = command("align", _align, "fit a similarity transform putting the roots on the canonical "
-                "scalp, then snap roots onto it and push hair out of the head")
+                "scalp, then bring roots onto it and hair out of the head by smooth deformations")
     p.add_argument("input", type=Path)
     p.add_argument("output", type=Path)
     axes = ["auto", "+x", "-x", "+y", "-y", "+z", "-z"]

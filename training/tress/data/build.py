@@ -151,10 +151,8 @@ def _hairstyle(item: Item, config: BuildConfig) -> Hairstyle:
     hair = formats.read(item.source)
     if np.median(np.abs(CANONICAL_HEAD.sdf(hair.roots.astype(np.float64)))) > OFF_SCALP_M:
         from tress.align import align
-        from tress.collision import resolve_collisions
 
-        hair = resolve_collisions(align(hair, up="auto", front="auto", yaw=True,
-                                        snap_roots=True).hairstyle).hairstyle
+        hair = align(hair, up="auto", front="auto", yaw=True, conform=True).hairstyle
     return hair.resample(DEFAULT.n_points)
 
 
