@@ -86,7 +86,7 @@ export class App {
     this.progress = new ProgressBar(elements.progress);
     this.errors = new ErrorBanner(elements.error);
     this.notice = new ErrorBanner(elements.notice);
-    this.viewer = new Viewer(elements.viewport, (camera) => publish({ camera }));
+    this.viewer = new Viewer(elements.viewport, (camera) => publish({ camera }), (frame) => publish({ frame }));
     this.cameraKeys = new CameraKeys((view) => this.viewer.setCamera(view));
     this.help = new HelpPanel(elements.help, elements.helpButton);
     // The head comes first, drawn while the worker loads the models (several seconds).
@@ -135,9 +135,14 @@ export class App {
   private request(kind: 'generate' | 'recompose', recipe: Recipe): void {
     this.requested = recipe;
     const copy = needsCopy(this.panel.settings.view);
-    if (kind === 'generate') this.client.generate(recipe, copy);
-    else this.client.recompose(recipe, copy);
-    publish({ state: 'generating' });
+    if (kind === 'generate') {
+      this.client.generate(recipe, copy);
+    } else {
+      this.client.recompose(recipe, copy);
+      // A slider on its way: the hairstyles until it stops are drawn light (Viewer.busy).
+      this.viewer.busy();
+    }
+    publish({ state: 'generating', sent: { ...this.client.sent } });
   }
 
   private fromPanel(kind: 'generate' | 'recompose'): void {
@@ -187,11 +192,14 @@ export class App {
 
   // -------------------------------------------------------------------- what is on screen
   private async showResult(result: Result): Promise<void> {
-    publish({ state: 'drawing' });
+    // The recipe with it: the answer is here and drawing (whole once 'ready').
+    publish({ state: 'drawing', recipe: result.recipe });
     const n = result.recipe.strands;
     const start = performance.now();
     const hairstyle = fromDense(n, N_POINTS, result.strands, { rootUv: result.rootUv });
     const colour = this.panel.settings.colour;
+    // Another answer is on its way (a coalesced slider drag): this one is drawn light.
+    if (this.client.busy) this.viewer.busy();
     this.viewer.set('hair', this.hairMesh(result.strands, hairstyle.offsets));
     this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
     this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
@@ -241,12 +249,14 @@ export class App {
     await this.head;
     await this.viewer.drawn();
     if (shown !== this.shown || shown === null) return; // replaced while drawing
-    this.progress.hide();
     const strands = strandCount(shown.hairstyle);
     const points = pointCount(shown.hairstyle);
     const what = shown.note === '' ? '' : `${shown.note} · `;
     this.stats.textContent = what + formatStats(strands, points, this.backend, timings);
-    publish({ state: 'ready', strands, points, recipe: shown.recipe, timings });
+    // A coalesced request still to answer: the page is not done yet.
+    const state = this.client.busy ? 'generating' : 'ready';
+    if (state === 'ready') this.progress.hide();
+    publish({ state, strands, points, recipe: shown.recipe, timings });
   }
 
   /** The dense strands' mesh, faint in the overlay view (HairMesh.setOverlay). */

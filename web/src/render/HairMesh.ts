@@ -2,6 +2,7 @@
 // not a normal, so diffuse and highlights come from the angle between tangent and light.
 import * as THREE from 'three';
 import { HEAD_CENTRE } from './canonicalHead';
+import { spreadOrder } from './spreadOrder';
 
 const vertexShader = /* glsl */ `
 in vec4 strandTangent; // xyz unit tangent, w the strand's colour variation in [-1, 1]
@@ -69,13 +70,18 @@ const OVERLAY_OPACITY = 0.3;
 export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.ShaderMaterial> {
   /** Strands in the hairstyle. */
   readonly strandCount: number;
+  /** Line segments when drawn whole: what a frame's cost grows with (Viewer's thinning). */
+  readonly segments: number;
+  /** Segments of the first i strands in the index's order (spreadOrder), i = 0..N. */
+  private readonly segmentsBefore: Uint32Array;
 
   /**
    * @param points P * 3 strand points, strand after strand, root first (kept, not copied).
    * @param offsets N + 1: strand i is points offsets[i] .. offsets[i + 1] - 1.
    */
   constructor(points: Float32Array, offsets: Uint32Array, colour: THREE.ColorRepresentation) {
-    super(strandGeometry(points, offsets), new THREE.ShaderMaterial({
+    const { geometry, segmentsBefore } = strandGeometry(points, offsets);
+    super(geometry, new THREE.ShaderMaterial({
       lights: true,
       uniforms: THREE.UniformsUtils.merge([
         THREE.UniformsLib.lights,
@@ -85,6 +91,8 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
       fragmentShader,
     }));
     this.strandCount = offsets.length - 1;
+    this.segmentsBefore = segmentsBefore;
+    this.segments = segmentsBefore[this.strandCount];
     this.setColour(colour);
     // Hair around the head is always in view; culling would cost a pass over every point.
     this.frustumCulled = false;
@@ -101,6 +109,19 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
     this.material.needsUpdate = true;
   }
 
+  /**
+   * Draws the share `from`..`to` of the strands from the next frame on, in the index's spread
+   * order: any share of them covers the whole scalp.
+   */
+  span(from: number, to: number): void {
+    const first = this.segmentsBefore[this.strandAt(from)];
+    this.geometry.setDrawRange(2 * first, 2 * (this.segmentsBefore[this.strandAt(to)] - first));
+  }
+
+  private strandAt(share: number): number {
+    return Math.min(Math.max(Math.ceil(share * this.strandCount), 0), this.strandCount);
+  }
+
   setColour(colour: THREE.ColorRepresentation): void {
     (this.material.uniforms.diffuse.value as THREE.Color).set(colour);
   }
@@ -111,15 +132,14 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
   }
 }
 
-function strandGeometry(points: Float32Array, offsets: Uint32Array): THREE.BufferGeometry {
+/** The strands' geometry, its index strand after strand in spreadOrder, and the index's segment counts. */
+function strandGeometry(points: Float32Array, offsets: Uint32Array): { geometry: THREE.BufferGeometry; segmentsBefore: Uint32Array } {
   const n = offsets.length - 1;
   const count = points.length / 3;
   // Int8 tangents and a Uint8 position along the strand: 5 bytes a point beside the 12 of xyz,
   // which keeps 100,000 strands of 100 points within a browser's buffer budget.
   const tangent = new Int8Array(count * 4);
   const along = new Uint8Array(count);
-  const index = new Uint32Array((count - n) * 2);
-  let k = 0;
   for (let s = 0; s < n; s++) {
     const first = offsets[s];
     const last = offsets[s + 1] - 1;
@@ -137,18 +157,26 @@ function strandGeometry(points: Float32Array, offsets: Uint32Array): THREE.Buffe
       tangent[4 * i + 2] = Math.round(dz * scale);
       tangent[4 * i + 3] = variation;
       along[i] = Math.round((255 * (i - first)) / Math.max(last - first, 1));
-      if (i < last) {
-        index[k++] = i;
-        index[k++] = i + 1;
-      }
     }
+  }
+  const index = new Uint32Array((count - n) * 2);
+  const segmentsBefore = new Uint32Array(n + 1);
+  const order = spreadOrder(n);
+  let k = 0;
+  for (let j = 0; j < n; j++) {
+    const s = order[j];
+    for (let i = offsets[s]; i < offsets[s + 1] - 1; i++) {
+      index[k++] = i;
+      index[k++] = i + 1;
+    }
+    segmentsBefore[j + 1] = k / 2;
   }
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(points, 3));
   geometry.setAttribute('strandTangent', new THREE.BufferAttribute(tangent, 4, true));
   geometry.setAttribute('along', new THREE.BufferAttribute(along, 1, true));
   geometry.setIndex(new THREE.BufferAttribute(index, 1));
-  return geometry;
+  return { geometry, segmentsBefore };
 }
 
 /** A fixed pseudo-random value in [-1, 1] per strand index, so a hairstyle always looks the same. */

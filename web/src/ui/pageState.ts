@@ -1,7 +1,8 @@
 // What the page is doing, for people (the stats line) and for scripts: `document.body.dataset.state`
 // and `window.__tress`, which the end-to-end tests wait on.
 import type { Recipe } from '../hair/recipe';
-import type { CameraState } from '../render/Viewer';
+import type { CameraState, FrameState } from '../render/Viewer';
+import type { SentCounts } from '../worker/GenerationClient';
 
 /** loading the models, generating, drawing a hairstyle (generated or opened), ready, or failed. */
 export type PageState = 'loading' | 'generating' | 'drawing' | 'ready' | 'error';
@@ -20,6 +21,10 @@ export interface PageStatus {
   camera: CameraState | null;
   /** performance.now() (ms since navigation) when the head mesh was first drawn; null before. */
   headDrawn: number | null;
+  /** What the last frame drew (null before the first). */
+  frame: FrameState | null;
+  /** Requests sent to the generation worker so far, by kind. */
+  sent: SentCounts;
 }
 
 declare global {
@@ -35,7 +40,7 @@ declare global {
 }
 
 const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {}, camera: null,
-  headDrawn: null };
+  headDrawn: null, frame: null, sent: { generate: 0, recompose: 0 } };
 window.__tress = status;
 
 export function publish(update: Partial<PageStatus>): void {

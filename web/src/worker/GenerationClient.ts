@@ -1,6 +1,8 @@
 // The page's side of the generation worker: starts it, numbers the requests, and passes on only
 // what answers the newest one. The worker already skips superseded work; this also drops a reply
-// that was on its way when a newer request left.
+// that was on its way when a newer request left. Recompose requests (a curliness slider dragged
+// through many values) coalesce: while one is unanswered the next waits, and a later one replaces
+// it, so a drag sends a few requests, not one per input event, and the last value always goes.
 import type { Recipe } from '../hair/recipe';
 import type { DownloadProgress, EngineChoice, Ready, Result, WorkerReply, WorkerRequest } from './messages';
 
@@ -13,9 +15,20 @@ export interface GenerationEvents {
   error(message: string, id: number | null): void;
 }
 
+/** Requests sent to the worker since the page started, by kind (for the page status). */
+export interface SentCounts {
+  generate: number;
+  recompose: number;
+}
+
 export class GenerationClient {
   private readonly worker: Worker;
   private latest = 0;
+  /** Whether the newest request sent is still unanswered. */
+  private inFlight = false;
+  /** The recompose to send once the newest request is answered. */
+  private waiting: { recipe: Recipe; copy: boolean } | null = null;
+  private readonly counts: SentCounts = { generate: 0, recompose: 0 };
 
   /** @param models absolute URL of the model package folder, ending in '/'. */
   constructor(models: URL, engine: EngineChoice, private readonly events: GenerationEvents) {
@@ -27,29 +40,55 @@ export class GenerationClient {
     this.post({ type: 'init', models: models.href, engine });
   }
 
-  /** Generates the recipe; returns the request id. */
-  generate(recipe: Recipe, copy: boolean): number {
-    return this.request({ type: 'generate', id: this.latest + 1, recipe, copy });
+  /** Generates the recipe at once (the worker drops what it was doing for it). */
+  generate(recipe: Recipe, copy: boolean): void {
+    this.waiting = null;
+    this.request({ type: 'generate', id: this.latest + 1, recipe, copy });
   }
 
-  /** The current hairstyle at the recipe's curliness (a full generation if it is another hairstyle). */
-  recompose(recipe: Recipe, copy: boolean): number {
-    return this.request({ type: 'recompose', id: this.latest + 1, recipe, copy });
+  /**
+   * The current hairstyle at the recipe's curliness (a full generation if it is another
+   * hairstyle): sent now if nothing is unanswered, else once the newest request is answered,
+   * unless another recompose replaces it first.
+   */
+  recompose(recipe: Recipe, copy: boolean): void {
+    if (this.inFlight) this.waiting = { recipe, copy };
+    else this.request({ type: 'recompose', id: this.latest + 1, recipe, copy });
   }
 
-  /** Drops the replies to every request sent so far (the page shows something else now). */
+  /** Whether an answer is still to come: a request unanswered or a recompose waiting. */
+  get busy(): boolean {
+    return this.inFlight || this.waiting !== null;
+  }
+
+  get sent(): Readonly<SentCounts> {
+    return this.counts;
+  }
+
+  /** Drops the replies to every request sent so far, and the waiting one (the page shows something else now). */
   cancel(): void {
     this.latest += 1;
+    this.inFlight = false;
+    this.waiting = null;
   }
 
   dispose(): void {
     this.worker.terminate();
   }
 
-  private request(message: Exclude<WorkerRequest, { type: 'init' }>): number {
+  private request(message: Exclude<WorkerRequest, { type: 'init' }>): void {
     this.latest = message.id;
+    this.inFlight = true;
+    this.counts[message.type] += 1;
     this.post(message);
-    return message.id;
+  }
+
+  /** The newest request was answered: the waiting recompose, if any, goes now. */
+  private answered(): void {
+    this.inFlight = false;
+    const next = this.waiting;
+    this.waiting = null;
+    if (next !== null) this.request({ type: 'recompose', id: this.latest + 1, ...next });
   }
 
   private post(message: WorkerRequest): void {
@@ -68,9 +107,12 @@ export class GenerationClient {
         if (reply.id === this.latest) this.events.stage(reply.stage, reply.fraction);
         break;
       case 'result':
-        if (reply.id === this.latest) this.events.result(reply);
+        if (reply.id !== this.latest) break;
+        this.answered();
+        this.events.result(reply);
         break;
       case 'error':
+        if (reply.id === this.latest) this.answered();
         if (reply.id === null || reply.id === this.latest) this.events.error(reply.message, reply.id);
         break;
     }
