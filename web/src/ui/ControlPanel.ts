@@ -46,6 +46,8 @@ export interface PanelActions {
   backend(): void;
 }
 
+/** Where style.css lays the panel over the view instead of beside it. */
+const NARROW_SCREEN = '(max-width: 700px)';
 const MIN_STRANDS = 1_000;
 const MAX_STRANDS = 100_000;
 /** How long "copy share link" reads "copied ✓" after a copy. */
@@ -71,7 +73,10 @@ export class ControlPanel {
   constructor(container: HTMLElement, settings: PanelSettings, formats: readonly string[], actions: PanelActions,
     private readonly maxStrands: number) {
     this.settings = settings;
-    this.gui = new GUI({ container, title: 'Tress', width: container.clientWidth });
+    this.gui = new GUI({ container, title: 'controls', width: container.clientWidth });
+    // A narrow screen (style.css lays the panel over the view below the same width) starts with
+    // the view whole and the panel's title bar alone, which opens it.
+    if (window.matchMedia(NARROW_SCREEN).matches) this.gui.close();
     const s = this.settings;
 
     const hairstyle = this.gui.addFolder('hairstyle');
