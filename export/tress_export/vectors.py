@@ -9,6 +9,8 @@
     files/         one small hairstyle in every format Python writes (sample.hair, .data, .obj,
                    .ply, .usda) and its strands (sample.json), for the web writers and readers
     closest_guides.json  hairstyles' closest guides and weights (tress.closest_guides), with ties
+    align.json     tress align and tress.conform on the hairutil fixtures and a partial swatch
+                   (tress_export.align_vectors)
 
 Arrays travel as {"dtype", "shape", "base64"} of little-endian bytes: exact and compact.
 """
@@ -231,11 +233,13 @@ def closest_guide_vectors() -> dict:
 
 
 def write_vectors(out, package: ModelPackage | None = None) -> list[Path]:
+    from tress_export.align_vectors import align_vectors  # it imports encode from here
+
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = format_files(out / "files")
     parts = {"sampler.json": sampler_vectors(), "compose.json": compose_vectors(),
-             "closest_guides.json": closest_guide_vectors()}
+             "closest_guides.json": closest_guide_vectors(), "align.json": align_vectors()}
     if package is not None:
         parts["onnx.json"] = onnx_vectors(package)
         parts["keep_out.json"] = keep_out_vectors(package)
