@@ -1,58 +1,93 @@
-// Fitting an opened hairstyle onto the canonical scalp: training/tress/align.py in the page.
-// Hairstyles from other frames and units (CT2Hair scans in millimetres with +X up, TressFX
-// grooms) are moved by a uniform scale, a rotation of the guessed axes and a translation fitted
-// so the roots lie on the head, then each strand is moved rigidly so its root is on the skin.
-// The residuals are align.py's: roots on the surface, hair outside the head, roots no lower than
-// the scalp's lowest root. Python fits them with scipy's least_squares; here a damped
-// Gauss-Newton on the same four parameters (log scale, translation) does, on the package's head
-// grid (headGrid.ts) instead of the analytic head.
-import type { HeadGrid } from './headGrid';
+// Fitting an opened hairstyle onto the canonical scalp: training/tress/align.py (align(...,
+// conform=True), up and front guessed, no yaw) in the page. Hairstyles from other frames and
+// units (CT2Hair scans in millimetres with +X up, TressFX grooms) are moved by a uniform scale, a
+// rotation of the guessed axes and a translation fitted so the roots lie on the head, then
+// conformed to it without reshaping (conform.ts). The residuals, weights and thresholds are
+// align.py's (head.json) on the same analytic head (head.ts); Python fits them with scipy's
+// least_squares, here a damped Gauss-Newton on the same four parameters (log scale,
+// translation) does. Past MAX_ROOTS roots and max_points hair points the fit looks at an evenly
+// strided sample where Python uses every root and a seeded random sample of the points.
+//
+// A file that does not look like a whole hairstyle (its roots cover little of the scalp, or the
+// fit gives strands no human has) is still aligned, with align.py's warnings: the page asks
+// before showing it.
+import constants from './head.json';
+import { conform } from './conform';
+import { CANONICAL_HEAD, type Vec3 } from './head';
+import { coverage, toUv } from './scalp';
 import type { Hairstyle } from '../io/hairstyle';
 
 /** Roots this far from the skin (median, metres) mean the hairstyle is in another frame. */
 export const FIT_THRESHOLD = 0.005;
-const ROOT_Y_MIN = 1.689; // align.py: lowest root height in the canonical frame
-const CAP_WEIGHT = 0.3;
-const INSIDE_WEIGHT = 1.0;
-// align.py _scalp_box(): where roots can lie on the canonical head, metres.
-const SCALP_MIN = [-0.094, 1.690, -0.120];
-const SCALP_MAX = [0.092, 1.887, 0.104];
-const HANG_FRACTION = 0.1; // align.py guess_axes
-const HANG_SHARE = 0.7;
-const NAPE_QUANTILE = 0.15;
-const MAX_SAMPLE = 4000; // roots and hair points each the fit looks at (seeded stride sample)
-const ITERATIONS = 30;
+const A = constants.align;
+const SCALP_MIN = constants.scalp.box_min;
+const SCALP_MAX = constants.scalp.box_max;
+const MAX_ROOTS = 4000; // roots the fit looks at, at most: each costs an sdf per residual
+const ITERATIONS = 50;
 
 type Axis = '+x' | '-x' | '+y' | '-y' | '+z' | '-z';
-type Vec3 = [number, number, number];
 
 export interface Alignment {
+  /** The fitted and conformed strands (metres, canonical frame), rootUv on the canonical scalp. */
   hairstyle: Hairstyle;
   up: Axis;
   front: Axis;
+  /** p' = scale * rotation p + translation before conforming; rotation row-major 3 x 3. */
   scale: number;
-  /** Distance of the fitted roots from the skin before they were snapped onto it, mm. */
+  rotation: number[];
+  translation: Vec3;
+  /** Distance of the fitted roots from the skin before conforming, mm. */
   rootMedianMm: number;
   rootP95Mm: number;
+  /** Share of the scalp's uv cells (align.py COVERAGE_GRID a side) holding a root. */
+  coverage: number;
+  /** Why the file may not be a whole hairstyle (align.py _doubts); empty when it looks like one. */
+  warnings: string[];
 }
 
-/** Median distance of the roots from the skin, metres (through the grid, so signed). */
-export function rootDistance(h: Hairstyle, grid: HeadGrid): number {
+/** Median distance of the roots from the skin, metres. */
+export function rootDistance(h: Hairstyle): number {
   const roots = rootsOf(h);
   const d = new Float64Array(roots.length / 3);
-  for (let i = 0; i < d.length; i++) d[i] = Math.abs(grid.distance(roots[3 * i], roots[3 * i + 1], roots[3 * i + 2]));
+  for (let i = 0; i < d.length; i++) d[i] = Math.abs(CANONICAL_HEAD.sdf(roots[3 * i], roots[3 * i + 1], roots[3 * i + 2]));
   return quantile(d, 0.5);
 }
 
-/** Guesses the axes (align.py guess_axes), fits, and snaps the roots onto the skin. */
-export function alignToScalp(h: Hairstyle, grid: HeadGrid): Alignment {
+/** Guesses the axes (align.py guess_axes), fits the similarity and conforms the hair to the head. */
+export function alignToScalp(h: Hairstyle): Alignment {
+  const fit = fitSimilarity(h);
+  const moved = transformAll(h.points, fit.rotation, fit.translation, fit.scale);
+  const points = Float32Array.from(conform(Float32Array.from(moved), h.offsets));
+  const n = h.offsets.length - 1;
+  const rootUv = new Float32Array(2 * n);
+  const lengths = new Float64Array(n);
+  for (let s = 0; s < n; s++) {
+    const r = 3 * h.offsets[s];
+    rootUv.set(toUv(points[r], points[r + 1], points[r + 2]), 2 * s);
+    for (let i = h.offsets[s] + 1; i < h.offsets[s + 1]; i++) {
+      lengths[s] += Math.hypot(points[3 * i] - points[3 * i - 3], points[3 * i + 1] - points[3 * i - 2], points[3 * i + 2] - points[3 * i - 1]);
+    }
+  }
+  const covered = coverage(rootUv);
+  const width = h.width === undefined ? undefined : h.width.map((w) => w * fit.scale);
+  return {
+    ...fit,
+    hairstyle: { points, offsets: h.offsets, rootUv, guide: h.guide, width, dropped: h.dropped },
+    coverage: covered,
+    warnings: doubts(covered, quantile(lengths, 0.5)),
+  };
+}
+
+/** align.py's fit: guessed axes, then log scale and translation by least squares. */
+export function fitSimilarity(h: Hairstyle): Omit<Alignment, 'hairstyle' | 'coverage' | 'warnings'> {
   const n = h.offsets.length - 1;
   if (n === 0) throw new Error('Expected a hairstyle with at least one strand');
+  const head = CANONICAL_HEAD;
   const { up, front } = guessAxes(h);
   const basis = axesBasis(up, front);
   const roots = transformAll(rootsOf(h), basis, [0, 0, 0], 1);
-  const sampleRoots = stride(roots, MAX_SAMPLE);
-  const samplePoints = transformAll(stride(nonRootPoints(h), MAX_SAMPLE), basis, [0, 0, 0], 1);
+  const sampleRoots = stride(roots, MAX_ROOTS);
+  const samplePoints = transformAll(stride(nonRootPoints(h), A.max_points), basis, [0, 0, 0], 1);
 
   // Initial guess (align.py): horizontal extents give the scale, the roots' box centre and top
   // meet the scalp's.
@@ -63,56 +98,67 @@ export function alignToScalp(h: Hairstyle, grid: HeadGrid): Alignment {
     const a = i % 3;
     lo[a] = Math.min(lo[a], roots[i]);
     hi[a] = Math.max(hi[a], roots[i]);
-    centre[a] += roots[i] / n;
+    centre[a] += roots[i];
   }
+  for (let a = 0; a < 3; a++) centre[a] /= n;
   const extent = (a: number): number => Math.max(hi[a] - lo[a], 1e-12);
   const scale0 = Math.sqrt(((SCALP_MAX[0] - SCALP_MIN[0]) / extent(0)) * ((SCALP_MAX[2] - SCALP_MIN[2]) / extent(2)));
   const target = [(SCALP_MIN[0] + SCALP_MAX[0]) / 2, SCALP_MAX[1], (SCALP_MIN[2] + SCALP_MAX[2]) / 2];
   const source = [(lo[0] + hi[0]) / 2, hi[1], (lo[2] + hi[2]) / 2];
   let x = [Math.log(scale0), ...[0, 1, 2].map((a) => target[a] - scale0 * (source[a] - centre[a]))];
 
-  const insideWeight = INSIDE_WEIGHT * Math.sqrt(sampleRoots.length / Math.max(samplePoints.length, 3));
+  const m = sampleRoots.length / 3;
+  const k = samplePoints.length / 3;
+  const insideWeight = A.inside_weight * Math.sqrt(m / Math.max(k, 1));
   const residuals = (p: number[]): Float64Array => {
     const s = Math.exp(p[0]);
-    const m = sampleRoots.length / 3;
-    const k = samplePoints.length / 3;
     const r = new Float64Array(2 * m + k);
     for (let i = 0; i < m; i++) {
       const [px, py, pz] = moved(sampleRoots, i, centre, s, p);
-      r[i] = grid.distance(px, py, pz);
-      r[m + i] = CAP_WEIGHT * Math.min(py - ROOT_Y_MIN, 0);
+      r[i] = head.sdf(px, py, pz);
+      r[m + i] = A.cap_weight * Math.min(py - A.root_y_min, 0);
     }
     for (let i = 0; i < k; i++) {
       const [px, py, pz] = moved(samplePoints, i, centre, s, p);
-      r[2 * m + i] = insideWeight * Math.min(grid.distance(px, py, pz), 0);
+      r[2 * m + i] = insideWeight * Math.min(head.field(px, py, pz), 0);
     }
     return r;
   };
-  x = gaussNewton(residuals, x, [1e-4, 1e-5, 1e-5, 1e-5]);
+  x = gaussNewton(residuals, x, [1e-7, 1e-8, 1e-8, 1e-8]);
 
-  // Move every point, then each strand so its root is on the skin.
-  const s = Math.exp(x[0]);
-  const canonical = transformAll(h.points, basis, [0, 0, 0], 1);
-  const points = new Float32Array(h.points.length);
+  const scale = Math.exp(x[0]);
+  const translation: Vec3 = [0, 1, 2].map((a) => x[1 + a] - scale * centre[a]) as Vec3;
   const distances = new Float64Array(n);
-  const normal = new Float64Array(3);
-  for (let strand = 0; strand < n; strand++) {
-    const first = h.offsets[strand];
-    const root = moved(canonical, first, centre, s, x);
-    distances[strand] = Math.abs(grid.distance(...root)) * 1e3;
-    const onSkin = snap(root, grid, normal);
-    for (let i = first; i < h.offsets[strand + 1]; i++) {
-      const p = moved(canonical, i, centre, s, x);
-      for (let a = 0; a < 3; a++) points[3 * i + a] = p[a] + onSkin[a] - root[a];
-    }
+  for (let s = 0; s < n; s++) {
+    const [px, py, pz] = moved(roots, s, centre, scale, x);
+    distances[s] = Math.abs(head.sdf(px, py, pz)) * 1e3;
   }
-  const width = h.width === undefined ? undefined : h.width.map((w) => w * s);
   return {
-    hairstyle: { points, offsets: h.offsets, guide: h.guide, width, dropped: h.dropped },
-    up, front, scale: s,
-    rootMedianMm: quantile(distances, 0.5),
-    rootP95Mm: quantile(distances, 0.95),
+    up, front, scale, rotation: basis, translation,
+    rootMedianMm: quantile(distances, 0.5), rootP95Mm: quantile(distances, 0.95),
   };
+}
+
+/** Python's '{:.0%}': halves round to even. */
+function percent(v: number): string {
+  const p = 100 * v;
+  const r = p - Math.floor(p) === 0.5 ? 2 * Math.round(p / 2) : Math.round(p);
+  return `${r}%`;
+}
+
+/** align.py _doubts, in its words. */
+function doubts(covered: number, medianLength: number): string[] {
+  const out: string[] = [];
+  if (covered < A.min_coverage) {
+    out.push(`the roots cover ${percent(covered)} of the scalp (a whole hairstyle covers `
+      + `${percent(A.min_coverage)} or more): a partial hairstyle is scaled to fill the scalp`);
+  }
+  const [lo, hi] = A.length_range;
+  if (!(lo <= medianLength && medianLength <= hi)) {
+    out.push(`the fit gives strands a median length of ${Number(medianLength.toPrecision(3))} m (human `
+      + `hair: ${lo} to ${hi} m): the scale is implausible`);
+  }
+  return out;
 }
 
 /** align.py guess_axes: up against the mean root-to-tip direction when the hair hangs, front away from the nape. */
@@ -139,15 +185,15 @@ export function guessAxes(h: Hairstyle): { up: Axis; front: Axis } {
   let hanging = 0;
   for (let s = 0; s < n; s++) {
     const along = drop[3 * s] * u[0] + drop[3 * s + 1] * u[1] + drop[3 * s + 2] * u[2];
-    if (along <= -HANG_FRACTION * lengths[s]) hanging++;
+    if (along <= -A.hang_fraction * lengths[s]) hanging++;
   }
-  if (hanging / n < HANG_SHARE) {
+  if (hanging / n < A.hang_share) {
     up = '+y';
     u = AXES[up];
   }
   const height = new Float64Array(n);
   for (let s = 0; s < n; s++) height[s] = roots[3 * s] * u[0] + roots[3 * s + 1] * u[1] + roots[3 * s + 2] * u[2];
-  const cut = quantile(height, NAPE_QUANTILE);
+  const cut = quantile(height, A.nape_quantile);
   const nape: Vec3 = [0, 0, 0];
   const all: Vec3 = [0, 0, 0];
   let low = 0;
@@ -196,16 +242,6 @@ function transformAll(points: Float32Array | Float64Array, basis: number[], t: n
 /** Point i of `points` under the fit: exp(x0) (p - centre) + x[1..3]. */
 function moved(points: Float64Array, i: number, centre: Vec3, s: number, x: number[]): Vec3 {
   return [s * (points[3 * i] - centre[0]) + x[1], s * (points[3 * i + 1] - centre[1]) + x[2], s * (points[3 * i + 2] - centre[2]) + x[3]];
-}
-
-/** The point on the skin nearest `p`: two steps along the grid's normal. */
-function snap(p: Vec3, grid: HeadGrid, normal: Float64Array): Vec3 {
-  const q: Vec3 = [...p];
-  for (let k = 0; k < 2; k++) {
-    const d = grid.distance(q[0], q[1], q[2], normal);
-    for (let a = 0; a < 3; a++) q[a] -= d * normal[a];
-  }
-  return q;
 }
 
 /**

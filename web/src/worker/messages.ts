@@ -1,7 +1,6 @@
 // What the page and the generation worker (worker.ts) say to each other. Requests carry an id
 // that grows with every request the page sends: the worker answers only the newest one, so a
 // slider dragged through ten values draws the last value, not ten hairstyles in turn.
-import type { HeadGridSpec } from '../hair/headGrid';
 import type { Recipe } from '../hair/recipe';
 import type { Float32Tensor } from './pipeline';
 
@@ -65,9 +64,6 @@ export interface Ready {
   modelId: string;
   /** The style prior's style names, in the manifest's order ([] for a package without one). */
   styles: string[];
-  /** The package's head grid (a copy of head_grid.bin and its manifest entry): opened files
-   * are fitted onto the scalp with it. */
-  headGrid: { bytes: Uint8Array; spec: HeadGridSpec };
   /** Why WebGPU, asked for by name, did not start and WASM runs instead ('' when it did, or was not asked for). */
   fallback: string;
 }

@@ -117,11 +117,9 @@ async function init(request: InitRequest): Promise<void> {
   }
   const strandRunner: GraphRunner = backend === 'wasm' ? withLanes(runner, manifest, bytes) : runner;
   pkg = { manifest, uv, head, styles, runner: strandRunner };
-  const headGrid = { bytes: downloads[1].slice(), spec: manifest.head_grid };
   reply({ type: 'ready', backend, adapter, threads, lanes: strandRunner.lanes ?? 1, modelId: manifest.model_id,
-    styles: styles === null ? [] : [...styles.names], headGrid,
-    fallback: fallback === '' ? '' : `${fallback}: running on WASM instead` },
-    [headGrid.bytes.buffer]);
+    styles: styles === null ? [] : [...styles.names],
+    fallback: fallback === '' ? '' : `${fallback}: running on WASM instead` });
 }
 
 /**
