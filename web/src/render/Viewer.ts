@@ -499,10 +499,12 @@ export class Viewer {
  * and 3.2 s).
  */
 function createRenderer(): THREE.WebGLRenderer {
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  if (!SOFTWARE_GL.test(rendererName(renderer.getContext()))) return renderer;
+  // The plain one first: a context takes most of a second to make on a software renderer, and
+  // a fraction of that on a GPU, which pays for the second.
+  const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+  if (SOFTWARE_GL.test(rendererName(renderer.getContext()))) return renderer;
   renderer.dispose();
-  return new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+  return new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
 }
 
 /** The GPU's name as the browser gives it (WEBGL_debug_renderer_info where it has it). */
