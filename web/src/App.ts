@@ -3,8 +3,6 @@
 // the stats, the share link and the page state always describe what is on screen.
 import { alignToScalp, FIT_THRESHOLD, rootDistance } from './hair/align';
 import { N_POINTS } from './hair/compose';
-import { HeadGrid } from './hair/headGrid';
-import { keepOut } from './hair/keepOut';
 import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe } from './hair/recipe';
 import { FormatError } from './io/errors';
 import { GUIDE_FORMATS, READ_FORMATS, readHairstyle, WRITE_FORMATS, writeHairstyle } from './io/formats';
@@ -73,8 +71,8 @@ export class App {
   private engineNotice = '';
   /** The head mesh on screen (or its failure reported): a hairstyle is drawn with it. */
   private readonly head: Promise<void>;
-  /** The package's head grid, once the worker has it: opened files are fitted onto the scalp with it. */
-  private headGrid: HeadGrid | null = null;
+  /** Whether the worker has the models: until then it is generating the page's first hairstyle. */
+  private modelsReady = false;
   private shown: Shown | null = null;
   /** The last recipe sent to the worker: what will be on screen once it answers. */
   private requested: Recipe = DEFAULT_RECIPE;
@@ -163,7 +161,7 @@ export class App {
       : `WASM, ${ready.threads} thread${ready.threads === 1 ? '' : 's'}${ready.lanes > 1 ? ` + ${ready.lanes} strand lanes` : ''}`;
     publish({ backend: ready.backend });
     this.panel.setStyles(ready.styles);
-    this.headGrid = new HeadGrid(ready.headGrid.bytes, ready.headGrid.spec);
+    this.modelsReady = true;
     this.progress.show('Generating…', null);
     this.engineNotice = ready.fallback;
     if (ready.fallback !== '') this.showNotice('');
@@ -219,22 +217,28 @@ export class App {
   }
 
   private showHairstyle(name: string, opened: Hairstyle): void {
-    if (this.headGrid === null) {
-      this.errors.show(`${name} can be opened once the models have loaded (the head they bring fits it onto the scalp)`);
+    if (!this.modelsReady) {
+      this.errors.show(`${name} can be opened once the models have loaded`);
       return;
     }
+    // Roots away from the skin: another frame or unit (CT2Hair's millimetres, +X up), fitted and
+    // conformed to the head as `tress align` does; saving writes the fitted strands.
+    if (rootDistance(opened) <= FIT_THRESHOLD) {
+      this.showOpened(name, opened, `${name} (opened)`);
+      return;
+    }
+    const fit = alignToScalp(opened);
+    const note = `${name} (opened; fitted onto the scalp: up ${fit.up}, front ${fit.front}, scale ${fit.scale.toPrecision(3)}, `
+      + `roots ${fit.rootMedianMm.toFixed(1)} mm from the skin before conforming)`;
+    const show = (): void => this.showOpened(name, fit.hairstyle, note);
+    if (fit.warnings.length === 0) show();
+    // Not a whole hairstyle, by the look of it: the one on screen stays until the user says.
+    else this.errors.show(`${name} does not look like a whole hairstyle: ${fit.warnings.join('; ')}`, { label: 'fit anyway', run: show });
+  }
+
+  private showOpened(name: string, hairstyle: Hairstyle, note: string): void {
     this.client.cancel();
     publish({ state: 'drawing' });
-    let hairstyle = opened;
-    let note = `${name} (opened)`;
-    // Roots away from the skin: another frame or unit (CT2Hair's millimetres, +X up), fitted,
-    // snapped and kept out of the head as `tress align` does; saving writes the fitted strands.
-    if (rootDistance(opened, this.headGrid) > FIT_THRESHOLD) {
-      const fit = alignToScalp(opened, this.headGrid);
-      hairstyle = { ...fit.hairstyle, points: keepOut(fit.hairstyle.points, fit.hairstyle.offsets, this.headGrid) };
-      note = `${name} (opened; fitted onto the scalp: up ${fit.up}, front ${fit.front}, scale ${fit.scale.toPrecision(3)}, `
-        + `roots ${fit.rootMedianMm.toFixed(1)} mm from the skin before snapping)`;
-    }
     this.viewer.set('hair', this.hairMesh(hairstyle.points, hairstyle.offsets));
     this.viewer.set('guides', null);
     this.viewer.set('copy', null);
