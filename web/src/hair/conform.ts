@@ -176,25 +176,27 @@ function pushOut(p: Float64Array, offsets: ArrayLike<number>, head: Head): void 
   const m = p.length / 3;
   const need = new Float64Array(m);
   const normal = new Float64Array(3);
+  // A strand no round pushes stays as it is, so it needs nothing in the next round either.
+  const active = new Uint8Array(offsets.length - 1).fill(1);
   for (let round = 0; round < C.push_rounds; round++) {
     const arc = arcLengths(p, offsets);
     let any = false;
-    for (let i = 0; i < m; i++) {
-      const [x, y, z] = [p[3 * i], p[3 * i + 1], p[3 * i + 2]];
-      if (head.field(x, y, z) > FIELD_CULL) {
-        need[i] = 0;
-        continue;
-      }
-      const clearance = C.margin * (1 - fade(arc[i] / C.margin_ramp));
-      need[i] = Math.max(clearance - head.sdf(x, y, z), 0);
-    }
     for (let s = 0; s + 1 < offsets.length; s++) {
+      if (active[s] === 0) continue;
       const a = offsets[s];
       const b = offsets[s + 1];
-      need[a] = 0;
       let total = 0;
-      for (let i = a; i < b; i++) total += need[i];
-      if (!(total > 0)) continue;
+      for (let i = a + 1; i < b; i++) {
+        const [x, y, z] = [p[3 * i], p[3 * i + 1], p[3 * i + 2]];
+        const clearance = C.margin * (1 - fade(arc[i] / C.margin_ramp));
+        need[i] = head.field(x, y, z) > FIELD_CULL ? 0 : Math.max(clearance - head.sdf(x, y, z), 0);
+        total += need[i];
+      }
+      need[a] = 0;
+      if (!(total > 0)) {
+        active[s] = 0;
+        continue;
+      }
       any = true;
       const count = b - a;
       const width = new Float64Array(count);
