@@ -1,7 +1,8 @@
 // Opening real hairstyles in chromium (issue 16, item 4): a file in another frame and unit is fitted
 // and conformed to the head as `tress align` does (the saved strands are Python's,
 // tests/vectors/align.json), and a partial swatch is refused with a way to go on: the hairstyle on
-// screen stays until the user says "fit anyway". One page for the file, tests in order.
+// screen stays until the user says "fit anyway"; a larger groom is fitted in a worker, with
+// progress. One page for the file, tests in order.
 import { readFileSync } from 'node:fs';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, inject, test } from 'vitest';
@@ -50,6 +51,21 @@ function swatch(): { name: string; mimeType: string; buffer: Buffer } {
   return { name: 'swatch.ply', mimeType: 'application/octet-stream', buffer: Buffer.from(bytes) };
 }
 
+/** Curly_100.ply's strands `copies` times over, each copy shifted by a millimetre: a larger groom in the scan's frame. */
+function tiled(copies: number): { name: string; mimeType: string; buffer: Buffer } {
+  const [, curly] = cases;
+  const points = decode(curly.points) as Float32Array;
+  const n = curly.offsets.length - 1;
+  const all = new Float32Array(points.length * copies);
+  const offsets = new Uint32Array(n * copies + 1);
+  for (let c = 0; c < copies; c++) {
+    for (let i = 0; i < points.length; i++) all[c * points.length + i] = points[i] + (i % 3 === 2 ? c % 10 : 0);
+    for (let s = 1; s <= n; s++) offsets[c * n + s] = (c * points.length) / 3 + curly.offsets[s];
+  }
+  const bytes = writeHairstyle('groom.ply', { points: all, offsets, dropped: 0 });
+  return { name: 'groom.ply', mimeType: 'application/octet-stream', buffer: Buffer.from(bytes) };
+}
+
 describe('opening real hairstyles', () => {
   test('a CT2Hair scan (millimetres, +X up) is fitted and conformed as tress align does', async () => {
     await page.setInputFiles('input[type=file]', 'tests/fixtures/hairutil/Bangs_100.data');
@@ -93,6 +109,28 @@ describe('opening real hairstyles', () => {
     // The fit's solver tolerance on so few roots (tests/web/align.test.ts: 7e-6 m).
     expect(await fromPython(SWATCH)).toBeLessThan(2e-5);
   });
+});
+
+test('a larger groom is fitted off the page\'s thread, with progress', async () => {
+  // Timer ticks while the progress line shows: none could run if the fit held the page's thread.
+  await page.evaluate(() => {
+    const state = { ticks: 0, labels: [] as string[] };
+    (window as unknown as { fitWatch: typeof state }).fitWatch = state;
+    const progress = document.getElementById('progress')!;
+    setInterval(() => {
+      if (progress.hidden) return;
+      state.ticks++;
+      const label = progress.querySelector('.label')?.textContent ?? '';
+      if (!state.labels.includes(label)) state.labels.push(label);
+    }, 5);
+  });
+  await page.setInputFiles('input[type=file]', tiled(20));
+  const opened = await waitForHairstyle(page, { recipe: null, strands: 2000 });
+  expect(opened.error).toBeNull();
+  expect(opened.stats).toMatch(/^groom\.ply \(opened; fitted onto the scalp: up \+x, front \+z, /);
+  const watch = await page.evaluate(() => (window as unknown as { fitWatch: { ticks: number; labels: string[] } }).fitWatch);
+  expect(watch.labels).toContain('Fitting groom.ply onto the scalp…');
+  expect(watch.ticks).toBeGreaterThan(1);
 });
 
 test('the fixture read here is the one the vectors were made from', () => {

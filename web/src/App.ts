@@ -1,7 +1,7 @@
 // The page: what is on screen, what was asked for, and the wiring between the panel, the
 // generation worker, the viewer and files. Everything drawn comes from one place, `show*`, so
 // the stats, the share link and the page state always describe what is on screen.
-import { alignToScalp, FIT_THRESHOLD, rootDistance } from './hair/align';
+import type { Alignment } from './hair/align';
 import { N_POINTS } from './hair/compose';
 import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe } from './hair/recipe';
 import { FormatError } from './io/errors';
@@ -21,6 +21,7 @@ import { ProgressBar } from './ui/ProgressBar';
 import { saveFile } from './ui/saveFile';
 import { formatStats } from './ui/stats';
 import { needsCopy, viewsOf } from './ui/viewModes';
+import { AlignClient } from './worker/AlignClient';
 import { GenerationClient } from './worker/GenerationClient';
 import type { EngineChoice, Ready, Result } from './worker/messages';
 
@@ -58,6 +59,10 @@ interface Shown {
 export class App {
   private readonly viewer: Viewer;
   private readonly client: GenerationClient;
+  /** Fits opened files onto the scalp off the page's thread. */
+  private readonly aligner = new AlignClient();
+  /** How many files were given to open: a fit that ends after a newer file came is dropped. */
+  private opening = 0;
   private readonly panel: ControlPanel;
   private readonly progress: ProgressBar;
   private readonly errors: ErrorBanner;
@@ -124,6 +129,7 @@ export class App {
 
   dispose(): void {
     this.client.dispose();
+    this.aligner.dispose();
     this.intake.dispose();
     this.help.dispose();
     this.cameraKeys.dispose();
@@ -216,21 +222,30 @@ export class App {
     await this.drawn(timings);
   }
 
-  private showHairstyle(name: string, opened: Hairstyle): void {
+  private async showHairstyle(name: string, opened: Hairstyle): Promise<void> {
     if (!this.modelsReady) {
       this.errors.show(`${name} can be opened once the models have loaded`);
       return;
     }
     // Roots away from the skin: another frame or unit (CT2Hair's millimetres, +X up), fitted and
     // conformed to the head as `tress align` does; saving writes the fitted strands.
-    if (rootDistance(opened) <= FIT_THRESHOLD) {
+    const ticket = ++this.opening;
+    this.progress.show(`Fitting ${name} onto the scalp…`, null);
+    let fit: Alignment | null;
+    try {
+      fit = await this.aligner.align(opened);
+    } finally {
+      if (ticket === this.opening) this.progress.hide();
+    }
+    if (ticket !== this.opening) return;
+    if (fit === null) {
       this.showOpened(name, opened, `${name} (opened)`);
       return;
     }
-    const fit = alignToScalp(opened);
     const note = `${name} (opened; fitted onto the scalp: up ${fit.up}, front ${fit.front}, scale ${fit.scale.toPrecision(3)}, `
       + `roots ${fit.rootMedianMm.toFixed(1)} mm from the skin before conforming)`;
-    const show = (): void => this.showOpened(name, fit.hairstyle, note);
+    const fitted = fit.hairstyle;
+    const show = (): void => this.showOpened(name, fitted, note);
     if (fit.warnings.length === 0) show();
     // Not a whole hairstyle, by the look of it: the one on screen stays until the user says.
     else this.errors.show(`${name} does not look like a whole hairstyle: ${fit.warnings.join('; ')}`, { label: 'fit anyway', run: show });
@@ -335,7 +350,8 @@ export class App {
         this.panel.show(recipe);
         this.request('generate', recipe);
       } else {
-        this.showHairstyle(name, readHairstyle(name, bytes));
+        const hairstyle = readHairstyle(name, bytes);
+        this.showHairstyle(name, hairstyle).catch((error: unknown) => this.errors.show(`${name}: ${message(error)}`));
       }
     } catch (error) {
       // The hairstyle on screen stays.
