@@ -1,8 +1,9 @@
 // The head's signed distance on a regular grid (training/tress/synth/headgrid.py, the package's
-// head_grid.bin, docs/export.md): what the keep-out stage pushes strands out of and opened files
-// are fitted to. Python's SmoothHeadGrid, operation for operation and in the same precisions: the
-// distance is trilinear, the normal the trilinear interpolation of the nodes' gradients (central
-// differences), which unlike the interpolant's own gradient does not jump across cell faces.
+// head_grid.bin, docs/export.md): what the keep-out stage pushes strands out of (opened files are
+// fitted to the analytic head, head.ts). Python's SmoothHeadGrid, operation for operation and in
+// the same precisions: the distance is trilinear, the normal the trilinear interpolation of the
+// nodes' gradients (central differences), which unlike the interpolant's own gradient does not
+// jump across cell faces.
 
 /** The manifest's head_grid entry. */
 export interface HeadGridSpec {
@@ -42,7 +43,7 @@ export class HeadGrid {
 
   /**
    * nx * ny * nz * 3 float32 node gradients (numpy.gradient: central, one-sided on the faces),
-   * computed on the first normal asked for: the page's grid serves only opened files.
+   * computed on the first normal asked for (only strands that reach into the head ask).
    */
   gradient(): Float32Array {
     this.nodeGradients ??= nodeGradient(this.values, this.spec.shape, this.spec.step);
