@@ -4,6 +4,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from tress_export import head_constants
 from tress_export.align_vectors import align_vectors
@@ -12,10 +13,28 @@ from tress_export.vectors import decode
 VECTORS = Path(__file__).resolve().parents[1] / "vectors"
 
 
+def _close(stored, fresh, path="") -> None:
+    """Equal JSON, floats to 1e-12 relative (the scalp table is integrated: another CPU may round
+    its last bits otherwise), encoded arrays to their float32 rounding."""
+    stale = f"{head_constants.PATH} is stale at {path or 'the top'}: python -m tress_export.head_constants rewrites it"
+    if isinstance(fresh, dict) and "base64" in fresh:
+        np.testing.assert_allclose(decode(stored), decode(fresh), rtol=1e-6, err_msg=stale)
+    elif isinstance(fresh, dict):
+        assert stored.keys() == fresh.keys(), stale
+        for key in fresh:
+            _close(stored[key], fresh[key], f"{path}.{key}")
+    elif isinstance(fresh, list):
+        assert len(stored) == len(fresh), stale
+        for i, (a, b) in enumerate(zip(stored, fresh)):
+            _close(a, b, f"{path}[{i}]")
+    elif isinstance(fresh, float):
+        assert stored == pytest.approx(fresh, rel=1e-12, abs=1e-15), stale
+    else:
+        assert stored == fresh, stale
+
+
 def test_the_page_head_constants_are_current():
-    stored = head_constants.PATH.read_text()
-    assert stored == head_constants.render(), (
-        f"{head_constants.PATH} is stale: python -m tress_export.head_constants rewrites it")
+    _close(json.loads(head_constants.PATH.read_text()), json.loads(head_constants.render()))
 
 
 def test_align_vectors_are_current():
@@ -25,9 +44,10 @@ def test_align_vectors_are_current():
     for old, new in zip(stored, fresh):
         assert (old["up"], old["front"], old["warnings"]) == (new["up"], new["front"], new["warnings"])
         assert old["coverage"] == new["coverage"]
-        np.testing.assert_allclose(old["scale"], new["scale"], rtol=1e-9)
+        # Loose enough for another CPU's rounding in scipy's solver, far tighter than any change.
+        np.testing.assert_allclose(old["scale"], new["scale"], rtol=1e-7)
         for key in ("points", "moved", "conformed", "root_uv"):
-            np.testing.assert_allclose(decode(old[key]), decode(new[key]), atol=1e-9, err_msg=key)
+            np.testing.assert_allclose(decode(old[key]), decode(new[key]), atol=1e-7, err_msg=key)
 
 
 def test_align_vectors_conform_as_align_does():
