@@ -70,9 +70,9 @@ def curl_draws(style: str) -> list[tuple[str, Hairstyle]]:
     item = {k: v[None] for k, v in test[picks[0]].items()}
     field, _ = model.decode(model.encode(item)[0])
     guide_roots = model.roots(item["guide_uv"], item["guide_root"])
-    features = model.dense_features(field, model.roots(item["dense_uv"], item["dense_root"]),
-                                    item["guide_uv"], model.guide_features(field, guide_roots))
-    low = model.curves(features)
+    guide_features = model.guide_features(field, guide_roots)
+    features, low, _ = model.densify(field, model.roots(item["dense_uv"], item["dense_root"]),
+                                  item["guide_uv"], guide_features, model.curves(guide_features))
     g = model.hairstyle_curl(item["dense_low"], item["dense_root"], item["dense_high"])
 
     def hair(codes: torch.Tensor, curliness: float) -> Hairstyle:

@@ -4,7 +4,8 @@ Generation runs them in this order (docs/export.md has the contract):
 
     guide_field   z -> guide grid, guide context, density maps
     guide_curves  guide grid + context, guide roots -> guide features, guide low curves
-    densify       guide grid, guides (uv, features), dense roots -> dense features, low curves
+    densify       guide grid, guides (uv, features, low curves), dense roots -> dense features, low curves
+                  (and the blend of the guides' curves alone, for an artist's guides)
     curl_field    z_curl, z -> the hairstyle's curl g (log pitch, log radius, flatness)
     curl_curves   g, dense roots + low curves + features, guides' uv + curl codes -> curl coefficients
 and, for import and edit, guide_encoder. Encoding curls is a least-squares fit
@@ -52,11 +53,11 @@ class Densify(nn.Module):
         super().__init__()
         self.model = model
 
-    def forward(self, grid, guide_uv, guide_features, dense_uv, dense_root):
+    def forward(self, grid, guide_uv, guide_features, guide_low, dense_uv, dense_root):
         field = Field(grid, grid.new_zeros(grid.shape[0], 0))  # the context is not used here
-        features = self.model.dense_features(field, self.model.roots(dense_uv, dense_root), guide_uv,
-                                             guide_features)
-        return features, self.model.curves(features)  # (B, N, F), (B, N, 16, 3)
+        # (B, N, F), (B, N, 16, 3) x 2
+        return tuple(self.model.densify(field, self.model.roots(dense_uv, dense_root), guide_uv,
+                                        guide_features, guide_low))
 
 
 class CurlField(nn.Module):
@@ -121,8 +122,10 @@ def graphs(model: HairModel) -> list[Graph]:
               (t("grid", grid), t("context", context), t("density", ("B", 2, c.grid, c.grid)))),
         Graph("guide_curves", GuideCurves, (t("grid", grid), t("context", context), guide_uv, guide_root),
               (guide_features, t("guide_low", ("B", "G", c.low_points, 3)))),
-        Graph("densify", Densify, (t("grid", grid), guide_uv, guide_features, dense_uv, dense_root),
-              (dense_features, t("dense_low", ("B", "N", c.low_points, 3)))),
+        Graph("densify", Densify, (t("grid", grid), guide_uv, guide_features,
+                                   t("guide_low", ("B", "G", c.low_points, 3)), dense_uv, dense_root),
+              (dense_features, t("dense_low", ("B", "N", c.low_points, 3)),
+               t("dense_blend", ("B", "N", c.low_points, 3)))),
         Graph("curl_field", CurlField, (z_curl, z), (curl,)),
         Graph("curl_curves", CurlCurves,
               (curl, dense_uv, dense_root, t("dense_low", ("B", "N", c.low_points, 3)), dense_features,

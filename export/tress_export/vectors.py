@@ -128,7 +128,8 @@ def onnx_vectors(package: ModelPackage) -> dict:
     guides = package.run("guide_curves", grid=field["grid"], context=field["context"],
                          guide_uv=gen.guide_uv[None], guide_root=gen.guide_root[None])
     dense = package.run("densify", grid=field["grid"], guide_uv=gen.guide_uv[None],
-                        guide_features=guides["guide_features"], dense_uv=gen.dense_uv[None],
+                        guide_features=guides["guide_features"], guide_low=guides["guide_low"],
+                        dense_uv=gen.dense_uv[None],
                         dense_root=gen.dense_root[None])
     curl = package.run("curl_field", z_curl=z_curl, z=z)["curl"]
     codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, package.manifest["model"]["curl_code"])[None]
@@ -137,7 +138,8 @@ def onnx_vectors(package: ModelPackage) -> dict:
         "guide_curves": {"grid": field["grid"], "context": field["context"],
                          "guide_uv": gen.guide_uv[None], "guide_root": gen.guide_root[None]},
         "densify": {"grid": field["grid"], "guide_uv": gen.guide_uv[None],
-                    "guide_features": guides["guide_features"], "dense_uv": gen.dense_uv[None],
+                    "guide_features": guides["guide_features"], "guide_low": guides["guide_low"],
+                    "dense_uv": gen.dense_uv[None],
                     "dense_root": gen.dense_root[None]},
         "curl_field": {"z_curl": z_curl, "z": z},
         "curl_curves": {"curl": curl, "dense_uv": gen.dense_uv[None], "dense_root": gen.dense_root[None],

@@ -71,10 +71,9 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
         guide_roots = model.roots(t(gen.guide_uv), t(gen.guide_root))
         dense_roots = model.roots(t(gen.dense_uv), t(gen.dense_root))
         gf = model.guide_features(field, guide_roots)
-        df = model.dense_features(field, dense_roots, t(gen.guide_uv), gf)
+        df, dense_low, _ = model.densify(field, dense_roots, t(gen.guide_uv), gf, model.curves(gf))
         z_curl = t(sampler.latent(9, model.cfg.curl_latent_size, sampler.STREAM_CURL))
         codes = t(sampler.guide_codes(9, 64, CURL_CODE))
-        dense_low = model.curves(df)
         high = model.curl_curves(model.curl_of(z_curl, z), t(gen.dense_uv), t(gen.dense_root),
                                  dense_low, df, t(gen.guide_uv), codes)[0].numpy()
         low = dense_low[0].numpy()
@@ -119,8 +118,8 @@ def test_manifest_lists_every_file_with_its_hash(tiny_package):
     rep = manifest["representation"]
     assert (rep["n_points"], rep["low_cut"], rep["high_cut"]) == (100, 8, 40)
     graph = manifest["graphs"]["densify"]
-    assert [t["name"] for t in graph["inputs"]] == ["grid", "guide_uv", "guide_features", "dense_uv",
-                                                   "dense_root"]
+    assert [t["name"] for t in graph["inputs"]] == ["grid", "guide_uv", "guide_features", "guide_low",
+                                                   "dense_uv", "dense_root"]
     assert graph["inputs"][1]["shape"] == ["B", "G", 2] and graph["inputs"][1]["dtype"] == "float32"
     assert sum(e["bytes"] for e in manifest["files"].values()) <= 30 * 2**20
 

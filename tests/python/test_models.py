@@ -5,7 +5,7 @@ import torch
 
 from tress.models import CONFIGS, HairModel, ModelConfig, count_parameters, get_config
 from tress.models.curl_vae import CURL_CODE, CurlVAE, clump_phases
-from tress.models.densify import Densifier, nearest_guide_copy
+from tress.models.densify import Densifier, GuideBlend, nearest_guide_copy, nearest_guides
 from tress.models.guide_vae import GuideVAE
 from tress.models.helix import Helix, canonical, cos_sin_turns, unit
 from tress.models.layers import DepthToSpace, cell_index, sample_grid, scatter_mean
@@ -88,8 +88,10 @@ def test_densifier_and_curl_vae_shapes(batch, model):
     cfg = SMALL
     points = torch.randn(2, G, cfg.point_widths[0])
     dense = Densifier(cfg.point_widths[0], cfg.message_width, cfg.neighbours, cfg.distance_eps)
-    assert dense(batch["dense_uv"], batch["guide_uv"], points).shape == (2, D, cfg.point_widths[0])
-    few = dense(batch["dense_uv"], batch["guide_uv"][:, :3], points[:, :3])  # fewer guides than 8
+    near = nearest_guides(batch["dense_uv"], batch["guide_uv"], cfg.neighbours)
+    assert dense(batch["dense_uv"], batch["guide_uv"], points, *near).shape == (2, D, cfg.point_widths[0])
+    near = nearest_guides(batch["dense_uv"], batch["guide_uv"][:, :3], cfg.neighbours)  # fewer than 8
+    few = dense(batch["dense_uv"], batch["guide_uv"][:, :3], points[:, :3], *near)
     assert few.shape == (2, D, cfg.point_widths[0]) and torch.isfinite(few).all()
 
     curls: CurlVAE = model.curls
@@ -166,8 +168,9 @@ def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
                         attention=True)
     learned.message.load_state_dict(paper.message.state_dict())
     points = torch.randn(2, G, cfg.point_widths[0])
-    a = paper(batch["dense_uv"], batch["guide_uv"], points)
-    b = learned(batch["dense_uv"], batch["guide_uv"], points)
+    near = nearest_guides(batch["dense_uv"], batch["guide_uv"], cfg.neighbours)
+    a = paper(batch["dense_uv"], batch["guide_uv"], points, *near)
+    b = learned(batch["dense_uv"], batch["guide_uv"], points, *near)
     torch.testing.assert_close(b, a, rtol=1e-5, atol=1e-6)
     # Starting at zero does not stall it: the scores' last layer gets a gradient.
     (b ** 2).sum().backward()
@@ -183,7 +186,8 @@ def test_hair_model_forward_shapes_and_losses(batch, model):
     assert recon.mu.shape == (2, SMALL.latent) and recon.curl.shape == (2, SMALL.curl_latent_size)
     terms = losses.floats()
     assert set(terms) == {"guide_curve", "guide_derivative", "guide_density", "guide_kl",
-                          "dense_curve", "dense_derivative", "dense_density", "curl_shape", "curl_prior",
+                          "dense_curve", "dense_derivative", "dense_exact", "dense_density", "curl_shape",
+                          "curl_prior",
                           "total"}
     assert all(math.isfinite(v) for v in terms.values())
     assert all(p.dtype == torch.float32 for p in model.parameters())
@@ -231,8 +235,8 @@ def test_a_root_decodes_the_same_alone_or_among_a_thousand(batch, model):
         among = model.curves(model.guide_features(field, crowd))[:, :1]
         torch.testing.assert_close(alone, among, atol=1e-5, rtol=0)
 
-        dense = lambda roots: model.curves(  # noqa: E731
-            model.dense_features(field, roots, batch["guide_uv"], guide_features))
+        dense = lambda roots: model.densify(  # noqa: E731
+            field, roots, batch["guide_uv"], guide_features, model.curves(guide_features))[1]
         torch.testing.assert_close(dense(crowd[:, :1]), dense(crowd)[:, :1], atol=1e-5, rtol=0)
 
 
@@ -241,6 +245,21 @@ def test_nearest_guide_copy_copies_the_nearest_curve(batch):
     copied = nearest_guide_copy(query, batch["guide_uv"], batch["guide_low"])
     assert copied.shape == (2, 2, 16, 3)
     assert torch.equal(copied, batch["guide_low"][:, [5, 9]])
+
+
+def test_a_fresh_guide_blend_starts_at_the_nearest_guide_and_keeps_roots(batch):
+    torch.manual_seed(0)
+    blend = GuideBlend(point_features=32, features=48, low_points=16, width=32, eps=1e-6)
+    query = batch["guide_uv"][:, [5, 9]] + 1e-4  # next to guides 5 and 9, far from the others
+    dist, near = nearest_guides(query, batch["guide_uv"], 8)
+    points, features = torch.randn(2, G, 32), torch.randn(2, 2, 48)
+    low, mean = blend(query, features, batch["guide_uv"], points, batch["guide_low"], dist, near)
+    torch.testing.assert_close(low, batch["guide_low"][:, [5, 9]], atol=1e-3, rtol=0)
+    assert torch.equal(low, mean)
+    # a learned correction moves the curve, never the root
+    torch.nn.init.normal_(blend.correction.layers[-1].weight)
+    moved, still = blend(query, features, batch["guide_uv"], points, batch["guide_low"], dist, near)
+    assert torch.equal(still, mean) and (moved - low).abs().amax() > 1e-2 and torch.equal(moved[..., 0, :], torch.zeros_like(moved[..., 0, :]))
 
 
 def test_scatter_mean_averages_per_cell_and_marks_occupancy():

@@ -312,6 +312,40 @@ def _generate(args):
                   f"{timings['total']:.2f} s")
 
 
+def _edit_input(args) -> Hairstyle:
+    """The file to edit, fitted to Tress's head unless --no-align (warnings printed)."""
+    from tress.align import align
+
+    hair = formats.read(args.input)
+    if args.no_align:
+        return hair
+    result = align(hair, up="auto", front="auto", conform=True)
+    for doubt in result.warnings:
+        print(f"warning: {args.input} may not be a whole hairstyle: {doubt}", file=sys.stderr)
+    return result.hairstyle
+
+
+def _edit(args):
+    from tress import edit
+    from tress.package import ModelPackage
+
+    package, hair = ModelPackage(args.models, workers=args.workers), _edit_input(args)
+    if args.command == "densify":
+        if hair.guide is not None and hair.guide.any():  # a groom with its guides: those
+            hair = hair.subset(np.flatnonzero(hair.guide))
+        out = edit.densify(package, hair, args.strands, seed=args.seed, curl_seed=args.curl_seed,
+                           curliness=args.curliness)
+    elif args.command == "recurl":
+        out = edit.recurl(package, hair, curliness=args.curliness, seed=args.seed,
+                          curl_seed=None if args.own_curls else args.curl_seed)
+    else:
+        out = edit.vary(package, hair, temperature=args.temperature, seed=args.seed, strands=args.strands,
+                        curl_seed=args.curl_seed, curliness=args.curliness).hairstyle()
+    formats.write(args.out, out)
+    data = {"input": str(args.input), "output": str(args.out), "strands": out.n_strands}
+    return data, f"wrote {args.out}: {out.n_strands} strands"
+
+
 def _dataset_gallery(args):
     from tress.data.build import load_card
     from tress.data.shard import Shard
@@ -569,6 +603,28 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=0,
                    help="strand chunks run in parallel (0: one per CPU core)")
     p.add_argument("--out", type=Path, required=True, help="any writable format")
+    def edit_command(name, help):
+        p = command(name, _edit, help)
+        p.add_argument("input", type=Path, help="any readable format, in any frame (fitted to the "
+                       "head first, as tress align)")
+        p.add_argument("--out", type=Path, required=True, help="any writable format")
+        p.add_argument("--seed", type=int, default=0)
+        p.add_argument("--curl-seed", type=int, default=0)
+        p.add_argument("--curliness", type=float, default=1.0)
+        p.add_argument("--no-align", action="store_true", help="the input is in Tress's frame already")
+        p.add_argument("--models", type=Path, help="the model package (default: as tress generate)")
+        p.add_argument("--workers", type=int, default=0, help="as tress generate")
+        return p
+
+    p = edit_command("densify", "grow a full hairstyle from guide curves (a groom's flagged guides, "
+                     "else every curve): dense strands from the model, the guides kept")
+    p.add_argument("--strands", type=int, default=10_000)
+    p = edit_command("recurl", "keep a hairstyle's strands without their curls and curl them anew")
+    p.add_argument("--own-curls", action="store_true", help="keep the hairstyle's own curls, "
+                   "scaled by --curliness, instead of new ones")
+    p = edit_command("vary", "a new hairstyle near a given one: its encoding + temperature x noise")
+    p.add_argument("--temperature", type=float, default=0.3)
+    p.add_argument("--strands", type=int, help="default: as many as the input")
     p = command("vectors", _vectors, "write the cross-language test vectors (sampler, compose, "
                 "ONNX golden outputs of the model package)")
     p.add_argument("--out", type=Path, default=Path("tests/vectors"))

@@ -183,8 +183,20 @@ def model_notice(recipe: Recipe, package: ModelPackage) -> str:
 
 def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     """Run `recipe` on `package` (docs/generation.md)."""
-    from tress.spectral import compose
+    spec = package.manifest["model"]
+    z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)
+    try:
+        z, curl = latents(package.style_prior, recipe.style, recipe.seed,
+                          sampler.latent(recipe.seed, spec["latent"]) * np.float32(recipe.temperature), z_curl)
+    except ValueError as exc:
+        raise RecipeError(str(exc)) from None
+    return generate_from(package, recipe, z[None], curl)
 
+
+def generate_from(package: ModelPackage, recipe: Recipe, z: np.ndarray,
+                  curl: np.ndarray | None = None) -> Generation:
+    """The recipe's hairstyle from a given (1, Z) guide latent: roots, curls and curliness as the
+    recipe says; curl (3,), the hairstyle's curl g (a style's), replaces curl_field's."""
     spec = package.manifest["model"]
     timings: dict[str, float] = {}
     clock = time.perf_counter()
@@ -196,12 +208,6 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
         clock = now
 
     z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)
-    try:
-        z, curl = latents(package.style_prior, recipe.style, recipe.seed,
-                          sampler.latent(recipe.seed, spec["latent"]) * np.float32(recipe.temperature), z_curl)
-    except ValueError as exc:
-        raise RecipeError(str(exc)) from None
-    z = z[None]
     field = package.run("guide_field", z=z)
     lap("guide_field")
     guide_uv = sampler.roots(field["density"][0, 0], recipe.seed, recipe.guides,
@@ -218,45 +224,71 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     curl = package.run("curl_field", z_curl=z_curl[None], z=z)["curl"] if curl is None else curl[None]
     codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, spec["curl_code"])[None]
     lap("curl_field")
-    parts = _parts(recipe.strands, package.workers)
+    dense = strand_stages(package, field["grid"], guide_uv, guides, dense_uv, dense_root, curl, codes,
+                          recipe.curliness)
+    timings["total"] = sum(timings.values()) + dense.timings["strands"] + dense.timings["keep_out"]
+    timings.update(dense.timings)
+    return Generation(replace(recipe, model_id=package.model_id), guide_uv, guide_root,
+                      guides["guide_low"][0], dense_uv, dense_root, dense.low, dense.high,
+                      dense.strands, timings, model_notice(recipe, package))
+
+
+@dataclass
+class Strands:
+    """What strand_stages made: (N, 16, 3) low curves, (N, 32, 3) curls, (N, 100, 3) strands."""
+
+    low: np.ndarray
+    high: np.ndarray
+    strands: np.ndarray
+    timings: dict[str, float]
+
+
+def strand_stages(package: ModelPackage, grid: np.ndarray, guide_uv: np.ndarray, guides: dict,
+                  dense_uv: np.ndarray, dense_root: np.ndarray, curl: np.ndarray, codes: np.ndarray,
+                  curliness: float, low: np.ndarray | None = None, exact: bool = False) -> Strands:
+    """The per-strand stages of docs/generation.md, in chunks on the package's workers: densify
+    from the (G, 2) guide uv and `guides` (guide_features and guide_low, (1, G, ...): guide_curves'
+    outputs, or a user's curves in place of its guide_low), curl_curves with the (1, 3) curl and
+    (1, G, 2) codes, compose at `curliness`; then keep-out over all strands. `low` (N, 16, 3): the
+    strands' own low curves, kept in place of densify's (re-curling a hairstyle). exact: the
+    guide curves are a user's, exact: the dense curves are their blend (densify's dense_blend)."""
+    from tress.spectral import compose
 
     busy_stages = ("densify", "curl_curves", "compose")
+    clock = time.perf_counter()
 
     def strands_of(part: slice) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[float]]:
         """One chunk of strands, every per-strand stage; returns low, high, strands, and the
         seconds each stage took."""
         times = [time.perf_counter()]
-        dense = package.run("densify", grid=field["grid"], guide_uv=guide_uv[None],
-                            guide_features=guides["guide_features"], dense_uv=dense_uv[None, part],
-                            dense_root=dense_root[None, part])
-        low = dense["dense_low"][0]
+        dense = package.run("densify", grid=grid, guide_uv=guide_uv[None],
+                            guide_features=guides["guide_features"], guide_low=guides["guide_low"],
+                            dense_uv=dense_uv[None, part], dense_root=dense_root[None, part])
+        own = dense["dense_blend" if exact else "dense_low"][0] if low is None else low[part]
         times.append(time.perf_counter())
         high = package.run("curl_curves", curl=curl, dense_uv=dense_uv[None, part],
-                           dense_root=dense_root[None, part], dense_low=dense["dense_low"],
+                           dense_root=dense_root[None, part], dense_low=own[None],
                            dense_features=dense["dense_features"], guide_uv=guide_uv[None],
                            guide_codes=codes)["dense_high"][0]
         times.append(time.perf_counter())
         # float32 before keep-out, as the browser's compose hands it over
-        strands = compose(dense_root[part], low, high, curliness=recipe.curliness).astype(np.float32)
+        strands = compose(dense_root[part], own, high, curliness=curliness).astype(np.float32)
         times.append(time.perf_counter())
-        return low, high, strands, np.diff(times).tolist()
+        return own, high, strands, np.diff(times).tolist()
 
     # Strands are independent: chunks run in parallel on one-threaded sessions (onnxruntime and
     # numpy release the GIL), which on small CPUs beats intra-op threading of each graph.
     with ThreadPoolExecutor(package.workers) as pool:
-        results = list(pool.map(strands_of, parts))
-    lap("strands")
+        results = list(pool.map(strands_of, _parts(len(dense_uv), package.workers)))
+    middle = time.perf_counter()
     dense_low, dense_high, composed = (np.concatenate([r[k] for r in results]) for k in range(3))
     # Once over all strands: its numpy calls are many and small, so chunks in threads would
     # queue on the GIL (0.47 s busy against 0.17 s for 10,000 strands).
     strands = package_keep_out(package, composed).astype(np.float32)
-    lap("keep_out")
-    timings["total"] = sum(timings.values())
+    timings = {"strands": middle - clock, "keep_out": time.perf_counter() - middle}
     # Summed over the parallel chunks: busy time, not wall time.
     timings.update({stage: sum(r[3][k] for r in results) for k, stage in enumerate(busy_stages)})
-    return Generation(replace(recipe, model_id=package.model_id), guide_uv, guide_root,
-                      guides["guide_low"][0], dense_uv, dense_root, dense_low, dense_high,
-                      strands, timings, model_notice(recipe, package))
+    return Strands(dense_low, dense_high, strands, timings)
 
 
 def nearest_guide_low(gen: Generation) -> np.ndarray:

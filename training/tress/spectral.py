@@ -84,7 +84,7 @@ def decompose(hair: Hairstyle | np.ndarray, config: SpectralConfig = DEFAULT,
     root_uv: (N, 2) scalp uv of the roots; defaults to the hairstyle's own, else the canonical
           scalp map's projection of the roots.
     """
-    strands = _as_dense(hair, config.n_points)  # (N, P, 3)
+    strands = as_dense(hair, config.n_points)  # (N, P, 3)
     if root_uv is None and isinstance(hair, Hairstyle):
         root_uv = hair.root_uv
     root = strands[:, 0]
@@ -239,7 +239,9 @@ def _integrate(derivative: np.ndarray) -> np.ndarray:
     return np.concatenate([np.zeros((b, 1, c)), np.cumsum(derivative, axis=1)], axis=1)
 
 
-def _as_dense(hair, n_points: int) -> np.ndarray:
+def as_dense(hair, n_points: int) -> np.ndarray:
+    """The (N, n_points, 3) float64 strands decompose reads: a Hairstyle resampled by arc length
+    unless every strand has n_points already; an array checked."""
     if isinstance(hair, Hairstyle):
         counts = hair.counts
         if len(counts) == 0 or np.any(counts != n_points):

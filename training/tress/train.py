@@ -68,7 +68,8 @@ class TrainConfig:
     #   initialisation all the same, to retrain a part from scratch while the rest fine-tunes
     train_only: str = ""  # comma-separated modules (e.g. "curls") the optimiser moves; the rest is
     #   frozen and runs without autograd, so a stage trains on its own on the frozen stages'
-    #   outputs (the paper trains the curl model apart). "" trains everything
+    #   outputs (the paper trains the curl model apart). "" trains everything. Without "curls" the
+    #   curl model is skipped altogether (its logged terms read 0)
     mirror: bool = True  # mirror augmentation; False for the curl model, whose helices wind one
     #   way as the data's do (a mirrored curl winds the other way, and its phase-free shape with it)
 
@@ -210,6 +211,8 @@ class Trainer:
         if unknown := sorted(set(modules) - known):
             raise TrainingError(f"train_only names {unknown}, not modules of the model "
                                 f"({', '.join(sorted(known))})")
+        # A frozen curl model's terms move nothing, and its target fits are most of a step.
+        self.train_curls = not modules or "curls" in modules
         trained = []
         for name, parameter in self.model.named_parameters():
             parameter.requires_grad_(not modules or name.split(".")[0] in modules)
@@ -237,7 +240,7 @@ class Trainer:
         self.model.train()
         for group in self.optimizer.param_groups:
             group["lr"] = self.cfg.lr_at(self.step)
-        losses = self.net(batch).losses
+        losses = self.net(batch, curls=self.train_curls).losses
         self._check_finite(losses)
         self.optimizer.zero_grad(set_to_none=True)
         losses.total.backward()
@@ -269,7 +272,8 @@ class Trainer:
         self.model.eval()
         sums: dict[str, float] = {}
         for i in range(len(self.val_set)):
-            terms = self.model(collate([self.val_set[i]], self.dist.device)).losses.floats()
+            terms = self.model(collate([self.val_set[i]], self.dist.device),
+                               curls=self.train_curls).losses.floats()
             for k, v in terms.items():
                 sums[k] = sums.get(k, 0.0) + v
         return {k: v / len(self.val_set) for k, v in sums.items()}

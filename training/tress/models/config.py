@@ -38,6 +38,9 @@ class ModelConfig:
     neighbour_attention: bool = False  # learned logits added to log(1/d) before normalising the
     #   weights (softmax), so a query can pick its own clump's guide instead of blending across
     #   clumps; False is the paper's fixed inverse-distance weights (docs/model.md)
+    guide_blend: bool = False  # a dense strand's curve blended from its neighbouring guides' curves
+    #   and corrected (tress.models.densify.GuideBlend) instead of decoded from its local feature;
+    #   False is the paper's decoding (docs/model.md "Guide blend")
 
     # -- curls (section 3.3, as helices: tress.models.curl_vae, docs/model.md "Curls")
     curl_width: int = 128  # hidden width of the curl prior's and the curl shape's MLPs
@@ -84,7 +87,8 @@ PAPER = ModelConfig()
 # 4 channels a group to keep the features' shape. One departure from the paper measured on our
 # data (docs/model.md): learned neighbour attention in densification (our clumped hair is ill
 # served by blending neighbours).
-SMALL = ModelConfig(grid=32, conv_widths=(16, 32, 64, 64), latent=256, neighbour_attention=True)
+SMALL = ModelConfig(grid=32, conv_widths=(16, 32, 64, 64), latent=256, neighbour_attention=True,
+                    guide_blend=True)
 
 # The paper's Table 2 baseline: strands on the scalp uv grid, 2D convolutions only. `small` with
 # the point branches (and so densification) removed: guides and dense strands are decoded from

@@ -14,6 +14,19 @@ of log(1 / (|r_j - r_i| + eps)) + s_j, s_j a second two-layer MLP of the message
 last layer starts at zero: it starts as the paper's inverse-distance weights and can learn to
 give a query to one guide (its clump's) instead of averaging across a clump boundary.
 
+With the guide blend (ModelConfig.guide_blend) a query's curve is not decoded from that feature
+but blended from its neighbours' decoded curves and corrected:
+
+    l_i = m_i + MLP(f_i, m_i),    m_i = sum_j a_j l_j,
+    a_j = softmax_j(t(r_j - r_i, h_j, f_i) - k log(|r_j - r_i| + eps)),
+
+f_i the query's local feature, t a two-layer MLP and both last layers starting at zero, k a learned
+sharpness starting at SHARPNESS: it starts close to copying the nearest guide, the Table 3
+baseline decoding loses to, and learns where to average a clump and what to correct. Exact
+guides (an artist's) take the blend alone, with their own sharpness k_exact, trained on the true
+guide curves: the correction and the averaging that suit the model's reconstructed guides would
+blur exact ones.
+
 Each query is computed on its own, so any number of strands at any density. Also here: the
 nearest-guide copy baseline (Table 3).
 """
@@ -23,6 +36,8 @@ import torch
 from torch import nn
 
 from tress.models.layers import MLP
+
+SHARPNESS = 8.0  # the blend's starting k: 1 / d^8 weights, nearly the nearest guide's curve alone
 
 
 def nearest_guides(query_uv: torch.Tensor, guide_uv: torch.Tensor, k: int
@@ -57,9 +72,9 @@ class Densifier(nn.Module):
             last = self.score.layers[-1]
             nn.init.zeros_(last.weight), nn.init.zeros_(last.bias)
 
-    def forward(self, query_uv: torch.Tensor, guide_uv: torch.Tensor,
-                guide_points: torch.Tensor) -> torch.Tensor:
-        dist, near = nearest_guides(query_uv, guide_uv, self.neighbours)  # (B, Q, K)
+    def forward(self, query_uv: torch.Tensor, guide_uv: torch.Tensor, guide_points: torch.Tensor,
+                dist: torch.Tensor, near: torch.Tensor) -> torch.Tensor:
+        """dist, near: the queries' nearest guides (nearest_guides with `neighbours`)."""
         h = gather(guide_points, near)  # (B, Q, K, C_p)
         offset = gather(guide_uv, near) - query_uv[:, :, None]  # (B, Q, K, 2), r_j - r_i
         r_i = query_uv[:, :, None].expand_as(offset)
@@ -71,6 +86,42 @@ class Densifier(nn.Module):
             w = (self.score(inputs)[..., 0] - (dist + self.eps).log()).softmax(-1)  # (B, Q, K)
         messages = self.message(inputs) + h  # (B, Q, K, C_p)
         return (w[..., None] * messages).sum(2) / near.shape[-1]
+
+
+class GuideBlend(nn.Module):
+    """(query uv and features, guide uv, point features and curves) -> query curves (B, Q, P, 3)
+    and the exact guides' blend of `exact_low` (default: the same curves), all in model units;
+    curves root-centred."""
+
+    def __init__(self, point_features: int, features: int, low_points: int, width: int,
+                 eps: float) -> None:
+        super().__init__()
+        self.eps, curve = eps, low_points * 3
+        self.score = MLP([2 + point_features + features, width, 1])
+        self.correction = MLP([features + curve, 2 * width, curve])
+        for last in (self.score.layers[-1], self.correction.layers[-1]):
+            nn.init.zeros_(last.weight), nn.init.zeros_(last.bias)
+        self.log_sharpness = nn.Parameter(torch.tensor(SHARPNESS).log())
+        self.log_sharpness_exact = nn.Parameter(torch.tensor(SHARPNESS).log())
+
+    def forward(self, query_uv: torch.Tensor, query_features: torch.Tensor, guide_uv: torch.Tensor,
+                guide_points: torch.Tensor, guide_low: torch.Tensor, dist: torch.Tensor,
+                near: torch.Tensor, exact_low: torch.Tensor | None = None
+                ) -> tuple[torch.Tensor, torch.Tensor]:
+        b, g, p, _ = guide_low.shape
+        offset = gather(guide_uv, near) - query_uv[:, :, None]  # (B, Q, K, 2)
+        f_i = query_features[:, :, None].expand(*near.shape, query_features.shape[-1])
+        score = self.score(torch.cat([offset, gather(guide_points, near), f_i], -1))[..., 0]
+        log_dist = (dist + self.eps).log()
+
+        def blend(curves: torch.Tensor, log_sharpness: torch.Tensor) -> torch.Tensor:
+            weights = (score - log_sharpness.exp() * log_dist).softmax(-1)  # (B, Q, K)
+            return (weights[..., None] * gather(curves.reshape(b, g, -1), near)).sum(2)  # (B, Q, P 3)
+
+        mean = blend(guide_low, self.log_sharpness)
+        low = (mean + self.correction(torch.cat([query_features, mean], -1))).view(*near.shape[:2], p, 3)
+        exact = blend(guide_low if exact_low is None else exact_low, self.log_sharpness_exact)
+        return low - low[..., :1, :], exact.view_as(low)  # the root stays on the root
 
 
 def nearest_guide_copy(query_uv: torch.Tensor, guide_uv: torch.Tensor,

@@ -2,7 +2,7 @@
 
 forward(batch) takes the loader's batch (tress.data.loader; metres and uv) and returns the loss
 terms and the reconstructions; the pieces forward chains (encode, decode, guide_features,
-dense_features, curves, ...) are the ones generation (tress.models.sample) and evaluation reuse.
+curves, densify, ...) are the ones generation (tress.models.sample) and evaluation reuse.
 
 Units: the networks work in model units, numbers of order one: low curves x low_scale, curl
 coefficients x high_scale, roots as R = (u, v, (xyz - root_centre) x root_scale). Inputs and
@@ -22,9 +22,9 @@ from typing import NamedTuple
 import torch
 from torch import nn
 
-from tress.models.config import ModelConfig, get_config
+from tress.models.config import CURL_LATENT, ModelConfig, get_config
 from tress.models.curl_vae import TURNS_WEIGHT, CurlVAE, clump_phases
-from tress.models.densify import Densifier
+from tress.models.densify import Densifier, GuideBlend, nearest_guides
 from tress.models.dual import Field
 from tress.models.guide_vae import GuideVAE
 from tress.models.layers import sample_grid
@@ -43,6 +43,15 @@ class Reconstruction:
     mu: torch.Tensor  # (B, Z) guide posterior
     logvar: torch.Tensor
     curl: torch.Tensor  # (B, 3) the hairstyle's curl g (its posterior: a fit)
+
+
+class Dense(NamedTuple):
+    """Densified strands: (B, Q, F) local features and (B, Q, 16, 3) curves in metres."""
+
+    features: torch.Tensor
+    low: torch.Tensor  # the model's curves: blended from the guides' and corrected
+    blend: torch.Tensor  # blended only, as for guides that are exact (an artist's), which the
+    #   correction, learned on reconstructed guides, would move (docs/model.md "Guide blend")
 
 
 class Output(NamedTuple):
@@ -64,6 +73,9 @@ class HairModel(nn.Module):
         self.densifier = Densifier(self.cfg.point_widths[0], self.cfg.message_width,
                                    self.cfg.neighbours, self.cfg.distance_eps,
                                    self.cfg.neighbour_attention) if self.cfg.point_widths else None
+        self.blend = GuideBlend(self.cfg.point_widths[0], self.cfg.local_features, self.cfg.low_points,
+                                self.cfg.message_width, self.cfg.distance_eps
+                                ) if self.cfg.guide_blend and self.densifier is not None else None
         self.curls = CurlVAE(self.cfg)
         self.register_buffer("root_centre", torch.tensor(self.cfg.root_centre), persistent=False)
 
@@ -87,16 +99,28 @@ class HairModel(nn.Module):
         """(B, G, R) guide roots -> (B, G, F) local features."""
         return self.guides.local_features(field, roots)
 
-    def dense_features(self, field: Field, roots: torch.Tensor, guide_uv: torch.Tensor,
-                       guide_features: torch.Tensor) -> torch.Tensor:
-        """(B, Q, R) query roots, the guides' (B, G, 2) uv and (B, G, F) local features ->
-        (B, Q, F): grid feature at the query and the point feature densified from the guides."""
-        grid_features = sample_grid(field.grid, roots[..., :2])  # (B, Q, C)
+    def densify(self, field: Field, roots: torch.Tensor, guide_uv: torch.Tensor,
+                guide_features: torch.Tensor, guide_low: torch.Tensor,
+                exact_low: torch.Tensor | None = None) -> Dense:
+        """(B, Q, R) query roots and the guides' (B, G, 2) uv, (B, G, F) local features and
+        (B, G, 16, 3) curves in metres -> the queries' local features (grid feature at the
+        query and the point feature densified from the guides) and curves. exact_low: other
+        (B, G, 16, 3) curves the exact-guide blend takes (training: the true ones)."""
+        features = sample_grid(field.grid, roots[..., :2])  # (B, Q, C)
         if self.densifier is None:
-            return grid_features
+            low = self.curves(features)
+            return Dense(features, low, low)
         c = self.guides.decoder.grid_features
-        points = self.densifier(roots[..., :2], guide_uv, guide_features[..., c:])
-        return torch.cat([grid_features, points], -1)
+        dist, near = nearest_guides(roots[..., :2], guide_uv, self.cfg.neighbours)
+        points = self.densifier(roots[..., :2], guide_uv, guide_features[..., c:], dist, near)
+        features = torch.cat([features, points], -1)
+        if self.blend is None:
+            low = self.curves(features)
+            return Dense(features, low, low)
+        s = self.cfg.low_scale
+        low, exact = self.blend(roots[..., :2], features, guide_uv, guide_features[..., c:],
+                                guide_low * s, dist, near, None if exact_low is None else exact_low * s)
+        return Dense(features, low / s, exact / s)
 
     def curves(self, features: torch.Tensor) -> torch.Tensor:
         """(B, N, F) local features -> (B, N, 16, 3) low curves in metres."""
@@ -123,9 +147,11 @@ class HairModel(nn.Module):
                                  clump_phases(dense_uv, guide_uv, codes))
 
     # -- training
-    def forward(self, batch: dict[str, torch.Tensor]) -> Output:
+    def forward(self, batch: dict[str, torch.Tensor], curls: bool = True) -> Output:
         """Loss terms and reconstructions of a loader batch. Training mode samples the latents
-        by reparameterisation; eval mode decodes the posterior means (deterministic)."""
+        by reparameterisation; eval mode decodes the posterior means (deterministic).
+        curls=False skips the curl model (most of a step's time: its targets are fits): its terms
+        are 0, the reconstructed curls 0 and g 0, for training the low-frequency stages alone."""
         cfg = self.cfg
         guide_roots = self.roots(batch["guide_uv"], batch["guide_root"])
         dense_roots = self.roots(batch["dense_uv"], batch["dense_root"])
@@ -134,20 +160,28 @@ class HairModel(nn.Module):
         z = reparameterise(mu, logvar) if self.training else mu
         field, density = self.decode(z)
         guide_features = self.guide_features(field, guide_roots)
-        dense_features = self.dense_features(field, dense_roots, batch["guide_uv"], guide_features)
-        guide_low, dense_low = self.curves(guide_features), self.curves(dense_features)
+        guide_low = self.curves(guide_features)
+        dense_features, dense_low, exact = self.densify(field, dense_roots, batch["guide_uv"],
+                                                        guide_features, guide_low, batch["guide_low"])
 
-        dense_high, curl_terms, g = self.curl_losses(batch, dense_low.detach(),
-                                                     dense_features.detach(), z.detach())
+        if curls:
+            dense_high, curl_terms, g = self.curl_losses(batch, dense_low.detach(),
+                                                         dense_features.detach(), z.detach())
+        else:
+            dense_high, g = torch.zeros_like(batch["dense_high"]), z.new_zeros(z.shape[0], CURL_LATENT)
+            curl_terms = dict(curl_shape=z.new_zeros(()), curl_prior=z.new_zeros(()))
 
         s, t = cfg.low_scale, cfg.high_scale
         guide_curve, guide_derivative = curve_losses(guide_low * s, batch["guide_low"] * s)
         dense_curve, dense_derivative = curve_losses(dense_low * s, batch["dense_low"] * s)
+        # Exact guides' blend, from the true guides (0 without a blend: nothing to train)
+        exact_curve = (sum(curve_losses(exact * s, batch["dense_low"] * s)) if self.blend is not None
+                       else dense_curve.new_zeros(()))
         terms = dict(
             guide_curve=guide_curve, guide_derivative=guide_derivative,
             guide_density=density_loss(density[:, 0], batch["guide_uv"]),
             guide_kl=kl_divergence(mu, logvar),
-            dense_curve=dense_curve, dense_derivative=dense_derivative,
+            dense_curve=dense_curve, dense_derivative=dense_derivative, dense_exact=exact_curve,
             dense_density=density_loss(density[:, 1], batch["dense_uv"]),
             **curl_terms,
         )

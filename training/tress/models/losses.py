@@ -70,6 +70,7 @@ class Losses:
     guide_kl: torch.Tensor
     dense_curve: torch.Tensor
     dense_derivative: torch.Tensor
+    dense_exact: torch.Tensor  # curve + derivative terms of the exact guides' blend
     dense_density: torch.Tensor
     curl_shape: torch.Tensor
     curl_prior: torch.Tensor
@@ -85,7 +86,7 @@ def weighted_total(terms: dict[str, torch.Tensor], *, kl_weight: float, curl_pri
     """The terms above (all but `total`) -> Losses with the appendix-D weighting."""
     total = (terms["guide_curve"] + terms["guide_derivative"]
              + density_weight * terms["guide_density"] + kl_weight * terms["guide_kl"]
-             + dense_weight * (terms["dense_curve"] + terms["dense_derivative"]
+             + dense_weight * (terms["dense_curve"] + terms["dense_derivative"] + terms["dense_exact"]
                                + density_weight * terms["dense_density"])
              + terms["curl_shape"] + curl_prior_weight * terms["curl_prior"])
     return Losses(**terms, total=total)

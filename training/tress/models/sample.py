@@ -105,18 +105,17 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
 
     guide_roots, dense_roots = model.roots(guide_uv, guide_root), model.roots(dense_uv, dense_root)
     guide_features = model.guide_features(field, guide_roots)
-    dense_features = model.dense_features(field, dense_roots, guide_uv, guide_features)
+    guide_low = model.curves(guide_features)
+    dense_features, dense_low, _ = model.densify(field, dense_roots, guide_uv, guide_features, guide_low)
     if z_curl is None:
         z_curl = torch.randn(z.shape[0], model.cfg.curl_latent_size, generator=generator, device=z.device)
     if codes is None:
         codes = torch.randn(z.shape[0], n_guides, CURL_CODE, generator=generator, device=z.device)
-    dense_low = model.curves(dense_features)
     if curl is None:
         curl = model.curl_of(z_curl, z)
     dense_high = model.curl_curves(curl, dense_uv, dense_root, dense_low,
                                    dense_features, guide_uv, codes)
-    return Generated(guide_uv, guide_root, model.curves(guide_features), dense_uv, dense_root,
-                     dense_low, dense_high)
+    return Generated(guide_uv, guide_root, guide_low, dense_uv, dense_root, dense_low, dense_high)
 
 
 def to_hairstyle(gen: Generated, row: int = 0, curliness: float = 1.0, *,
