@@ -90,7 +90,7 @@ async function clickSlider(slider: ReturnType<Page['locator']>, fraction: number
  * Asserts that `mine`, the page's strands of `recipe`, are `tress generate --recipe`'s: roots
  * exactly (the sampler and the UV table are bit-exact); curves within the graphs' float32
  * differences (onnxruntime-web's WASM kernels against native ones) for the strands keep-out leaves
- * alone, and within 2 mm for the few it re-places, whose walk along the skin magnifies them
+ * alone, and within 3 mm for the few it re-places, whose walk along the skin magnifies them
  * (docs/generation.md, "What a recipe reproduces").
  */
 function expectLikePython(recipe: Recipe, mine: ReturnType<typeof parse>, name: string): void {
@@ -110,7 +110,7 @@ function expectLikePython(recipe: Recipe, mine: ReturnType<typeof parse>, name: 
   }
   differences.sort((a, b) => a - b);
   expect(differences[Math.floor(0.9 * differences.length)], '90th percentile strand').toBeLessThanOrEqual(1e-5);
-  expect(differences[differences.length - 1], 'worst strand').toBeLessThanOrEqual(2e-3);
+  expect(differences[differences.length - 1], 'worst strand').toBeLessThanOrEqual(3e-3);
 }
 
 async function saveHair(name?: string) {

@@ -80,7 +80,9 @@ describe('at 390 x 844 with touch', () => {
 
   test('the title bar opens the panel, and every control in it can be scrolled to and clicked', async () => {
     await page.locator('#panel .lil-gui.lil-root > .lil-title').click();
-    expect(await page.locator('#panel .lil-gui.lil-root').getAttribute('class')).not.toMatch(/lil-closed/);
+    // A page busy drawing (a loaded machine) may take a moment to run the click's handler.
+    await expect.poll(async () => page.locator('#panel .lil-gui.lil-root').getAttribute('class'),
+      { timeout: 10_000 }).not.toMatch(/lil-closed/);
     const controllers = page.locator('#panel .lil-controller');
     const count = await controllers.count();
     expect(count).toBeGreaterThan(20);

@@ -336,7 +336,7 @@ def _edit(args):
         out = edit.densify(package, hair, args.strands, seed=args.seed, curl_seed=args.curl_seed,
                            curliness=args.curliness)
     elif args.command == "recurl":
-        out = edit.recurl(package, hair, curliness=args.curliness, seed=args.seed,
+        out = edit.recurl(package, hair, curliness=args.curliness,
                           curl_seed=None if args.own_curls else args.curl_seed)
     else:
         out = edit.vary(package, hair, temperature=args.temperature, seed=args.seed, strands=args.strands,
@@ -608,7 +608,6 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("input", type=Path, help="any readable format, in any frame (fitted to the "
                        "head first, as tress align)")
         p.add_argument("--out", type=Path, required=True, help="any writable format")
-        p.add_argument("--seed", type=int, default=0)
         p.add_argument("--curl-seed", type=int, default=0)
         p.add_argument("--curliness", type=float, default=1.0)
         p.add_argument("--no-align", action="store_true", help="the input is in Tress's frame already")
@@ -619,11 +618,13 @@ def _parser() -> argparse.ArgumentParser:
     p = edit_command("densify", "grow a full hairstyle from guide curves (a groom's flagged guides, "
                      "else every curve): dense strands from the model, the guides kept")
     p.add_argument("--strands", type=int, default=10_000)
+    p.add_argument("--seed", type=int, default=0, help="the dense roots")
     p = edit_command("recurl", "keep a hairstyle's strands without their curls and curl them anew")
     p.add_argument("--own-curls", action="store_true", help="keep the hairstyle's own curls, "
                    "scaled by --curliness, instead of new ones")
     p = edit_command("vary", "a new hairstyle near a given one: its encoding + temperature x noise")
     p.add_argument("--temperature", type=float, default=0.3)
+    p.add_argument("--seed", type=int, default=0, help="the noise and the roots")
     p.add_argument("--strands", type=int, help="default: as many as the input")
     p = command("vectors", _vectors, "write the cross-language test vectors (sampler, compose, "
                 "ONNX golden outputs of the model package)")

@@ -2,7 +2,7 @@
 hairstyle, vary one (`tress densify`, `tress recurl`, `tress vary`; docs/edit.md).
 
 Every operation encodes what it is given with the guide_encoder graph (the guides, and for a whole
-hairstyle a seeded sample of its strands) to the posterior mean z and runs the generation graphs
+hairstyle an evenly strided sample of its strands) to the posterior mean z and runs the generation graphs
 from there (docs/generation.md), with the given curves standing in for what the model would draw:
 
     densify  the guides' own curves (guide_low) and roots; dense roots from the decoded dense map,
@@ -75,17 +75,17 @@ def densify(package: ModelPackage, guides: Hairstyle, strands: int, *, seed: int
     return _with_guides(made.strands, dense_uv, guides, given.root_uv)
 
 
-def recurl(package: ModelPackage, hair: Hairstyle, *, curliness: float = 1.0, curl_seed: int | None = 0,
-           seed: int = 0) -> Hairstyle:
+def recurl(package: ModelPackage, hair: Hairstyle, *, curliness: float = 1.0,
+           curl_seed: int | None = 0) -> Hairstyle:
     """`hair` with every strand's root and low band kept and its curls drawn anew at `curl_seed`
     (None: its own curls), times `curliness`."""
-    _settings(seed=seed, curl_seed=curl_seed or 0, curliness=curliness)
+    _settings(curl_seed=curl_seed or 0, curliness=curliness)
     spectrum = decompose(hair)
     if curl_seed is None:  # the curl band scaled, what lies above it (kinks, frizz) kept
         band = compose(spectrum.root, spectrum.low, spectrum.high) - compose(spectrum.root, spectrum.low)
         strands = as_dense(hair, DEFAULT.n_points) + (curliness - 1.0) * band
     else:
-        enc = encode(package, *_sample(spectrum, seed))
+        enc = encode(package, *_sample(spectrum))
         strands = _strands(package, enc, spectrum.root_uv, spectrum.root, curl_seed, curliness,
                            low=spectrum.low).strands
     return Hairstyle.from_dense(strands.astype(np.float32), root_uv=spectrum.root_uv)
@@ -100,7 +100,7 @@ def vary(package: ModelPackage, hair: Hairstyle, *, temperature: float = 0.3, se
     recipe = _settings(seed=seed, strands=strands or own, curliness=curliness,
                        curl_seed=curl_seed, temperature=temperature, style="prior")
     spectrum = decompose(hair)
-    enc = encode(package, *_sample(spectrum, seed))
+    enc = encode(package, *_sample(spectrum))
     z = enc.z + np.float32(temperature) * sampler.latent(seed, enc.z.shape[-1])[None]
     return generate_from(package, recipe, z.astype(np.float32))
 
@@ -117,17 +117,18 @@ def _strands(package: ModelPackage, enc: Encoded, dense_uv: np.ndarray, dense_ro
                          dense_root.astype(np.float32), curl, codes, curliness, low=low, exact=True)
 
 
-def _sample(spectrum: StrandSpectrum, seed: int) -> tuple[StrandSpectrum, StrandSpectrum]:
-    """ENCODED guides (k-medoids of the low-pass curves, as the dataset's) and ENCODED other
-    strands (seeded) of a whole hairstyle."""
-    from tress.guides import select_guides
-
-    if len(spectrum) < MIN_GUIDES:
-        raise EditError(f"A hairstyle of {len(spectrum)} strands is too few to encode (at least {MIN_GUIDES})")
-    k = min(ENCODED, len(spectrum))
-    guides = select_guides(spectrum.world_low(), k, seed=seed).index
-    rng = np.random.default_rng([seed, 7])
-    dense = rng.choice(len(spectrum), min(ENCODED, len(spectrum)), replace=False)
+def _sample(spectrum: StrandSpectrum) -> tuple[StrandSpectrum, StrandSpectrum]:
+    """ENCODED guides and ENCODED other strands of a whole hairstyle, evenly strided through its
+    strands (files list strands in scalp order, so a stride spreads over the scalp). Not
+    k-medoids: 512 random strands of each test hairstyle in place of its k-medoids guides encode
+    and densify to 1.02 x the chamfer, without seconds of clustering, and the page can pick the
+    same strands."""
+    n = len(spectrum)
+    if n < MIN_GUIDES:
+        raise EditError(f"A hairstyle of {n} strands is too few to encode (at least {MIN_GUIDES})")
+    k = min(ENCODED, n)
+    guides = np.arange(k) * n // k
+    dense = (2 * np.arange(k) + 1) * n // (2 * k)  # halfway between, the guides themselves if n < 2k
     return _subset(spectrum, guides), _subset(spectrum, dense)
 
 

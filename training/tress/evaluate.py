@@ -87,6 +87,8 @@ def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict[str,
         add("dense_nearest_guide", chamfer(world(item["dense_root"], copied), true_dense) / UNIT)
         copied_true = nearest_guide_copy(item["dense_uv"], item["guide_uv"], item["guide_low"])
         add("dense_nearest_true_guide", chamfer(world(item["dense_root"], copied_true), true_dense) / UNIT)
+        add("dense_from_true_guides",
+            chamfer(world(item["dense_root"], from_guides(model, item)), true_dense) / UNIT)
 
         scale = model.cfg.high_scale
         style = data.styles[int(item["style"])]
@@ -97,6 +99,16 @@ def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict[str,
             add(f"curl_amplitude_ratio{key}",
                 float(recon.dense_high.abs().mean() / item["dense_high"].abs().mean()))
     return {k: _summary(v) for k, v in rows.items()}
+
+
+def from_guides(model: HairModel, item: dict[str, torch.Tensor]) -> torch.Tensor:
+    """Densified from the item's true guides as `tress densify` does (tress.edit): the guides
+    alone encoded, their own curves blended as exact guides -> (1, D, 16, 3)."""
+    guides_only = {**item, "dense_uv": item["guide_uv"], "dense_low": item["guide_low"]}
+    field, _ = model.decode(model.encode(guides_only)[0])
+    features = model.guide_features(field, model.roots(item["guide_uv"], item["guide_root"]))
+    return model.densify(field, model.roots(item["dense_uv"], item["dense_root"]), item["guide_uv"],
+                         features, item["guide_low"]).blend
 
 
 CURLY_STYLES = ("wavy", "curly", "coily")  # the groomer's styles with a high band (Table 5 by style)
@@ -349,6 +361,7 @@ TABLE_ROWS = (  # (section, key, label); a section "a.b" is report["a"]["b"]
     ("reconstruction", "dense_learned", "Table 3: densified CD to GT dense, learned (x1e-4)"),
     ("reconstruction", "dense_nearest_guide", "Table 3: ... nearest reconstructed guide copy"),
     ("reconstruction", "dense_nearest_true_guide", "Table 3: ... nearest true guide copy"),
+    ("reconstruction", "dense_from_true_guides", "Densified from the true guides (tress densify)"),
     ("reconstruction", "curl_mae", "Table 5: curl coefficient MAE (x100 units)"),
     ("reconstruction", "curl_mae_zero", "Table 5: ... predicting zero"),
     ("reconstruction", "curl_amplitude_ratio", "Curl amplitude, reconstructed / true"),

@@ -279,7 +279,8 @@ export async function generate(
     grid, context, guide_uv: guideUvTensor, guide_root: tensor(guideRoot, [1, G, 3]),
   });
   const guideFeatures = output(guides, 'guide_curves', 'guide_features');
-  const guideLow = sized(output(guides, 'guide_curves', 'guide_low'), 'guide_curves', 'guide_low', G * LOW_POINTS * 3);
+  const guideLowTensor = output(guides, 'guide_curves', 'guide_low');
+  const guideLow = sized(guideLowTensor, 'guide_curves', 'guide_low', G * LOW_POINTS * 3);
   lap('guide_curves');
 
   // A style's curl is the sampler's; the paper's prior draws it from p(g | z).
@@ -302,7 +303,8 @@ export async function generate(
       const partRoot = tensor(denseRoot.subarray(3 * start, 3 * end), [1, n, 3]);
       const began = performance.now();
       const dense = await runner.run('densify', {
-        grid, guide_uv: guideUvTensor, guide_features: guideFeatures, dense_uv: partUv, dense_root: partRoot,
+        grid, guide_uv: guideUvTensor, guide_features: guideFeatures, guide_low: guideLowTensor,
+        dense_uv: partUv, dense_root: partRoot,
       }, index);
       denseLow.set(sized(output(dense, 'densify', 'dense_low'), 'densify', 'dense_low', n * LOW_POINTS * 3), start * LOW_POINTS * 3);
       const middle = performance.now();
