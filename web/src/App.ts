@@ -5,8 +5,8 @@ import type { Alignment } from './hair/align';
 import { N_POINTS } from './hair/compose';
 import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe } from './hair/recipe';
 import { FormatError } from './io/errors';
-import { GUIDE_FORMATS, READ_FORMATS, readHairstyle, WRITE_FORMATS, writeHairstyle } from './io/formats';
-import { fromDense, pointCount, strandCount, type Hairstyle, withGuides } from './io/hairstyle';
+import { GUIDE_FORMATS, READ_FORMATS, WRITE_FORMATS } from './io/formats';
+import { fromDense, pointCount, strandCount, type Hairstyle } from './io/hairstyle';
 import { GuideLines } from './render/GuideLines';
 import { HairMesh } from './render/HairMesh';
 import { HeadMesh } from './render/HeadMesh';
@@ -22,6 +22,7 @@ import { saveFile } from './ui/saveFile';
 import { formatStats } from './ui/stats';
 import { needsCopy, viewsOf } from './ui/viewModes';
 import { AlignClient } from './worker/AlignClient';
+import { FileClient } from './worker/FileClient';
 import { GenerationClient } from './worker/GenerationClient';
 import type { EngineChoice, Ready, Result } from './worker/messages';
 
@@ -61,6 +62,8 @@ export class App {
   private readonly client: GenerationClient;
   /** Fits opened files onto the scalp off the page's thread. */
   private readonly aligner = new AlignClient();
+  /** Reads opened files and writes saved ones off the page's thread. */
+  private readonly files = new FileClient();
   /** How many files were given to open: a fit that ends after a newer file came is dropped. */
   private opening = 0;
   private readonly panel: ControlPanel;
@@ -130,6 +133,7 @@ export class App {
   dispose(): void {
     this.client.dispose();
     this.aligner.dispose();
+    this.files.dispose();
     this.intake.dispose();
     this.help.dispose();
     this.cameraKeys.dispose();
@@ -222,14 +226,31 @@ export class App {
     await this.drawn(timings);
   }
 
-  private async showHairstyle(name: string, opened: Hairstyle): Promise<void> {
+  /** Reads a hairstyle file in the file worker and shows it (showHairstyle); a newer file drops it. */
+  private async openHairstyle(name: string, bytes: Uint8Array): Promise<void> {
     if (!this.modelsReady) {
       this.errors.show(`${name} can be opened once the models have loaded`);
       return;
     }
+    const ticket = ++this.opening;
+    const label = `Opening ${name}…`;
+    this.progress.show(label, null);
+    let opened: Hairstyle;
+    try {
+      opened = await this.files.read(name, bytes);
+    } catch (error) {
+      // The hairstyle on screen stays; the message names the file.
+      if (ticket === this.opening) this.errors.show(message(error));
+      return;
+    } finally {
+      this.progress.hide(label);
+    }
+    if (ticket === this.opening) await this.showHairstyle(name, opened, ticket);
+  }
+
+  private async showHairstyle(name: string, opened: Hairstyle, ticket: number): Promise<void> {
     // Roots away from the skin: another frame or unit (CT2Hair's millimetres, +X up), fitted and
     // conformed to the head as `tress align` does; saving writes the fitted strands.
-    const ticket = ++this.opening;
     this.progress.show(`Fitting ${name} onto the scalp…`, null);
     let fit: Alignment | null;
     try {
@@ -350,8 +371,7 @@ export class App {
         this.panel.show(recipe);
         this.request('generate', recipe);
       } else {
-        const hairstyle = readHairstyle(name, bytes);
-        this.showHairstyle(name, hairstyle).catch((error: unknown) => this.errors.show(`${name}: ${message(error)}`));
+        this.openHairstyle(name, bytes).catch((error: unknown) => this.errors.show(`${name}: ${message(error)}`));
       }
     } catch (error) {
       // The hairstyle on screen stays.
@@ -359,19 +379,23 @@ export class App {
     }
   }
 
-  private save(format: string): void {
+  /** Writes the hairstyle on screen in the file worker, the progress line saying so. */
+  private async save(format: string): Promise<void> {
     if (this.shown === null) {
       this.errors.show('There is no hairstyle to save yet');
       return;
     }
     const { guides, hairstyle } = this.shown;
     const name = `${this.shown.name}${format}`;
+    const label = `Saving ${name}…`;
+    this.progress.show(label, null);
     try {
-      const saved = guides !== null && GUIDE_FORMATS.has(format)
-        ? withGuides(hairstyle, guides.points, guides.uv, N_POINTS) : hairstyle;
-      saveFile(name, writeHairstyle(name, saved));
+      const saved = guides !== null && GUIDE_FORMATS.has(format) ? { ...guides, pointsPerGuide: N_POINTS } : null;
+      saveFile(name, await this.files.write(name, hairstyle, saved));
     } catch (error) {
       this.errors.show(`Could not save ${name}: ${message(error)}`);
+    } finally {
+      this.progress.hide(label);
     }
   }
 

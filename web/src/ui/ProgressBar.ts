@@ -1,4 +1,5 @@
-// A labelled progress bar for the model download and the stages of a long generation.
+// A labelled progress bar for the model download, the stages of a long generation and the page's
+// other long work (saving, opening and fitting files).
 export class ProgressBar {
   private readonly bar: HTMLProgressElement;
   private readonly label: HTMLElement;
@@ -20,7 +21,8 @@ export class ProgressBar {
     this.root.hidden = false;
   }
 
-  hide(): void {
-    this.root.hidden = true;
+  /** @param label hide only while the bar still says this: another piece of work may have taken it over. */
+  hide(label?: string): void {
+    if (label === undefined || this.label.textContent === label) this.root.hidden = true;
   }
 }
