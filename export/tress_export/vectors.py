@@ -11,6 +11,8 @@
     closest_guides.json  hairstyles' closest guides and weights (tress.closest_guides), with ties
     align.json     tress align and tress.conform on the hairutil fixtures and a partial swatch
                    (tress_export.align_vectors)
+    edit.json      tress.edit's densify, recurl and vary on the fitted fixtures
+                   (tress_export.edit_vectors)
 
 Arrays travel as {"dtype", "shape", "base64"} of little-endian bytes: exact and compact.
 """
@@ -236,6 +238,7 @@ def closest_guide_vectors() -> dict:
 
 def write_vectors(out, package: ModelPackage | None = None) -> list[Path]:
     from tress_export.align_vectors import align_vectors  # it imports encode from here
+    from tress_export.edit_vectors import edit_vectors
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -245,6 +248,7 @@ def write_vectors(out, package: ModelPackage | None = None) -> list[Path]:
     if package is not None:
         parts["onnx.json"] = onnx_vectors(package)
         parts["keep_out.json"] = keep_out_vectors(package)
+        parts["edit.json"] = edit_vectors(package)
     for name, data in parts.items():
         write_text(out / name, json.dumps(data, indent=1) + "\n")
         written.append(out / name)

@@ -44,3 +44,18 @@ def test_golden_vectors_belong_to_the_shipped_models_and_reproduce():
     np.testing.assert_array_equal(gen.guide_uv, decode(golden["guide_uv"]))
     np.testing.assert_array_equal(gen.dense_uv, decode(golden["dense_uv"]))
     np.testing.assert_allclose(gen.strands, decode(golden["strands"]), rtol=0, atol=STRANDS_ATOL)
+
+
+def test_edit_vectors_belong_to_the_shipped_models_and_reproduce():
+    # tests/vectors/edit.json, which the page's edits are held to (tests/web/edit.test.ts).
+    from tress_export.edit_vectors import edit_vectors
+
+    stored = json.loads((VECTORS / "edit.json").read_text())
+    package = ModelPackage(default_models_dir())
+    assert stored["model_id"] == package.model_id, "rerun `tress vectors` after `tress export`"
+    fresh = edit_vectors(package)
+    for case, again in zip(stored["cases"], fresh["cases"], strict=True):
+        mine, theirs = decode(again["output"]["points"]), decode(case["output"]["points"])
+        assert again["output"]["offsets"] == case["output"]["offsets"], case["name"]
+        np.testing.assert_array_equal(decode(again["output"]["root_uv"]), decode(case["output"]["root_uv"]))
+        np.testing.assert_allclose(mine, theirs, rtol=0, atol=STRANDS_ATOL, err_msg=case["name"])

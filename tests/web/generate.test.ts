@@ -155,7 +155,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
   });
 
   it('reports every stage, and times it', () => {
-    expect(progress.map(([stage]) => stage)).toEqual(['guide_field', 'roots', 'guide_curves', 'curl_field', 'strands', 'strands', 'compose', 'keep_out']);
+    expect(progress.map(([stage]) => stage)).toEqual(['guide_field', 'roots', 'guide_curves', 'curl_field', 'strands', 'compose', 'keep_out']);
     expect(Object.keys(gen.timings).sort()).toEqual(['compose', 'curl_curves', 'curl_field', 'densify', 'guide_curves', 'guide_field', 'keep_out', 'roots', 'strands', 'total']);
     for (const ms of Object.values(gen.timings)) expect(ms).toBeGreaterThanOrEqual(0);
   });
@@ -163,7 +163,7 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
   it('gives the same strands in chunks, with progress per chunk', async () => {
     const steps: [string, number][] = [];
     const chunked = await generate(runner, manifest, table, headGrid, styles, goldenRecipe, { chunk: 4, onProgress: (s, f) => steps.push([s, f]) });
-    expect(steps.filter(([s]) => s === 'strands').map(([, f]) => f)).toEqual([4 / goldenRecipe.strands, 1, 1]);
+    expect(steps.filter(([s]) => s === 'strands').map(([, f]) => f)).toEqual([4 / goldenRecipe.strands, 1]);
     expect(maxAbsDiff(chunked.strands, gen.strands)).toBeLessThanOrEqual(1e-6);
   });
 

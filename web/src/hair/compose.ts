@@ -14,7 +14,7 @@ const N_DERIVATIVE = N_POINTS - 1;
 // ---------------------------------------------------------------------- the recipe, one curve
 /** (tOut x tIn) row-major matrix of the not-a-knot cubic spline through tIn uniform knots in
  * [0, 1], evaluated at tOut uniform points (scipy's CubicSpline(...)(linspace(0, 1, tOut))). */
-function splineOperator(tIn: number, tOut: number): Float64Array {
+export function splineOperator(tIn: number, tOut: number): Float64Array {
   if (tIn < 4) throw new Error(`not-a-knot needs at least 4 knots, got ${tIn}`);
   const h = 1 / (tIn - 1);
   // Second derivatives M of the spline of each unit input: A M = B y, with the interior
@@ -51,7 +51,7 @@ function splineOperator(tIn: number, tOut: number): Float64Array {
 }
 
 /** Gauss-Jordan with partial pivoting on an n x 2n row-major [A | B]; returns A^-1 B (n x n). */
-function solveInPlace(system: Float64Array, n: number): Float64Array {
+export function solveInPlace(system: Float64Array, n: number): Float64Array {
   const width = 2 * n;
   for (let col = 0; col < n; col++) {
     let pivot = col;
@@ -80,7 +80,7 @@ function solveInPlace(system: Float64Array, n: number): Float64Array {
 
 /** (n x n) row-major orthonormal DCT-II matrix (scipy.fft.dct type 2, norm "ortho"); its
  * transpose is the inverse, the orthonormal DCT-III. */
-function dctMatrix(n: number): Float64Array {
+export function dctMatrix(n: number): Float64Array {
   const out = new Float64Array(n * n);
   for (let k = 0; k < n; k++) {
     const scale = Math.sqrt((k === 0 ? 1 : 2) / n);

@@ -231,17 +231,32 @@ export async function generate(
   options: GenerateOptions = {},
 ): Promise<Generation> {
   const checked = makeRecipe(recipe);
+  const { latent: latentSize, curl_latent: curlLatentSize } = manifest.model;
+  // float32 latent times float32 temperature, rounded to float32: numpy's float32 product.
+  const e = latent(checked.seed, latentSize);
+  const temperature = Math.fround(checked.temperature);
+  for (let i = 0; i < e.length; i++) e[i] = Math.fround(e[i] * temperature);
+  const zCurl = latent(checked.curl_seed, curlLatentSize, STREAM_CURL);
+  const { z, curl } = asRecipeError(() => styleLatents(styles, checked.style, checked.seed, e, zCurl));
+  return generateFrom(runner, manifest, uv, head, checked, z, curl, options);
+}
+
+/**
+ * The recipe's hairstyle from a given guide latent z (Z values), as Python's generate_from: roots,
+ * curls and curliness as the recipe says; `curl` (curl_latent values, a style's) replaces
+ * curl_field's draw from p(g | z).
+ */
+export async function generateFrom(
+  runner: GraphRunner, manifest: Manifest, uv: UVTable, head: HeadGrid, recipe: Recipe, z: Float32Array,
+  styleCurl: Float32Array | null, options: GenerateOptions = {},
+): Promise<Generation> {
+  const checked = makeRecipe(recipe);
   const { latent: latentSize, curl_latent: curlLatentSize, curl_code: curlCode, min_guides: minGuides } = manifest.model;
   if (checked.guides < minGuides) {
     throw new RecipeError(`guides must be at least ${minGuides} for these models, got ${checked.guides}`);
   }
   const G = checked.guides;
   const N = checked.strands;
-  const lanes = Math.max(1, runner.lanes ?? 1);
-  // At least one chunk a lane, as tress generate gives each worker thread its part.
-  const chunk = options.chunk ?? Math.min(CHUNK, Math.ceil(N / lanes));
-  if (!Number.isInteger(chunk) || chunk < 1) throw new Error(`chunk must be a positive integer, got ${chunk}`);
-
   const timings: Record<string, number> = {};
   let clock = performance.now();
   const lap = (stage: string, fraction = 1): void => {
@@ -251,32 +266,22 @@ export async function generate(
     options.onProgress?.(stage, fraction);
   };
 
-  // float32 latent times float32 temperature, rounded to float32: numpy's float32 product.
-  const e = latent(checked.seed, latentSize);
-  const temperature = Math.fround(checked.temperature);
-  for (let i = 0; i < e.length; i++) e[i] = Math.fround(e[i] * temperature);
   const zCurl = latent(checked.curl_seed, curlLatentSize, STREAM_CURL);
-  const { z, curl: styleCurl } = asRecipeError(() => styleLatents(styles, checked.style, checked.seed, e, zCurl));
   const zTensor = tensor(z, [1, latentSize]);
   const field = await runner.run('guide_field', { z: zTensor });
   const grid = output(field, 'guide_field', 'grid');
   const context = output(field, 'guide_field', 'context');
-  const density = output(field, 'guide_field', 'density');
-  if (density.dims.length !== 4 || density.dims[0] !== 1 || density.dims[1] !== 2) {
-    throw new Error(`guide_field.density has shape [${density.dims}], expected [1, 2, H, W]`);
-  }
+  const density = densityMaps(field);
   lap('guide_field');
 
-  const [, , H, W] = density.dims;
-  const guideUv = roots(density.data.subarray(0, H * W), H, W, checked.seed, G, STREAM_GUIDE_ROOTS);
+  const guideUv = roots(density.guide, density.H, density.W, checked.seed, G, STREAM_GUIDE_ROOTS);
   const guideRoot = uv.lookup(guideUv);
-  const denseUv = roots(density.data.subarray(H * W, 2 * H * W), H, W, checked.seed, N, STREAM_DENSE_ROOTS);
+  const denseUv = roots(density.dense, density.H, density.W, checked.seed, N, STREAM_DENSE_ROOTS);
   const denseRoot = uv.lookup(denseUv);
   lap('roots');
 
-  const guideUvTensor = tensor(guideUv, [1, G, 2]);
   const guides = await runner.run('guide_curves', {
-    grid, context, guide_uv: guideUvTensor, guide_root: tensor(guideRoot, [1, G, 3]),
+    grid, context, guide_uv: tensor(guideUv, [1, G, 2]), guide_root: tensor(guideRoot, [1, G, 3]),
   });
   const guideFeatures = output(guides, 'guide_curves', 'guide_features');
   const guideLowTensor = output(guides, 'guide_curves', 'guide_low');
@@ -290,49 +295,113 @@ export async function generate(
   const guideCodes = tensor(guideCurlCodes(checked.curl_seed, G, curlCode), [1, G, curlCode]);
   lap('curl_field');
 
-  const denseLow = new Float32Array(N * LOW_POINTS * 3);
+  const dense = await strandStages(runner, head, {
+    grid, guideUv, guideFeatures, guideLow: guideLowTensor, denseUv, denseRoot, curl, guideCodes, curliness: checked.curliness,
+  }, options);
+  timings.total = Object.values(timings).reduce((a, b) => a + b, 0) + dense.timings.strands + dense.timings.compose + dense.timings.keep_out;
+  Object.assign(timings, dense.timings);
+  return {
+    recipe: makeRecipe({ ...checked, model_id: manifest.model_id }),
+    guideUv, guideRoot, guideLow, denseUv, denseRoot, denseLow: dense.low, denseHigh: dense.high, strands: dense.strands, timings,
+    notice: modelNotice(checked, manifest),
+  };
+}
+
+/** guide_field's density maps, checked: the guide and the dense one, H x W each. */
+export function densityMaps(field: Record<string, Float32Tensor>): { guide: Float32Array; dense: Float32Array; H: number; W: number } {
+  const density = output(field, 'guide_field', 'density');
+  if (density.dims.length !== 4 || density.dims[0] !== 1 || density.dims[1] !== 2) {
+    throw new Error(`guide_field.density has shape [${density.dims}], expected [1, 2, H, W]`);
+  }
+  const [, , H, W] = density.dims;
+  return { guide: density.data.subarray(0, H * W), dense: density.data.subarray(H * W, 2 * H * W), H, W };
+}
+
+// ---------------------------------------------------------------------- the strand stages
+/** What the per-strand stages start from: guide_curves' outputs (or a user's guides) and the dense roots. */
+export interface StrandInputs {
+  grid: Float32Tensor;
+  guideUv: Float32Array; // G * 2
+  guideFeatures: Float32Tensor; // (1, G, F)
+  guideLow: Float32Tensor; // (1, G, LOW_POINTS, 3): guide_curves', or a user's curves
+  denseUv: Float32Array; // N * 2
+  denseRoot: Float32Array; // N * 3
+  curl: Float32Tensor; // (1, curl_latent)
+  guideCodes: Float32Tensor; // (1, G, curl_code)
+  curliness: number;
+  /** N * LOW_POINTS * 3: the strands' own low curves, kept in place of densify's (re-curling). */
+  low?: Float32Array;
+  /** The guide curves are a user's, exact: the dense curves are their blend (densify's dense_blend). */
+  exact?: boolean;
+}
+
+/** What strandStages made, and its timings (ms): strands (wall), compose, keep_out, and the busy densify, curl_curves. */
+export interface Strands {
+  low: Float32Array; // N * LOW_POINTS * 3
+  high: Float32Array; // N * HIGH_COEFFS * 3
+  strands: Float32Array; // N * N_POINTS * 3, composed at the curliness, kept out of the head
+  timings: Record<string, number>;
+}
+
+/**
+ * The per-strand stages of docs/generation.md, as Python's strand_stages, shared by generation
+ * and the edits: densify and curl_curves in chunks (chunk k on lane k mod lanes), compose at the
+ * curliness, then keep-out over all strands. Progress: 'strands' per chunk, 'compose', 'keep_out'.
+ */
+export async function strandStages(runner: GraphRunner, head: HeadGrid, inputs: StrandInputs, options: GenerateOptions = {}): Promise<Strands> {
+  const { grid, guideUv, guideFeatures, guideLow, denseUv, denseRoot, curl, guideCodes, curliness, low, exact = false } = inputs;
+  const G = guideUv.length / 2;
+  const N = denseUv.length / 2;
+  if (low !== undefined && low.length !== N * LOW_POINTS * 3) {
+    throw new Error(`Expected ${N} x ${LOW_POINTS} x 3 own low curves, got ${low.length} values`);
+  }
+  const lanes = Math.max(1, runner.lanes ?? 1);
+  // At least one chunk a lane, as tress generate gives each worker thread its part.
+  const chunk = options.chunk ?? Math.min(CHUNK, Math.ceil(N / lanes));
+  if (!Number.isInteger(chunk) || chunk < 1) throw new Error(`chunk must be a positive integer, got ${chunk}`);
+  const guideUvTensor = tensor(guideUv, [1, G, 2]);
+  const denseLow = low ?? new Float32Array(N * LOW_POINTS * 3);
   const denseHigh = new Float32Array(N * HIGH_COEFFS * 3);
-  const busy = { densify: 0, curl_curves: 0 };
+  const timings = { strands: 0, compose: 0, keep_out: 0, densify: 0, curl_curves: 0 };
+  const curves = exact ? 'dense_blend' : 'dense_low';
   let done = 0;
-  // Chunk k goes to lane k mod lanes; each lane runs its chunks one after the other.
+  const began = performance.now();
   const lane = async (index: number): Promise<void> => {
     for (let start = index * chunk; start < N; start += lanes * chunk) {
       const end = Math.min(start + chunk, N);
       const n = end - start;
       const partUv = tensor(denseUv.subarray(2 * start, 2 * end), [1, n, 2]);
       const partRoot = tensor(denseRoot.subarray(3 * start, 3 * end), [1, n, 3]);
-      const began = performance.now();
+      const before = performance.now();
       const dense = await runner.run('densify', {
-        grid, guide_uv: guideUvTensor, guide_features: guideFeatures, guide_low: guideLowTensor,
-        dense_uv: partUv, dense_root: partRoot,
+        grid, guide_uv: guideUvTensor, guide_features: guideFeatures, guide_low: guideLow, dense_uv: partUv, dense_root: partRoot,
       }, index);
-      denseLow.set(sized(output(dense, 'densify', 'dense_low'), 'densify', 'dense_low', n * LOW_POINTS * 3), start * LOW_POINTS * 3);
+      const own = low === undefined ? output(dense, 'densify', curves)
+        : tensor(low.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3), [1, n, LOW_POINTS, 3]);
+      if (low === undefined) denseLow.set(sized(own, 'densify', curves, n * LOW_POINTS * 3), start * LOW_POINTS * 3);
       const middle = performance.now();
       const high = await runner.run('curl_curves', {
-        curl, dense_uv: partUv, dense_root: partRoot, dense_low: output(dense, 'densify', 'dense_low'),
+        curl, dense_uv: partUv, dense_root: partRoot, dense_low: own,
         dense_features: output(dense, 'densify', 'dense_features'), guide_uv: guideUvTensor, guide_codes: guideCodes,
       }, index);
       denseHigh.set(sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), start * HIGH_COEFFS * 3);
-      busy.densify += middle - began;
-      busy.curl_curves += performance.now() - middle;
+      timings.densify += middle - before;
+      timings.curl_curves += performance.now() - middle;
       done += n;
       options.onProgress?.('strands', done / N);
     }
   };
   await Promise.all(Array.from({ length: lanes }, (_, index) => lane(index)));
-  lap('strands');
-  const composed = compose(denseRoot, denseLow, denseHigh, checked.curliness);
-  lap('compose');
+  const stranded = performance.now();
+  timings.strands = stranded - began;
+  const composed = compose(denseRoot, denseLow, denseHigh, curliness);
+  const composedAt = performance.now();
+  timings.compose = composedAt - stranded;
+  options.onProgress?.('compose', 1);
   const strands = keepOut(composed, evenOffsets(N, N_POINTS), head);
-  lap('keep_out');
-  timings.total = Object.values(timings).reduce((a, b) => a + b, 0);
-  // Summed over the lanes: busy time, not wall time (that is `strands`), as tress generate reports.
-  Object.assign(timings, busy);
-  return {
-    recipe: makeRecipe({ ...checked, model_id: manifest.model_id }),
-    guideUv, guideRoot, guideLow, denseUv, denseRoot, denseLow, denseHigh, strands, timings,
-    notice: modelNotice(checked, manifest),
-  };
+  timings.keep_out = performance.now() - composedAt;
+  options.onProgress?.('keep_out', 1);
+  return { low: denseLow, high: denseHigh, strands, timings };
 }
 
 /**
@@ -392,11 +461,12 @@ function asRecipeError<T>(run: () => T): T {
   }
 }
 
-function tensor(data: Float32Array, dims: number[]): Float32Tensor {
+export function tensor(data: Float32Array, dims: number[]): Float32Tensor {
   return { data, dims };
 }
 
-function output(outputs: Record<string, Float32Tensor>, graph: string, name: string): Float32Tensor {
+/** The graph's output `name`, which a wrong model may lack. */
+export function output(outputs: Record<string, Float32Tensor>, graph: string, name: string): Float32Tensor {
   const value = outputs[name];
   if (value === undefined) throw new Error(`${graph} gave no output ${name}`);
   return value;
