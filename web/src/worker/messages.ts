@@ -2,6 +2,7 @@
 // that grows with every request the page sends: the worker answers only the newest one, so a
 // slider dragged through ten values draws the last value, not ten hairstyles in turn.
 import type { Recipe } from '../hair/recipe';
+import type { Hairstyle } from '../io/hairstyle';
 import type { Float32Tensor } from './pipeline';
 
 export type Backend = 'webgpu' | 'wasm';
@@ -42,7 +43,21 @@ export interface RecomposeRequest {
   copy: boolean;
 }
 
-export type WorkerRequest = InitRequest | GenerateRequest | RecomposeRequest;
+/** An edit of a hairstyle someone brought (edit.ts, docs/edit.md), with its settings. */
+export type Edit =
+  | { op: 'densify'; strands: number; seed: number; curlSeed: number; curliness: number }
+  | { op: 'recurl'; curlSeed: number | null; curliness: number }
+  | { op: 'vary'; temperature: number; seed: number; strands: number | null; curlSeed: number; curliness: number };
+
+/** Runs `edit` on `hairstyle` (fitted to the head; for densify, its guide curves). */
+export interface EditRequest {
+  type: 'edit';
+  id: number;
+  edit: Edit;
+  hairstyle: Hairstyle;
+}
+
+export type WorkerRequest = InitRequest | GenerateRequest | RecomposeRequest | EditRequest;
 
 // ---------------------------------------------------------------------- worker -> page
 /** Model package download: bytes so far of the total the manifest declares. */
@@ -98,6 +113,20 @@ export interface Result {
   notice: string;
 }
 
+/** An edit's hairstyle; its arrays arrive as transferred buffers. */
+export interface Edited {
+  type: 'edited';
+  id: number;
+  op: Edit['op'];
+  /** What to save: the dense strands first, then (densify) the guides as given, flagged. */
+  hairstyle: Hairstyle;
+  /** How many of its strands are dense ones, drawn as hair; the rest are the guides. */
+  dense: number;
+  /** G * N_POINTS * 3: the guides' curves to draw (densify's given ones, vary's generated ones; else none). */
+  guides: Float32Array;
+  timings: Record<string, number>;
+}
+
 export interface Failure {
   type: 'error';
   /** The request that failed; null for initialisation. */
@@ -105,7 +134,7 @@ export interface Failure {
   message: string;
 }
 
-export type WorkerReply = DownloadProgress | Ready | StageProgress | Result | Failure;
+export type WorkerReply = DownloadProgress | Ready | StageProgress | Result | Edited | Failure;
 
 // ---------------------------------------------------------------------- worker <-> strand lanes
 /** What the generation worker says to a strand lane (strandWorker.ts). */
