@@ -13,6 +13,7 @@ import { HeadMesh } from './render/HeadMesh';
 import { Viewer } from './render/Viewer';
 import { CameraKeys } from './ui/cameraKeys';
 import { ControlPanel } from './ui/ControlPanel';
+import { EditFolder } from './ui/EditFolder';
 import { ErrorBanner } from './ui/ErrorBanner';
 import { FileIntake } from './ui/FileIntake';
 import { HelpPanel } from './ui/HelpPanel';
@@ -24,11 +25,13 @@ import { needsCopy, viewsOf } from './ui/viewModes';
 import { AlignClient } from './worker/AlignClient';
 import { FileClient } from './worker/FileClient';
 import { GenerationClient } from './worker/GenerationClient';
-import type { EngineChoice, Ready, Result } from './worker/messages';
+import type { Edit, Edited, EngineChoice, Ready, Result } from './worker/messages';
 
 /** The most strands a link or a recipe file may ask of the page (docs/generation.md). */
 export const PAGE_MAX_STRANDS = 200_000;
 const DEFAULT_COLOUR = '#4e2f1f';
+/** What the progress line says while each kind of request runs. */
+const ACTIVITY = { generate: 'Generating', densify: 'Densifying', recurl: 'Re-curling', vary: 'Varying' } as const;
 
 export interface AppElements {
   viewport: HTMLElement;
@@ -67,6 +70,10 @@ export class App {
   /** How many files were given to open: a fit that ends after a newer file came is dropped. */
   private opening = 0;
   private readonly panel: ControlPanel;
+  private readonly edits: EditFolder;
+  /** What the newest request does (the progress line) and, for an edit, the name of what it edits. */
+  private activity: keyof typeof ACTIVITY = 'generate';
+  private editing = '';
   private readonly progress: ProgressBar;
   private readonly errors: ErrorBanner;
   private readonly notice: ErrorBanner;
@@ -114,6 +121,11 @@ export class App {
       copyLink: () => this.copyLink(),
       backend: () => this.switchBackend(),
     }, PAGE_MAX_STRANDS);
+    this.edits = new EditFolder(this.panel.addFolder('edit'), {
+      densify: () => this.edit(this.edits.densify()),
+      recurl: () => this.edit(this.edits.recurl()),
+      vary: () => this.edit(this.edits.vary()),
+    });
     this.viewer.setViews(viewsOf(this.panel.settings.view));
     this.intake = new FileIntake(document.body, [...READ_FORMATS, '.json'], (name, bytes) => this.open(name, bytes),
       (message) => this.errors.show(message));
@@ -121,8 +133,9 @@ export class App {
     this.client = new GenerationClient(models, engine, {
       download: ({ loaded, total }) => this.progress.show(`Downloading the models: ${mb(loaded)} of ${mb(total)}`, loaded / total),
       ready: (ready) => this.ready(ready),
-      stage: (stage, fraction) => this.progress.show(`Generating: ${stage}`, fraction),
+      stage: (stage, fraction) => this.progress.show(`${ACTIVITY[this.activity]}: ${stage}`, fraction),
       result: (result) => void this.showResult(result),
+      edited: (edited) => void this.showEdited(edited),
       error: (message) => this.fail(message),
     });
     // The worker queues this behind its model download.
@@ -144,6 +157,7 @@ export class App {
   // -------------------------------------------------------------------- requests
   private request(kind: 'generate' | 'recompose', recipe: Recipe): void {
     this.requested = recipe;
+    this.activity = 'generate';
     const copy = needsCopy(this.panel.settings.view);
     if (kind === 'generate') {
       this.client.generate(recipe, copy);
@@ -152,6 +166,25 @@ export class App {
       // A slider on its way: the hairstyles until it stops are drawn light (Viewer.busy).
       this.viewer.busy();
     }
+    publish({ state: 'generating', sent: { ...this.client.sent } });
+  }
+
+  /** Runs an edit (docs/edit.md) on the hairstyle on screen, which stays until the edit's comes. */
+  private edit(edit: Edit): void {
+    this.errors.clear();
+    const shown = this.shown;
+    if (shown === null) {
+      this.errors.show('There is no hairstyle to edit yet');
+      return;
+    }
+    if (edit.op === 'densify' && edit.strands > PAGE_MAX_STRANDS) {
+      this.errors.show(`dense strands must be at most ${PAGE_MAX_STRANDS.toLocaleString('en-US')} in the page, got ${edit.strands}`);
+      return;
+    }
+    this.activity = edit.op;
+    this.editing = shown.name;
+    this.progress.show(`${ACTIVITY[edit.op]} ${shown.name}…`, null);
+    this.client.edit(edit, shown.hairstyle);
     publish({ state: 'generating', sent: { ...this.client.sent } });
   }
 
@@ -223,6 +256,30 @@ export class App {
     history.replaceState(null, '', this.writtenHash);
     // A recipe made with other models still runs; the user is told it is not the hairstyle it was made as.
     this.showNotice(result.notice);
+    await this.drawn(timings);
+  }
+
+  /** An edit's hairstyle: its dense strands drawn as hair, its guides as guides; saved whole. */
+  private async showEdited(edited: Edited): Promise<void> {
+    publish({ state: 'drawing', recipe: null });
+    const { hairstyle, dense, guides } = edited;
+    const start = performance.now();
+    const offsets = hairstyle.offsets.subarray(0, dense + 1);
+    this.viewer.set('hair', this.hairMesh(hairstyle.points.subarray(0, 3 * offsets[dense]), offsets));
+    this.viewer.set('guides', guides.length === 0 ? null : new GuideLines(guides, N_POINTS));
+    this.viewer.set('copy', null);
+    const meshes = performance.now() - start;
+    const timings = { ...edited.timings, meshes, total: (edited.timings.total ?? 0) + meshes };
+    const given = strandCount(hairstyle) - dense;
+    const note = {
+      densify: `${this.editing} densified (${given.toLocaleString('en-US')} guides kept, flagged)`,
+      recurl: `${this.editing} re-curled`,
+      vary: `a variation of ${this.editing}`,
+    }[edited.op];
+    this.shown = { hairstyle, recipe: null, name: `${this.editing}-${edited.op}`, hasCopy: false, note, guides: null };
+    this.writtenHash = '';
+    history.replaceState(null, '', location.pathname + location.search);
+    this.showNotice('');
     await this.drawn(timings);
   }
 

@@ -63,6 +63,8 @@ export class ControlPanel {
   private readonly density: { log10: number };
   private readonly densityController: Controller;
   private readonly styleController: Controller;
+  /** Where folders of other parts of the page go (addFolder). */
+  private readonly curls: GUI;
   private copiedTimer: ReturnType<typeof setTimeout> | undefined;
 
   /**
@@ -111,6 +113,7 @@ export class ControlPanel {
     tip(hairstyle.add(s, 'guides', MIN_GUIDES, MAX_GUIDES, 1).name('guide count').onFinishChange(() => actions.generate()), 'guides');
 
     const curls = this.gui.addFolder('curls');
+    this.curls = curls;
     tip(curls.add(s, 'curliness', 0, 2, 0.01).onChange(() => actions.recompose()), 'curliness');
     tip(curls.add(s, 'curl_seed').min(0).step(1).name('curl seed').onFinishChange(() => actions.generate()), 'curl_seed');
     this.addReroll(curls, 'curl_seed', 're-roll curls', actions);
@@ -153,6 +156,13 @@ export class ControlPanel {
 
     const engine = this.gui.addFolder('engine');
     tip(engine.add(s, 'backend', ['auto', 'wasm', 'webgpu']).onChange(() => actions.backend()), 'backend');
+  }
+
+  /** A folder for another part of the page (the edits, EditFolder.ts), after the curls. */
+  addFolder(title: string): GUI {
+    const folder = this.gui.addFolder(title);
+    this.curls.domElement.after(folder.domElement);
+    return folder;
   }
 
   /** Offers the package's styles (manifest order) between 'any' and 'prior'. */

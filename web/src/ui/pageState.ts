@@ -40,7 +40,7 @@ declare global {
 }
 
 const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {}, camera: null,
-  headDrawn: null, frame: null, sent: { generate: 0, recompose: 0 } };
+  headDrawn: null, frame: null, sent: { generate: 0, recompose: 0, edit: 0 } };
 window.__tress = status;
 
 export function publish(update: Partial<PageStatus>): void {

@@ -4,13 +4,16 @@
 // through many values) coalesce: while one is unanswered the next waits, and a later one replaces
 // it, so a drag sends a few requests, not one per input event, and the last value always goes.
 import type { Recipe } from '../hair/recipe';
-import type { DownloadProgress, EngineChoice, Ready, Result, WorkerReply, WorkerRequest } from './messages';
+import type { Hairstyle } from '../io/hairstyle';
+import type { DownloadProgress, Edit, Edited, EngineChoice, Ready, Result, WorkerReply, WorkerRequest } from './messages';
 
 export interface GenerationEvents {
   download(progress: DownloadProgress): void;
   ready(ready: Ready): void;
   stage(stage: string, fraction: number): void;
   result(result: Result): void;
+  /** An edit's hairstyle. */
+  edited(edited: Edited): void;
   /** A failed request (id) or a failure of the worker or its models (null). */
   error(message: string, id: number | null): void;
 }
@@ -19,6 +22,7 @@ export interface GenerationEvents {
 export interface SentCounts {
   generate: number;
   recompose: number;
+  edit: number;
 }
 
 export class GenerationClient {
@@ -28,7 +32,7 @@ export class GenerationClient {
   private inFlight = false;
   /** The recompose to send once the newest request is answered. */
   private waiting: { recipe: Recipe; copy: boolean } | null = null;
-  private readonly counts: SentCounts = { generate: 0, recompose: 0 };
+  private readonly counts: SentCounts = { generate: 0, recompose: 0, edit: 0 };
 
   /** @param models absolute URL of the model package folder, ending in '/'. */
   constructor(models: URL, engine: EngineChoice, private readonly events: GenerationEvents) {
@@ -44,6 +48,12 @@ export class GenerationClient {
   generate(recipe: Recipe, copy: boolean): void {
     this.waiting = null;
     this.request({ type: 'generate', id: this.latest + 1, recipe, copy });
+  }
+
+  /** Runs the edit on the hairstyle at once (the worker drops what it was doing for it). */
+  edit(edit: Edit, hairstyle: Hairstyle): void {
+    this.waiting = null;
+    this.request({ type: 'edit', id: this.latest + 1, edit, hairstyle });
   }
 
   /**
@@ -110,6 +120,11 @@ export class GenerationClient {
         if (reply.id !== this.latest) break;
         this.answered();
         this.events.result(reply);
+        break;
+      case 'edited':
+        if (reply.id !== this.latest) break;
+        this.answered();
+        this.events.edited(reply);
         break;
       case 'error':
         if (reply.id === this.latest) this.answered();

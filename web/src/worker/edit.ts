@@ -12,7 +12,7 @@ import type { HeadGrid } from '../hair/headGrid';
 import { makeRecipe, MAX_GUIDES, MIN_GUIDES, RecipeError, type Recipe } from '../hair/recipe';
 import { guideCurlCodes, latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS } from '../hair/sampler';
 import type { UVTable } from '../hair/uvtable';
-import { type Hairstyle, strandCount } from '../io/hairstyle';
+import { fromCounts, type Hairstyle, strandCount } from '../io/hairstyle';
 import {
   densityMaps, type Float32Tensor, type GenerateOptions, generateFrom, type Generation, type GraphRunner,
   type Manifest, output, type Strands, strandStages, tensor,
@@ -99,6 +99,26 @@ export async function densify(p: EditPackage, guides: Hairstyle, strands: number
     hairstyle: withGuides(made.strands, denseUv, guides, given.rootUv), dense: strands,
     guides: denseStrands(guides), parts: made, timings: { ...made.timings, total: performance.now() - start },
   };
+}
+
+/**
+ * The curves densify grows hair from, as `tress densify` takes them: a groom's flagged guides
+ * when it has any, else every curve.
+ */
+export function guideCurves(h: Hairstyle): Hairstyle {
+  const flagged: number[] = [];
+  for (let s = 0; s < strandCount(h); s++) if (h.guide?.[s]) flagged.push(s);
+  if (flagged.length === 0) return h;
+  const counts = flagged.map((s) => h.offsets[s + 1] - h.offsets[s]);
+  const points = new Float32Array(3 * counts.reduce((a, b) => a + b, 0));
+  let at = 0;
+  for (const s of flagged) {
+    points.set(h.points.subarray(3 * h.offsets[s], 3 * h.offsets[s + 1]), at);
+    at += 3 * (h.offsets[s + 1] - h.offsets[s]);
+  }
+  const uv = h.rootUv;
+  const rootUv = uv === undefined ? undefined : Float32Array.from(flagged.flatMap((s) => [uv[2 * s], uv[2 * s + 1]]));
+  return fromCounts(points, counts, { rootUv }, false);
 }
 
 /**

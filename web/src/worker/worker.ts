@@ -1,12 +1,14 @@
 // The generation worker: owns onnxruntime-web (through ortRunner.ts, the only module that
-// imports it), downloads the model package, and runs the recipes the page sends, one at a
-// time, answering only the newest (messages.ts).
-import { compose } from '../hair/compose';
+// imports it), downloads the model package, and runs the recipes and edits the page sends, one
+// at a time, answering only the newest (messages.ts).
+import { compose, N_POINTS } from '../hair/compose';
 import type { Recipe } from '../hair/recipe';
 import { HeadGrid } from '../hair/headGrid';
 import { StylePrior } from '../hair/styles';
 import { UVTable } from '../hair/uvtable';
-import type { Backend, BackendChoice, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
+import { fromDense } from '../io/hairstyle';
+import { densify, type Edited as EditedHair, guideCurves, recurl, vary } from './edit';
+import type { Backend, BackendChoice, Edited, EditRequest, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
 import { loadOrt, OrtRunner } from './ortRunner';
 import { declaredSize, download, fetchOk, verify } from './packageFiles';
 import { LANE_GRAPHS, StrandLanes } from './StrandLanes';
@@ -91,10 +93,21 @@ async function init(request: InitRequest): Promise<void> {
   // chromium, first run; web/README.md).
   const threads = !self.crossOriginIsolated ? 1
     : request.engine.threads ?? Math.max(1, Math.min((navigator.hardwareConcurrency || 1) - 1, MAX_THREADS));
+  // The other graphs (the guide encoder, for the edits) come on their first run, so start-up
+  // downloads what generation needs alone.
   const load = async (file: string): Promise<Uint8Array> => {
-    const graph = bytes.get(file);
-    if (graph === undefined) throw new Error(`${file} is not one of the generation graphs this worker downloaded`);
-    return graph;
+    const known = bytes.get(file);
+    if (known !== undefined) return known;
+    if (!Object.values(manifest.graphs).some((graph) => graph.file === file)) throw new Error(`${file} is not a graph of the model package`);
+    const size = declaredSize(manifest, file);
+    let got = 0;
+    const fetched = await download(new URL(file, request.models), (chunk) => {
+      got += chunk;
+      reply({ type: 'download', loaded: got, total: size });
+    });
+    await verify(manifest, file, fetched);
+    bytes.set(file, fetched);
+    return fetched;
   };
   const runnerFor = async (chosen: Backend): Promise<OrtRunner> => {
     const ort = await loadOrt(chosen);
@@ -178,6 +191,11 @@ async function serve(request: Exclude<WorkerRequest, InitRequest>): Promise<void
   if (request.id !== newest) return;
   try {
     if (pkg === null) throw new Error(`The models did not load: ${initFailure ?? 'the page never asked for them'}`);
+    if (request.type === 'edit') {
+      const made = await edit(pkg, request);
+      if (request.id === newest) sendEdited(request, made);
+      return;
+    }
     const gen = await produce(pkg, request);
     current = gen;
     if (request.id !== newest) return;
@@ -188,22 +206,47 @@ async function serve(request: Exclude<WorkerRequest, InitRequest>): Promise<void
   }
 }
 
-async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest>): Promise<Generation> {
+async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest | EditRequest>): Promise<Generation> {
   if (request.type === 'recompose' && current !== null && sameButCurliness(current, request.recipe)) {
     return { ...recompose(current, request.recipe.curliness, p.head), notice: modelNotice(request.recipe, p.manifest) };
   }
-  return generate(p.runner, p.manifest, p.uv, p.head, p.styles, request.recipe, {
+  return generate(p.runner, p.manifest, p.uv, p.head, p.styles, request.recipe, progress(request.id));
+}
+
+/** Stage progress for request `id`, which stops the work once a newer request has arrived. */
+function progress(id: number): { onProgress: (stage: string, fraction: number) => void } {
+  return {
     onProgress: (stage, fraction) => {
-      if (request.id !== newest) throw new Superseded();
-      reply({ type: 'stage', id: request.id, stage, fraction });
+      if (id !== newest) throw new Superseded();
+      reply({ type: 'stage', id, stage, fraction });
     },
-  });
+  };
+}
+
+async function edit(p: Package, request: EditRequest): Promise<EditedHair> {
+  const { edit: e, hairstyle } = request;
+  const options = progress(request.id);
+  if (e.op === 'densify') return densify(p, guideCurves(hairstyle), e.strands, e, options);
+  if (e.op === 'recurl') return recurl(p, hairstyle, e, options);
+  // A variation is a generation: its dense strands are saved, its guides drawn.
+  const gen = await vary(p, hairstyle, e, options);
+  const n = gen.recipe.strands;
+  return { hairstyle: fromDense(n, N_POINTS, gen.strands, { rootUv: gen.denseUv }), dense: n,
+    guides: compose(gen.guideRoot, gen.guideLow, null, 0), parts: null, timings: gen.timings };
 }
 
 function sameButCurliness(gen: Generation, recipe: Recipe): boolean {
   const a = gen.recipe;
   return a.seed === recipe.seed && a.strands === recipe.strands && a.curl_seed === recipe.curl_seed
     && a.temperature === recipe.temperature && a.guides === recipe.guides && a.style === recipe.style;
+}
+
+function sendEdited(request: EditRequest, made: EditedHair): void {
+  const { hairstyle, dense, guides, timings } = made;
+  const message: Edited = { type: 'edited', id: request.id, op: request.edit.op, hairstyle, dense, guides, timings };
+  const buffers = [hairstyle.points, hairstyle.offsets, hairstyle.rootUv, hairstyle.guide, guides].map((a) => a?.buffer);
+  // The guides as given may share the request's buffers with the saved hairstyle: each buffer once.
+  reply(message, [...new Set(buffers.filter((b): b is ArrayBuffer => b instanceof ArrayBuffer))]);
 }
 
 function send(id: number, gen: Generation, withCopy: boolean): void {
