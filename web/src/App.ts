@@ -217,6 +217,9 @@ export class App {
       publish({ headDrawn: performance.now() });
     } catch (error) {
       this.errors.show(`Could not load the head mesh: ${message(error)}`);
+    } finally {
+      // index.html's picture of the head stood in for it until now.
+      document.getElementById('head-picture')?.remove();
     }
   }
 

@@ -29,15 +29,29 @@ window.addEventListener('unhandledrejection', (event) => {
   errors.show(event.reason instanceof Error ? event.reason.message : String(event.reason));
 });
 
-try {
-  new App(
-    { viewport: element('viewport'), panel: element('panel'), stats: element('stats'), progress: element('progress'),
-      error: element('error'), notice: element('notice'), help: element('help'),
-      helpButton: element('help-button') as HTMLButtonElement },
-    new URL('models/', document.baseURI),
-    engineChoice(),
-  );
-} catch (error) {
-  errors.show(`Tress could not start: ${error instanceof Error ? error.message : String(error)}`);
-  publish({ state: 'error' });
+function start(): void {
+  try {
+    new App(
+      { viewport: element('viewport'), panel: element('panel'), stats: element('stats'), progress: element('progress'),
+        error: element('error'), notice: element('notice'), help: element('help'),
+        helpButton: element('help-button') as HTMLButtonElement },
+      new URL('models/', document.baseURI),
+      engineChoice(),
+    );
+  } catch (error) {
+    errors.show(`Tress could not start: ${error instanceof Error ? error.message : String(error)}`);
+    publish({ state: 'error' });
+  }
 }
+
+// The page is painted first, with index.html's picture of the head: the app's WebGL context holds
+// the page's thread for most of a second on a software renderer, and the first paint waited for it.
+// A hidden tab has no frames, hence the timer.
+let started = false;
+const startOnce = (): void => {
+  if (started) return;
+  started = true;
+  start();
+};
+requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(startOnce)));
+setTimeout(startOnce, 500);
