@@ -50,9 +50,10 @@ export async function freePort() {
 export async function startPreview({ port, quiet = false } = {}) {
   if (!existsSync('dist/index.html')) throw new Error('dist/ has no build: run `npm run build` first');
   const chosen = port ?? await freePort();
-  // vite's own script, not npx, so that killing the child stops the server.
+  // vite's own script, not npx, so that killing the child stops the server. --bypass-lock: vite
+  // refuses a second preview of the project, but each script and test run wants its own (a port each).
   const server = spawn(process.execPath,
-    ['node_modules/vite/bin/vite.js', 'preview', '--port', String(chosen), '--strictPort', '--host', '127.0.0.1'],
+    ['node_modules/vite/bin/vite.js', 'preview', '--port', String(chosen), '--strictPort', '--host', '127.0.0.1', '--bypass-lock'],
     { stdio: quiet ? 'ignore' : ['ignore', 'inherit', 'inherit'] });
   const exited = new Promise((resolve) => server.once('exit', resolve));
   const stop = async () => {
