@@ -6,7 +6,7 @@ import { WorkerCalls } from './WorkerCalls';
 
 export class AlignClient {
   private readonly calls = new WorkerCalls<AlignRequest, AlignReply>(
-    new Worker(new URL('./alignWorker.ts', import.meta.url), { type: 'module', name: 'tress-align' }),
+    () => new Worker(new URL('./alignWorker.ts', import.meta.url), { type: 'module', name: 'tress-align' }),
     'The alignment worker');
 
   /** The hairstyle fitted and conformed to the canonical head, or null when its roots are on it already. */

@@ -6,7 +6,7 @@ import { WorkerCalls } from './WorkerCalls';
 
 export class FileClient {
   private readonly calls = new WorkerCalls<FileRequest, FileReply>(
-    new Worker(new URL('./fileWorker.ts', import.meta.url), { type: 'module', name: 'tress-files' }),
+    () => new Worker(new URL('./fileWorker.ts', import.meta.url), { type: 'module', name: 'tress-files' }),
     'The file worker');
 
   /** The validated hairstyle in a file's bytes (which go to the worker: `bytes` is left empty).

@@ -1,6 +1,7 @@
 // The page's side of a worker that answers each request with one reply of the same id (the
-// alignment and file workers): one promise a request. A reply of type 'error' rejects it, and so
-// does the worker failing to load or run.
+// alignment and file workers): one promise a request. A reply of type 'error' rejects it. The
+// worker starts with the first request; if it fails (a script that cannot load, a file that
+// exhausts its memory) every request waiting on it is rejected and the next one starts a new worker.
 
 interface Pending<Reply> {
   resolve: (reply: Reply) => void;
@@ -18,34 +19,45 @@ export interface ErrorReply {
 export type Unnumbered<T> = T extends unknown ? Omit<T, 'id'> : never;
 
 export class WorkerCalls<Request extends { id: number }, Reply extends { id: number; type: string }> {
+  private worker: Worker | null = null;
   private next = 0;
   private readonly pending = new Map<number, Pending<Reply>>();
 
   /**
-   * @param worker made by the caller: bundlers find a worker's script only in `new Worker(new URL(...))`.
+   * @param make starts the worker: bundlers find a worker's script only in `new Worker(new URL(...))`
+   *   written where it is made.
    * @param what names the worker in the error when it fails ('The alignment worker').
    */
-  constructor(private readonly worker: Worker, what: string) {
-    worker.addEventListener('message', (event: MessageEvent<Reply | ErrorReply>) => this.receive(event.data));
-    worker.addEventListener('error', (event) => {
-      const error = new Error(`${what} failed: ${event.message || 'it could not be loaded'}`);
-      for (const { reject } of this.pending.values()) reject(error);
-      this.pending.clear();
-    });
-  }
+  constructor(private readonly make: () => Worker, private readonly what: string) {}
 
   /** Sends the request (its `transfer` buffers moved, not copied) and resolves to the reply. */
   call(request: Unnumbered<Request>, transfer: Transferable[] = []): Promise<Reply> {
     const id = ++this.next;
+    const worker = this.worker ?? this.start();
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve, reject });
-      this.worker.postMessage({ ...request, id }, { transfer });
+      worker.postMessage({ ...request, id }, { transfer });
     });
   }
 
   dispose(): void {
-    this.worker.terminate();
+    this.worker?.terminate();
+    this.worker = null;
     this.pending.clear();
+  }
+
+  private start(): Worker {
+    const worker = this.make();
+    worker.addEventListener('message', (event: MessageEvent<Reply | ErrorReply>) => this.receive(event.data));
+    worker.addEventListener('error', (event) => {
+      const error = new Error(`${this.what} failed: ${event.message || 'it could not be loaded, or it stopped'}`);
+      for (const { reject } of this.pending.values()) reject(error);
+      this.pending.clear();
+      worker.terminate();
+      if (this.worker === worker) this.worker = null;
+    });
+    this.worker = worker;
+    return worker;
   }
 
   private receive(reply: Reply | ErrorReply): void {
