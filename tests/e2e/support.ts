@@ -2,12 +2,12 @@
 // must show something, and the page's files read back with the app's own readers.
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import type { Page } from 'playwright-core';
+import type { Browser, Page } from 'playwright-core';
 import { expect } from 'vitest';
 import type { Recipe } from '../../web/src/hair/recipe';
 import { readHairstyle } from '../../web/src/io/formats';
 import type { Hairstyle } from '../../web/src/io/hairstyle';
-import { ARTIFACTS, decodePng, type Image, luminance } from './harness.mjs';
+import { ARTIFACTS, decodePng, type Image, launchBrowser, luminance, newPage, waitForHairstyle } from './harness.mjs';
 
 /**
  * A view counts as drawn when the luminance of its middle (the centre 60 % each way, clear of the
@@ -82,4 +82,18 @@ export function maxDifference(a: Hairstyle, b: Hairstyle): number {
   let max = 0;
   for (let i = 0; i < a.points.length; i++) max = Math.max(max, Math.abs(a.points[i] - b.points[i]));
   return max;
+}
+
+/** A browser and its page showing `recipe`'s hairstyle (a link, on WASM): where a test file starts. */
+export async function pageWith(origin: string, recipe: Partial<Recipe>): Promise<{ browser: Browser; page: Page }> {
+  const browser = await launchBrowser();
+  const page = await newPage(browser);
+  await page.goto(origin + link(recipe));
+  await waitForHairstyle(page, { strands: recipe.strands });
+  return { browser, page };
+}
+
+/** The panel's controller labelled `name` exactly. */
+export function controller(page: Page, name: string) {
+  return page.locator('.lil-controller').filter({ has: page.locator('.lil-name', { hasText: new RegExp(`^${name}$`) }) });
 }

@@ -38,7 +38,8 @@ export class EditFolder {
       controller.domElement.title = CONTROL_HELP[key];
       return controller;
     };
-    tip(folder.add(s, 'strands').min(1).step(1).name('dense strands'), 'densify');
+    // No min or max: an out-of-range count reaches the worker's check and its message.
+    tip(folder.add(s, 'strands').step(1).name('dense strands'), 'densify');
     tip(folder.add(s, 'seed').min(0).step(1).name('edit seed'), 'densify');
     tip(folder.add(actions, 'densify').name('densify guides'), 'densify');
     tip(folder.add(s, 'curliness', 0, 2, 0.01).name('edit curliness'), 'recurl');
