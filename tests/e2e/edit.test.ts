@@ -37,9 +37,14 @@ const settingsOf = (name: string) => vectors.cases.find((c) => c.name === name)!
 
 let browser: Browser;
 let page: Page;
+/** The model package files the page (and its workers) asked for, in order. */
+const fetched: string[] = [];
 
 beforeAll(async () => {
-  ({ browser, page } = await pageWith(origin, FIRST));
+  ({ browser, page } = await pageWith(origin, FIRST, (p) => p.on('request', (request) => {
+    const file = /\/models\/([^/?]+)/.exec(request.url());
+    if (file !== null) fetched.push(file[1]);
+  })));
 });
 
 afterAll(async () => {
@@ -107,6 +112,11 @@ function expectLikePython(mine: Hairstyle, theirs: Hairstyle, strands: number): 
 }
 
 describe('editing hair someone brings', () => {
+  test('start-up leaves the guide encoder alone', () => {
+    expect(fetched).toContain('guide_field.onnx');
+    expect(fetched).not.toContain('guide_encoder.onnx');
+  });
+
   test('open guides -> densify -> save: the dense strands, then the guides as given, flagged', async () => {
     await page.setInputFiles('input[type=file]', 'tests/fixtures/hairutil/Bangs_100.data');
     await expect.poll(async () => (await pageStatus(page)).stats, { timeout: 60_000 }).toMatch(/^Bangs_100\.data \(opened/);
@@ -129,6 +139,8 @@ describe('editing hair someone brings', () => {
     expect(watch.labels).toContain('Densifying Bangs_100…');
     expect(watch.labels).toContain('Densifying: …');
     expect(watch.ticks).toBeGreaterThan(1);
+    // Downloaded for the first edit, once.
+    expect(fetched.filter((file) => file === 'guide_encoder.onnx')).toHaveLength(1);
     const { image, view } = await screenshot(page, 'densified-bangs');
     expectDrawn(image, view, 'the densified Bangs_100');
 

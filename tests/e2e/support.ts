@@ -84,10 +84,14 @@ export function maxDifference(a: Hairstyle, b: Hairstyle): number {
   return max;
 }
 
-/** A browser and its page showing `recipe`'s hairstyle (a link, on WASM): where a test file starts. */
-export async function pageWith(origin: string, recipe: Partial<Recipe>): Promise<{ browser: Browser; page: Page }> {
+/**
+ * A browser and its page showing `recipe`'s hairstyle (a link, on WASM): where a test file starts.
+ * `watch` sees the page before it navigates (to listen to its requests, say).
+ */
+export async function pageWith(origin: string, recipe: Partial<Recipe>, watch: (page: Page) => void = () => {}): Promise<{ browser: Browser; page: Page }> {
   const browser = await launchBrowser();
   const page = await newPage(browser);
+  watch(page);
   await page.goto(origin + link(recipe));
   await waitForHairstyle(page, { strands: recipe.strands });
   return { browser, page };
