@@ -1,6 +1,7 @@
 // The guide strands as screen-space wide lines: WebGL draws GL lines 1 pixel wide whatever the
 // width asked, so the guides use three's instanced LineSegments2, which can stand out beside the
-// 1-pixel dense strands.
+// 1-pixel dense strands. While the view moves they are drawn as plain 1-pixel lines instead
+// (setMoving): on a software renderer the wide lines of 512 guides take most of a second a frame.
 import * as THREE from 'three';
 import { LineMaterial } from 'three/examples/jsm/lines/LineMaterial.js';
 import { LineSegments2 } from 'three/examples/jsm/lines/LineSegments2.js';
@@ -11,14 +12,15 @@ const WIDTH_PX = 2.5;
 
 const viewport = new THREE.Vector4();
 
-export class GuideLines extends LineSegments2 {
-  declare geometry: LineSegmentsGeometry;
-  declare material: LineMaterial;
+export class GuideLines extends THREE.Group {
+  private readonly wide: LineSegments2;
+  private readonly thin: THREE.LineSegments<THREE.BufferGeometry, THREE.LineBasicMaterial>;
 
   /**
    * @param points G * pointsPerStrand * 3 guide points, guide after guide, root first.
    */
   constructor(points: Float32Array, pointsPerStrand: number) {
+    super();
     const guides = points.length / (3 * pointsPerStrand);
     const segments = new Float32Array(guides * (pointsPerStrand - 1) * 6);
     let k = 0;
@@ -31,19 +33,33 @@ export class GuideLines extends LineSegments2 {
     }
     const geometry = new LineSegmentsGeometry();
     geometry.setPositions(segments);
-    super(geometry, new LineMaterial({ color: GUIDE_COLOUR, linewidth: WIDTH_PX, worldUnits: false }));
-    this.frustumCulled = false;
+    this.wide = new LineSegments2(geometry, new LineMaterial({ color: GUIDE_COLOUR, linewidth: WIDTH_PX, worldUnits: false }));
+    // The width is in pixels of the viewport being drawn, which changes with the side-by-side views.
+    this.wide.onBeforeRender = (renderer) => {
+      renderer.getCurrentViewport(viewport);
+      const ratio = renderer.getPixelRatio();
+      this.wide.material.resolution.set(viewport.z / ratio, viewport.w / ratio);
+    };
+    const thin = new THREE.BufferGeometry();
+    thin.setAttribute('position', new THREE.BufferAttribute(segments, 3));
+    this.thin = new THREE.LineSegments(thin, new THREE.LineBasicMaterial({ color: GUIDE_COLOUR }));
+    this.thin.visible = false;
+    for (const lines of [this.wide, this.thin]) {
+      lines.frustumCulled = false;
+      this.add(lines);
+    }
   }
 
-  // The width is in pixels of the viewport being drawn, which changes with the side-by-side views.
-  override onBeforeRender(renderer: THREE.WebGLRenderer): void {
-    renderer.getCurrentViewport(viewport);
-    const ratio = renderer.getPixelRatio();
-    this.material.resolution.set(viewport.z / ratio, viewport.w / ratio);
+  /** Plain lines while the view moves, wide ones at rest, from the next frame on. */
+  setMoving(moving: boolean): void {
+    this.wide.visible = !moving;
+    this.thin.visible = moving;
   }
 
   dispose(): void {
-    this.geometry.dispose();
-    this.material.dispose();
+    this.wide.geometry.dispose();
+    this.wide.material.dispose();
+    this.thin.geometry.dispose();
+    this.thin.material.dispose();
   }
 }

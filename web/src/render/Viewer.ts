@@ -30,6 +30,11 @@ export interface Thinnable extends Drawable {
   span(from: number, to: number): void;
 }
 
+/** A part drawn in a cheaper form while the view moves (GuideLines: plain lines for wide ones). */
+export interface Movable extends Drawable {
+  setMoving(moving: boolean): void;
+}
+
 /** One viewport: the parts it shows and an optional caption. */
 export interface View {
   parts: readonly string[];
@@ -299,7 +304,7 @@ export class Viewer {
     const gl = this.renderer.getContext();
     const pixel = new Uint8Array(4);
     const frame = () => {
-      this.draw(0, 1);
+      this.draw(0, 1, false);
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
     };
     frame();
@@ -373,7 +378,7 @@ export class Viewer {
     const segments = this.segments();
     const to = Math.min(from + this.stepFor(segments, fresh, moving), 1);
     this.fresh = false;
-    this.draw(from, to);
+    this.draw(from, to, moving);
     this.filled = to;
     const timed = this.clock.time((ms) => {
       if (ms !== null) this.timed(ms, wait, fresh, (to - from) * segments);
@@ -460,14 +465,15 @@ export class Viewer {
   }
 
   /**
-   * Draws the strands' share `from`..`to`; from 0 a new picture (cleared, with every part), else
-   * the strands alone onto the picture there.
+   * Draws the strands' share `from`..`to`; from 0 a new picture (cleared, with every part, those
+   * that can in their cheaper form while `moving`), else the strands alone onto the picture there.
    */
-  private draw(from: number, to: number): void {
+  private draw(from: number, to: number, moving: boolean): void {
     const fresh = from === 0;
     for (const part of this.parts.values()) {
       if (isThinnable(part)) part.span(from, to);
       else part.visible = fresh;
+      if (isMovable(part)) part.setMoving(moving);
     }
     // A colour background clears whatever autoClear says.
     this.scene.background = fresh ? this.background : null;
@@ -515,6 +521,10 @@ function rendererName(gl: WebGLRenderingContext | WebGL2RenderingContext): strin
 
 function isThinnable(part: Drawable): part is Thinnable {
   return typeof (part as Partial<Thinnable>).span === 'function';
+}
+
+function isMovable(part: Drawable): part is Movable {
+  return typeof (part as Partial<Movable>).setMoving === 'function';
 }
 
 function directional(colour: number, intensity: number, x: number, y: number, z: number): THREE.DirectionalLight {
