@@ -88,6 +88,7 @@ export async function densify(p: EditPackage, guides: Hairstyle, strands: number
   const start = performance.now();
   const given = decompose(guides);
   const enc = await encode(p, given);
+  const encoded = performance.now() - start;
   options.onProgress?.('encode', 1);
   const { dense, H, W } = enc.density;
   const weights = Float32Array.from(dense);
@@ -97,7 +98,7 @@ export async function densify(p: EditPackage, guides: Hairstyle, strands: number
   const made = await strandsFrom(p, enc, denseUv, p.uv.lookup(denseUv), settings.curlSeed, settings.curliness, null, options);
   return {
     hairstyle: withGuides(made.strands, denseUv, guides, given.rootUv), dense: strands,
-    guides: denseStrands(guides), parts: made, timings: { ...made.timings, total: performance.now() - start },
+    guides: denseStrands(guides), parts: made, timings: { encode: encoded, ...made.timings, total: performance.now() - start },
   };
 }
 
@@ -134,6 +135,7 @@ export async function recurl(p: EditPackage, hair: Hairstyle, settings: { curlSe
   const n = spectrum.root.length / 3;
   let strands: Float32Array;
   let parts: Strands | null = null;
+  const timings: Record<string, number> = {};
   if (curlSeed === null) { // the curl band scaled, what lies above it (kinks, frizz) kept
     const points = denseStrands(hair);
     const withCurls = compose(spectrum.root, spectrum.low, spectrum.high, 1);
@@ -145,6 +147,7 @@ export async function recurl(p: EditPackage, hair: Hairstyle, settings: { curlSe
     }
   } else {
     const enc = await encode(p, ...sample(spectrum));
+    timings.encode = performance.now() - start;
     options.onProgress?.('encode', 1);
     parts = await strandsFrom(p, enc, spectrum.rootUv, spectrum.root, curlSeed, curliness, spectrum.low, options);
     strands = parts.strands;
@@ -153,7 +156,7 @@ export async function recurl(p: EditPackage, hair: Hairstyle, settings: { curlSe
   for (let s = 0; s <= n; s++) offsets[s] = s * N_POINTS;
   return {
     hairstyle: { points: strands, offsets, rootUv: spectrum.rootUv, dropped: 0 }, dense: n, guides: new Float32Array(0),
-    parts, timings: { ...(parts?.timings ?? {}), total: performance.now() - start },
+    parts, timings: { ...timings, ...parts?.timings, total: performance.now() - start },
   };
 }
 
@@ -170,12 +173,15 @@ export async function vary(p: EditPackage, hair: Hairstyle,
     seed: settings.seed, strands: settings.strands ?? own, curliness: settings.curliness, curl_seed: settings.curlSeed,
     temperature: settings.temperature, style: 'prior',
   });
+  const start = performance.now();
   const enc = await encode(p, ...sample(decompose(hair)));
+  const encoded = performance.now() - start;
   options.onProgress?.('encode', 1);
   const e = latent(recipe.seed, p.manifest.model.latent);
   const temperature = Math.fround(recipe.temperature);
   const z = Float32Array.from(enc.z.data, (mu, i) => Math.fround(mu + Math.fround(temperature * e[i])));
-  return generateFrom(p.runner, p.manifest, p.uv, p.head, recipe, z, null, options);
+  const gen = await generateFrom(p.runner, p.manifest, p.uv, p.head, recipe, z, null, options);
+  return { ...gen, timings: { encode: encoded, ...gen.timings, total: gen.timings.total + encoded } };
 }
 
 /** strandStages from the encoded guides' own curves, with curls from p(g | z) (edit._strands). */
