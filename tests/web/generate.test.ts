@@ -339,6 +339,8 @@ describe('recipes', () => {
       [`#${good}&seed=4`, 'The link gives seed twice'],
       [`#${good}&colour=red`, "Unknown link fields: ['colour']"],
       [`#${good}&seed`, 'Malformed link field "seed"'],
+      // A pasted link's field is quoted in part.
+      [`#${'x'.repeat(20_000)}`, `Malformed link field "${'x'.repeat(59)}… (20,002 characters): expected name=value`],
       [`#${good.replace('seed=3', 'seed=abc')}`, 'seed must be an integer in the link, got "abc"'],
       [`#${good.replace('seed=3', 'seed=1.5')}`, 'seed must be an integer in the link'],
       [`#${good.replace('seed=3', 'seed=-1')}`, 'seed must be an integer in the link'],

@@ -179,10 +179,17 @@ function isObject(value: unknown): value is Record<string, unknown> {
 }
 
 function show(value: unknown): string {
-  return typeof value === 'number' || value === undefined ? String(value) : JSON.stringify(value);
+  return clipped(typeof value === 'number' || value === undefined ? String(value) : JSON.stringify(value) ?? String(value));
 }
 
 /** A list of names as Python prints it: ['a', 'b']. */
 function listed(names: string[]): string {
-  return `[${names.map((k) => `'${k}'`).join(', ')}]`;
+  return clipped(`[${names.map((k) => `'${k}'`).join(', ')}]`);
+}
+
+/** What an error message quotes of a value: a pasted link or file can hold megabytes. */
+const QUOTED_CHARS = 60;
+
+function clipped(text: string): string {
+  return text.length <= QUOTED_CHARS ? text : `${text.slice(0, QUOTED_CHARS)}… (${text.length.toLocaleString('en-US')} characters)`;
 }
