@@ -1,7 +1,8 @@
 // The guide strands as screen-space wide lines: WebGL draws GL lines 1 pixel wide whatever the
 // width asked, so the guides use three's instanced LineSegments2, which can stand out beside the
-// 1-pixel dense strands. While the view moves they are drawn as plain 1-pixel lines instead
-// (setMoving): on a software renderer the wide lines of 512 guides take most of a second a frame.
+// 1-pixel dense strands. While the view moves, and on a software renderer, they are drawn as
+// plain 1-pixel lines instead (setMoving): there the wide lines of 512 guides take most of a second
+// a frame, and input waits for the frame.
 import * as THREE from 'three';
 import { LineMaterial } from 'three/examples/jsm/lines/LineMaterial.js';
 import { LineSegments2 } from 'three/examples/jsm/lines/LineSegments2.js';

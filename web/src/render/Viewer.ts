@@ -30,7 +30,8 @@ export interface Thinnable extends Drawable {
   span(from: number, to: number): void;
 }
 
-/** A part drawn in a cheaper form while the view moves (GuideLines: plain lines for wide ones). */
+/** A part drawn in a cheaper form while the view moves, and always on a software renderer
+ * (GuideLines: plain lines for wide ones, which there take most of a second a frame). */
 export interface Movable extends Drawable {
   setMoving(moving: boolean): void;
 }
@@ -100,6 +101,8 @@ const DIRECTIONS: Record<'front' | 'side' | 'back', THREE.Vector3> = {
 
 export class Viewer {
   private readonly renderer: THREE.WebGLRenderer;
+  /** A software renderer (SwiftShader, llvmpipe) draws parts in their cheap form always (Movable). */
+  private readonly software: boolean;
   private readonly camera = new THREE.PerspectiveCamera(FOV, 1, 0.01, 20);
   private readonly controls: OrbitControls;
   private readonly scene = new THREE.Scene();
@@ -152,6 +155,7 @@ export class Viewer {
   constructor(private readonly container: HTMLElement, private readonly onCamera?: (camera: CameraState) => void,
     private readonly onFrame?: (frame: FrameState) => void) {
     this.renderer = createRenderer();
+    this.software = SOFTWARE_GL.test(rendererName(this.renderer.getContext()));
     this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
     container.append(this.renderer.domElement);
     this.labels.className = 'view-labels';
@@ -473,7 +477,7 @@ export class Viewer {
     for (const part of this.parts.values()) {
       if (isThinnable(part)) part.span(from, to);
       else part.visible = fresh;
-      if (isMovable(part)) part.setMoving(moving);
+      if (isMovable(part)) part.setMoving(moving || this.software);
     }
     // A colour background clears whatever autoClear says.
     this.scene.background = fresh ? this.background : null;
