@@ -10,12 +10,14 @@ import { expectDrawn, keep, link, maxDifference, parse, screenshot } from './sup
 
 const origin = inject('origin');
 const TINY = { seed: 5, strands: 150, guides: 64, curliness: 1 };
-/** Metres: float32 kernels on two backends, summed in different orders; no point further apart. */
-const AGREEMENT = 1e-3;
-/** Metres: 90 % of the points are this close. The graphs' outputs agree to ~1e-5 m; the keep-out
- * stage re-routes strands that dive into the head along it and magnifies their differences
- * (docs/generation.md "Keep-out"): with the shipped model 13 of the 150 strands end up 0.05 to
- * 0.9 mm apart, so the 99th percentile (0.45 mm) lies inside them, while the 90th is 1.3e-6 m. */
+/** Metres: float32 kernels on two backends, summed in different orders; no point further apart.
+ * The graphs' outputs agree to ~1e-5 m; the keep-out stage re-routes strands that dive into the
+ * head along it and magnifies their differences (docs/generation.md "Keep-out"), by how much
+ * depends on where a strand walks: 0.9 mm at worst with the model before the guide blend (13 of
+ * the 150 strands 0.05 to 0.9 mm apart), 6.2 mm on one strand with it (7 strands over 0.1 mm). */
+const AGREEMENT = 1e-2;
+/** Metres: 90 % of the points are this close, which keep-out's few re-routed strands leave alone
+ * (the 90th percentile is 1.3e-6 m to 4.8e-7 m, the 99th 0.45 to 0.51 mm). */
 const TYPICAL = 5e-5;
 
 const browsers: Browser[] = [];
@@ -55,7 +57,7 @@ describe('backends', () => {
   let withAdapter: Browser;
   let without: Browser;
 
-  test('WebGPU (SwiftShader) and WASM draw the same hairstyle within 1 mm', async () => {
+  test('WebGPU (SwiftShader) and WASM draw the same hairstyle within 1 cm, 90 % of points within 0.05 mm', async () => {
     withAdapter = await browser(true);
     const gpu = await generate(withAdapter, link(TINY, 'webgpu'), 'backend-webgpu');
     expect(gpu.status.backend).toBe('webgpu');
