@@ -6,15 +6,21 @@
 //     the median of --runs hairstyles (different seeds) generated after the first;
 //   - frame time: mean ms per frame with the hairstyle drawn (window.__tressFrameTime, which the
 //     viewer sets: frames are drawn on demand, so the benchmark asks for them back to back), over
-//     up to --frames frames, fewer when one frame is slow (about FRAME_BUDGET_MS in all).
+//     up to --frames frames, fewer when one frame is slow (about FRAME_BUDGET_MS in all);
+//   - start-up: the first paint, index.html's picture of the head (Element Timing) and the head
+//     drawn by the page (window.__tress.headDrawn), on the first page's clock;
+//   - saving the first hairstyle in each format: click to download, and the page's longest stall
+//     meanwhile (the largest gap between ticks of a 5 ms timer; the file worker writes); then
+//     opening the saved .obj: the file given to the page until it is drawn, and the longest stall.
 //
 //   node tests/e2e/bench.mjs [--runs 3] [--big-runs 1] [--frames 5] [--json out.json] [--build]
 //
 // Builds dist/ first when there is none (or with --build); otherwise benchmarks the build there.
 // CHROMIUM overrides the browser path (/usr/bin/chromium).
 import { spawnSync } from 'node:child_process';
-import { existsSync, writeFileSync } from 'node:fs';
-import { cpus } from 'node:os';
+import { copyFileSync, existsSync, mkdtempSync, statSync, writeFileSync } from 'node:fs';
+import { cpus, tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import { launchBrowser, newPage, pageStatus, startPreview, waitForHairstyle } from './harness.mjs';
 
@@ -63,6 +69,19 @@ try {
   results.threads = /WASM, (\d+) thread/.exec(first.stats)?.[1] ?? '?';
   results.loadMs = await page.evaluate(() => /** @type {any} */ (window).__firstReady);
   progress(`page load to the first hairstyle: ${seconds(results.loadMs)}`);
+  results.startup = await startup(page);
+  progress(`first paint ${seconds(results.startup.paintMs)}, head picture ${seconds(results.startup.pictureMs)}, head drawn ${seconds(results.startup.headMs)}`);
+  results.saves = [];
+  /** @type {string} */
+  let obj = '';
+  for (const format of ['.hair', '.data', '.obj', '.ply', '.usda']) {
+    const saved = await save(page, format);
+    if (format === '.obj') obj = saved.path;
+    results.saves.push({ format, ms: saved.ms, stallMs: saved.stallMs, bytes: saved.bytes });
+    progress(`save ${format} (${megabytes(saved.bytes)}): ${seconds(saved.ms)}, longest stall ${seconds(saved.stallMs)}`);
+  }
+  results.open = await open(page, obj);
+  progress(`open .obj: ${seconds(results.open.ms)}, longest stall ${seconds(results.open.stallMs)}`);
 
   // The first hairstyle's stages: cold (each graph's first run makes its session).
   results.sizes = [{ strands: 10_000, runs: 1, first: true, timings: first.timings, frameMs: null, frames: 0 }];
@@ -110,6 +129,95 @@ async function frameTime(page, frames) {
     if (window.__tressFrameTime === undefined) throw new Error('The page has no window.__tressFrameTime (an old build?)');
     return window.__tressFrameTime(n);
   }, frames);
+}
+
+/**
+ * When the first page painted, showed the head's picture and drew the head (ms after navigation).
+ *
+ * @param {import('playwright-core').Page} page
+ */
+async function startup(page) {
+  return page.evaluate(() => new Promise((resolve) => {
+    const paint = performance.getEntriesByName('first-contentful-paint')[0]?.startTime ?? NaN;
+    const headMs = window.__tress.headDrawn ?? NaN;
+    const done = (/** @type {number} */ pictureMs) => resolve({ paintMs: paint, pictureMs, headMs });
+    new PerformanceObserver((list) => {
+      for (const entry of /** @type {any[]} */ (list.getEntries())) {
+        if (entry.identifier === 'head-picture') done(entry.renderTime || entry.loadTime);
+      }
+    }).observe({ type: 'element', buffered: true });
+    setTimeout(() => done(NaN), 2_000);
+  }));
+}
+
+/**
+ * Saves the hairstyle on screen in `format`: ms from the click to the download, and the longest
+ * the page's thread was held meanwhile.
+ *
+ * @param {import('playwright-core').Page} page
+ * @param {string} format
+ */
+async function save(page, format) {
+  await watchStalls(page);
+  const [download] = await Promise.all([
+    page.waitForEvent('download', { timeout: 120_000 }),
+    page.locator('.lil-controller.lil-function button', { hasText: `save ${format}` }).click(),
+  ]);
+  const path = await download.path();
+  return { ...await stalls(page), path, bytes: statSync(path).size };
+}
+
+/**
+ * Opens a file in the page: ms from giving it until it is drawn, and the longest stall meanwhile.
+ *
+ * @param {import('playwright-core').Page} page
+ * @param {string} path
+ */
+async function open(page, path) {
+  // Given by path, as a visitor's picker gives it: playwright passes a buffer through the page's own thread.
+  const file = join(mkdtempSync(join(tmpdir(), 'tress-bench-')), 'saved.obj');
+  copyFileSync(path, file);
+  await watchStalls(page);
+  await page.setInputFiles('input[type=file]', file);
+  await waitForHairstyle(page, { recipe: null }, 300_000);
+  return stalls(page);
+}
+
+/**
+ * Starts timing the page's thread: a 5 ms timer whose largest gap between ticks is the longest stall.
+ *
+ * @param {import('playwright-core').Page} page
+ */
+async function watchStalls(page) {
+  await page.evaluate(() => {
+    const watch = { last: performance.now(), stall: 0, start: performance.now() };
+    /** @type {any} */ (window).__stallWatch = watch;
+    /** @type {any} */ (window).__stallTimer = setInterval(() => {
+      const now = performance.now();
+      watch.stall = Math.max(watch.stall, now - watch.last);
+      watch.last = now;
+    }, 5);
+  });
+}
+
+/**
+ * Stops watchStalls' timer: ms since it started and the longest stall.
+ *
+ * @param {import('playwright-core').Page} page
+ * @returns {Promise<{ ms: number, stallMs: number }>}
+ */
+async function stalls(page) {
+  return page.evaluate(() => {
+    const w = /** @type {any} */ (window);
+    clearInterval(w.__stallTimer);
+    const now = performance.now();
+    return { ms: now - w.__stallWatch.start, stallMs: Math.max(w.__stallWatch.stall, now - w.__stallWatch.last) };
+  });
+}
+
+/** @param {number} bytes */
+function megabytes(bytes) {
+  return `${(bytes / 1e6).toFixed(1)} MB`;
 }
 
 /** @param {string} line */
@@ -161,6 +269,15 @@ function table(r) {
     `| ${head.join(' | ')} |`,
     `|${head.map((_, i) => (i === 0 ? ':---' : '---:')).join('|')}|`,
     ...rows.map((row) => `| ${row.join(' | ')} |`),
+    '',
+    `Start-up: first paint ${seconds(r.startup.paintMs)}, the head's picture ${seconds(r.startup.pictureMs)}, `
+      + `the head drawn ${seconds(r.startup.headMs)} after navigation.`,
+    '',
+    '| the first hairstyle (10,000 strands) | size | click → done | longest stall of the page |',
+    '|:---|---:|---:|---:|',
+    .../** @type {{ format: string, ms: number, stallMs: number, bytes: number }[]} */ (r.saves)
+      .map((f) => `| save ${f.format} | ${megabytes(f.bytes)} | ${seconds(f.ms)} | ${seconds(f.stallMs)} |`),
+    `| open the saved .obj | | ${seconds(r.open.ms)} | ${seconds(r.open.stallMs)} |`,
   ];
   return lines.join('\n');
 }
