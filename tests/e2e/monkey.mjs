@@ -268,13 +268,16 @@ async function act(page, origin, rng, kind) {
  * @param {Page} page
  */
 async function answered(page) {
-  const ask = () => page.evaluate(() => new Promise((resolve) => setTimeout(resolve, 0)));
-  try {
-    await ask();
-  } catch (error) {
-    if (!(error instanceof Error) || !/context was destroyed|navigat/i.test(error.message)) throw error;
-    await page.waitForLoadState('domcontentloaded');
-    await ask();
+  for (let tries = 1; ; tries++) {
+    try {
+      await page.evaluate(() => new Promise((resolve) => setTimeout(resolve, 0)));
+      return;
+    } catch (error) {
+      // The navigation may start after the old page said it was loaded: ask the new one again.
+      if (tries === 5 || !(error instanceof Error) || !/context was destroyed|navigat/i.test(error.message)) throw error;
+      await page.waitForLoadState('domcontentloaded');
+      await page.waitForTimeout(100);
+    }
   }
 }
 
