@@ -251,7 +251,7 @@ def strand_stages(package: ModelPackage, grid: np.ndarray, guide_uv: np.ndarray,
     outputs, or a user's curves in place of its guide_low), curl_curves with the (1, 3) curl and
     (1, G, 2) codes, compose at `curliness`; then keep-out over all strands. `low` (N, 16, 3): the
     strands' own low curves, kept in place of densify's (re-curling a hairstyle). exact: the
-    guide curves are a user's, exact: the dense curves are their blend (densify's dense_blend)."""
+    guide curves are a user's, so the dense curves are their blend alone (densify's dense_blend)."""
     from tress.spectral import compose
 
     busy_stages = ("densify", "curl_curves", "compose")
