@@ -15,7 +15,7 @@ import { StylePrior } from '../../web/src/hair/styles';
 import { UVTable } from '../../web/src/hair/uvtable';
 import { OrtRunner } from '../../web/src/worker/ortRunner';
 import {
-  generate, nearestGuideCopy, parseManifest, recompose, type Float32Tensor, type Generation, type GraphRunner,
+  generate, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type Float32Tensor, type Generation, type GraphRunner,
 } from '../../web/src/worker/pipeline';
 import { decode, maxAbsDiff, readVectors, ROOT, type Encoded } from './vectors';
 
@@ -203,11 +203,13 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
       moved = Math.max(moved, maxAbsDiff(flat.strands.subarray(o + 3, o + N_POINTS * 3), gen.strands.subarray(o + 3, o + N_POINTS * 3)));
     }
     expect(moved).toBeGreaterThan(1e-5);
+    // The same bands composed: the slider moved to a curliness gives that recipe's strands, bit for bit.
     const again = recompose(gen, 0, headGrid);
     expect(again.recipe.curliness).toBe(0);
-    expect(maxAbsDiff(again.strands, flat.strands)).toBeLessThanOrEqual(1e-6);
+    expect(sameBits(again.strands, flat.strands)).toBe(true);
     const curly = await generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, curliness: 1.7 }));
-    expect(maxAbsDiff(recompose(flat, 1.7, headGrid).strands, curly.strands)).toBeLessThanOrEqual(1e-6);
+    expect(sameBits(recompose(flat, 1.7, headGrid).strands, curly.strands)).toBe(true);
+    expect(sameBits(recompose(again, goldenRecipe.curliness, headGrid).strands, gen.strands)).toBe(true);
     expect(() => recompose(gen, 4.5, headGrid)).toThrow('curliness must be a number in 0..4.0, got 4.5');
   });
 
@@ -216,6 +218,27 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
     expect(sameBits(other.denseLow, gen.denseLow)).toBe(true);
     expect(sameBits(other.denseRoot, gen.denseRoot)).toBe(true);
     expect(maxAbsDiff(other.denseHigh, gen.denseHigh)).toBeGreaterThan(0);
+  });
+
+  it('re-rolls the curls with curl_field and curl_curves alone: a fresh generation, bit for bit, on the same roots and low band', async () => {
+    const recipe = makeRecipe({ ...goldenRecipe, curl_seed: goldenRecipe.curl_seed + 7, curliness: 1.3 });
+    for (const style of ['prior', 'curly']) {
+      const before = await generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...goldenRecipe, style }));
+      const graphs: string[] = [];
+      const counting: GraphRunner = { run: (graph, feeds) => { graphs.push(graph); return runner.run(graph, feeds); } };
+      const rerolled = await recurlGeneration(counting, manifest, headGrid, styles, before, { ...recipe, style });
+      // A style's curl latent is the sampler's: curl_field does not run for it.
+      expect(graphs.sort()).toEqual(style === 'prior' ? ['curl_curves', 'curl_field'] : ['curl_curves']);
+      const fresh = await generate(runner, manifest, table, headGrid, styles, makeRecipe({ ...recipe, style }));
+      expect(rerolled.recipe).toEqual(fresh.recipe);
+      expect(sameBits(rerolled.strands, fresh.strands)).toBe(true);
+      expect(sameBits(rerolled.denseHigh, fresh.denseHigh)).toBe(true);
+      expect(sameBits(rerolled.denseRoot, before.denseRoot)).toBe(true);
+      expect(sameBits(rerolled.denseLow, before.denseLow)).toBe(true);
+      expect(sameBits(rerolled.dense.bands.low, before.dense.bands.low)).toBe(true);
+      expect(maxAbsDiff(rerolled.denseHigh, before.denseHigh)).toBeGreaterThan(0);
+      expect(sameBits(recompose(rerolled, 0.4, headGrid).strands, recompose(fresh, 0.4, headGrid).strands)).toBe(true);
+    }
   });
 
   it('runs a recipe made with other models with a notice, and refuses too few guides and unknown styles', async () => {

@@ -4,6 +4,7 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { N_POINTS } from '../../web/src/hair/compose';
 import { HeadGrid } from '../../web/src/hair/headGrid';
+import { PCG32 } from '../../web/src/hair/sampler';
 import { evenOffsets, keepOut } from '../../web/src/hair/keepOut';
 import { parseManifest } from '../../web/src/worker/pipeline';
 import { decode, maxAbsDiff, readVectors, ROOT, type Encoded } from './vectors';
@@ -35,6 +36,29 @@ describe('HeadGrid', () => {
     }
     expect(maxAbsDiff(distance, f32(vectors.distance))).toBeLessThanOrEqual(1e-6);
     expect(maxAbsDiff(normals, f32(vectors.normal))).toBeLessThanOrEqual(1e-4);
+  });
+
+  it('finds a point clear only where its distance is positive, and most points away from the skin clear', () => {
+    // Points over the grid's box and 3 cm past it, float32 as strands are, and in float64 as
+    // keep-out's walk holds them; plus the keep-out vectors' strands, which touch the skin.
+    const [nx, ny, nz] = manifest.head_grid.shape;
+    const { lo, step } = manifest.head_grid;
+    const u = new PCG32(5, 11).uniforms(3 * 300_000);
+    const size = [nx, ny, nz].map((n) => (n - 1) * step + 0.06);
+    const points = Float64Array.from(u, (v, i) => lo[i % 3] - 0.03 + v * size[i % 3]);
+    const strands = f32(vectors.strands);
+    let clear = 0;
+    let wrong = 0;
+    for (const set of [points, Float32Array.from(points), strands]) {
+      for (let k = 0; k < set.length; k += 3) {
+        if (!grid.clear(set[k], set[k + 1], set[k + 2])) continue;
+        clear++;
+        if (!(grid.distance(set[k], set[k + 1], set[k + 2]) > 0)) wrong++;
+      }
+    }
+    expect(wrong).toBe(0);
+    expect(clear).toBeGreaterThan(0.5 * (2 * points.length + strands.length) / 3);
+    expect(grid.clear(Number.NaN, 0, 0)).toBe(false);
   });
 
   it('refuses a file of the wrong size, naming the sizes', () => {

@@ -164,42 +164,75 @@ export function compose(
   if (!Number.isFinite(curliness)) throw new Error(`curliness must be finite, got ${curliness}`);
   const { fromLow, fromHigh } = operators();
   const curls = high !== null && curliness !== 0 ? high : null;
-  // curliness times the coefficients first, as Python scales high before the product.
+  const points = new Float64Array(N_POINTS * 3);
   const scaled = new Float64Array(HIGH_COEFFS * 3);
   const out = new Float32Array(n * N_POINTS * 3);
   for (let s = 0; s < n; s++) {
-    const lowBase = s * LOW_POINTS * 3;
-    if (curls !== null) {
-      const highBase = s * HIGH_COEFFS * 3;
-      for (let q = 0; q < scaled.length; q++) scaled[q] = curliness * curls[highBase + q];
-    }
+    points.fill(0);
+    expand(fromLow, LOW_POINTS, low, s, 1, scaled, points);
+    // curliness times the coefficients first, as Python scales high before the product.
+    if (curls !== null) expand(fromHigh, HIGH_COEFFS, curls, s, curliness, scaled, points);
     const rx = root[3 * s];
     const ry = root[3 * s + 1];
     const rz = root[3 * s + 2];
-    for (let p = 0; p < N_POINTS; p++) {
-      let x = 0;
-      let y = 0;
-      let z = 0;
-      for (let j = 0; j < LOW_POINTS; j++) {
-        const a = fromLow[p * LOW_POINTS + j];
-        const q = lowBase + 3 * j;
-        x += a * low[q];
-        y += a * low[q + 1];
-        z += a * low[q + 2];
-      }
-      if (curls !== null) {
-        for (let j = 0; j < HIGH_COEFFS; j++) {
-          const a = fromHigh[p * HIGH_COEFFS + j];
-          x += a * scaled[3 * j];
-          y += a * scaled[3 * j + 1];
-          z += a * scaled[3 * j + 2];
-        }
-      }
-      const o = (s * N_POINTS + p) * 3;
-      out[o] = x + rx;
-      out[o + 1] = y + ry;
-      out[o + 2] = z + rz;
+    const o = s * N_POINTS * 3;
+    for (let p = 0; p < 3 * N_POINTS; p += 3) {
+      out[o + p] = points[p] + rx;
+      out[o + p + 1] = points[p + 1] + ry;
+      out[o + p + 2] = points[p + 2] + rz;
     }
   }
   return out;
+}
+
+/**
+ * Strands from..to of `low` (N * LOW_POINTS * 3 low-pass curves) as root-centred points, and of
+ * `high` (N * HIGH_COEFFS * 3 curl coefficients) as the offsets their curls add at curliness 1:
+ * N * N_POINTS * 3 float32 each, written at the same strands of `lowInto` and `curlInto`
+ * (CurlBands). A strand is then its root + low + curliness x curl; null skips that band.
+ */
+export function bands(
+  low: Float32Array | null, high: Float32Array | null, from: number, to: number,
+  lowInto: Float32Array, curlInto: Float32Array,
+): void {
+  const { fromLow, fromHigh } = operators();
+  const points = new Float64Array(N_POINTS * 3);
+  const scaled = new Float64Array(HIGH_COEFFS * 3);
+  for (let s = from; s < to; s++) {
+    if (low !== null) {
+      points.fill(0);
+      expand(fromLow, LOW_POINTS, low, s, 1, scaled, points);
+      lowInto.set(points, s * N_POINTS * 3);
+    }
+    if (high !== null) {
+      points.fill(0);
+      expand(fromHigh, HIGH_COEFFS, high, s, 1, scaled, points);
+      curlInto.set(points, s * N_POINTS * 3);
+    }
+  }
+}
+
+/**
+ * Adds `operator` (N_POINTS x cols) times strand s's cols x 3 values of `input`, each first
+ * multiplied by `scale`, to `points` (N_POINTS * 3 float64). `scaled` is room for cols x 3 values.
+ */
+function expand(
+  operator: Float64Array, cols: number, input: Float32Array, s: number, scale: number, scaled: Float64Array, points: Float64Array,
+): void {
+  const base = s * cols * 3;
+  for (let q = 0; q < 3 * cols; q++) scaled[q] = scale * input[base + q];
+  for (let p = 0; p < N_POINTS; p++) {
+    let x = 0;
+    let y = 0;
+    let z = 0;
+    for (let j = 0; j < cols; j++) {
+      const a = operator[p * cols + j];
+      x += a * scaled[3 * j];
+      y += a * scaled[3 * j + 1];
+      z += a * scaled[3 * j + 2];
+    }
+    points[3 * p] += x;
+    points[3 * p + 1] += y;
+    points[3 * p + 2] += z;
+  }
 }

@@ -25,6 +25,7 @@ export class HeadGrid {
   /** nx * ny * nz float32 signed distances, [x][y][z] row-major, negative inside. */
   readonly values: Float32Array;
   private nodeGradients: Float32Array | null = null;
+  private cells: CellTable | null = null;
 
   constructor(bytes: Uint8Array, spec: HeadGridSpec) {
     const [nx, ny, nz] = spec.shape;
@@ -48,6 +49,24 @@ export class HeadGrid {
   gradient(): Float32Array {
     this.nodeGradients ??= nodeGradient(this.values, this.spec.shape, this.spec.step);
     return this.nodeGradients;
+  }
+
+  /**
+   * Whether distance(x, y, z) is surely positive: one read of a table and no float32 rounding,
+   * so the keep-out stage skips the exact reads for the points well away from the skin (most).
+   * Exact, not a guess: the table holds, for each cell, the least node value of the cells around
+   * it (distance() interpolates the eight corners of the cell it finds, a convex combination, and
+   * adds a distance past the grid that is never negative), and the cell found here in float64 is
+   * at most one off the one distance() finds in float32 along each axis. CLEAR_ABOVE covers the
+   * rounding of distance()'s float32 corner differences.
+   */
+  clear(x: number, y: number, z: number): boolean {
+    const c = this.cells ??= cellTable(this.values, this.spec);
+    const i = Math.min(Math.floor(Math.min(Math.max((x - c.x0) * c.scale, 0), c.lastX)), c.lastX - 1);
+    const j = Math.min(Math.floor(Math.min(Math.max((y - c.y0) * c.scale, 0), c.lastY)), c.lastY - 1);
+    const k = Math.min(Math.floor(Math.min(Math.max((z - c.z0) * c.scale, 0), c.lastZ)), c.lastZ - 1);
+    // NaN coordinates give an index of NaN, a read of undefined and false: the exact reads decide.
+    return c.floors[(i * c.lastY + j) * c.lastZ + k] > CLEAR_ABOVE;
   }
 
   /** Value of the node nearest to (x, y, z): one read, for culling far points. */
@@ -139,6 +158,64 @@ export class HeadGrid {
 }
 
 const f = Math.fround;
+
+/**
+ * Metres a cell's floor (cellFloors) must clear for clear(): distance() rounds each corner
+ * difference to float32, which moves its value from the convex combination of the corners by
+ * at most 2^-24 of the grid's largest difference, far below this.
+ */
+const CLEAR_ABOVE = 1e-6;
+
+/**
+ * For each cell (i, j, k) of (nx - 1)(ny - 1)(nz - 1), the least value of the nodes
+ * i - 1 .. i + 2, j - 1 .. j + 2, k - 1 .. k + 2 (within the grid): the corners of the cell and of
+ * its 26 neighbours. A running minimum along each axis in turn.
+ */
+/** clear()'s table and the numbers it reads, made on its first call. */
+interface CellTable {
+  floors: Float32Array;
+  x0: number;
+  y0: number;
+  z0: number;
+  /** 1 / step: clear() has a cell of slack, so a product does where distance() divides. */
+  scale: number;
+  /** The last node index along each axis. */
+  lastX: number;
+  lastY: number;
+  lastZ: number;
+}
+
+function cellTable(values: Float32Array, spec: HeadGridSpec): CellTable {
+  const [x0, y0, z0] = spec.lo;
+  const [nx, ny, nz] = spec.shape;
+  return { floors: cellFloors(values, spec.shape), x0, y0, z0, scale: 1 / spec.step, lastX: nx - 1, lastY: ny - 1, lastZ: nz - 1 };
+}
+
+function cellFloors(values: Float32Array, shape: [number, number, number]): Float32Array {
+  const [nx, ny, nz] = shape;
+  let from = values;
+  let dims = [nx, ny, nz];
+  for (let axis = 0; axis < 3; axis++) {
+    const out = dims.map((n, a) => (a === axis ? n - 1 : n));
+    const next = new Float32Array(out[0] * out[1] * out[2]);
+    const inStride = axis === 0 ? dims[1] * dims[2] : axis === 1 ? dims[2] : 1;
+    const n = dims[axis];
+    for (let a = 0; a < out[0]; a++) {
+      for (let b = 0; b < out[1]; b++) {
+        for (let c = 0; c < out[2]; c++) {
+          const at = [a, b, c][axis];
+          const base = (a * dims[1] + b) * dims[2] + c - at * inStride;
+          let least = Infinity;
+          for (let m = Math.max(at - 1, 0); m <= Math.min(at + 2, n - 1); m++) least = Math.min(least, from[base + m * inStride]);
+          next[(a * out[1] + b) * out[2] + c] = least;
+        }
+      }
+    }
+    from = next;
+    dims = out;
+  }
+  return from;
+}
 
 /** numpy.gradient(values, float32(step)) along x, y and z, interleaved per node, in float32. */
 function nodeGradient(values: Float32Array, shape: [number, number, number], step: number): Float32Array {

@@ -19,13 +19,27 @@ export function keepOut(points: Float32Array, offsets: ArrayLike<number>, grid: 
   const out = new Float32Array(points);
   let longest = 0;
   for (let s = 0; s < n; s++) longest = Math.max(longest, offsets[s + 1] - offsets[s]);
-  const x = new Float64Array(3 * longest);
-  const rest = new Float64Array(Math.max(longest - 1, 0));
-  const work = new Workspace();
-  for (let s = 0; s < n; s++) {
-    const offset = 3 * offsets[s];
-    const count = offsets[s + 1] - offsets[s];
-    if (count < 2 || !reachesIn(points, offset, count, grid)) continue;
+  const stage = new KeepOut(grid, longest);
+  for (let s = 0; s < n; s++) stage.strand(out, 3 * offsets[s], offsets[s + 1] - offsets[s]);
+  return out;
+}
+
+/** The stage one strand at a time, in place, with its room for a strand of up to `longest` points. */
+export class KeepOut {
+  private readonly x: Float64Array;
+  private readonly rest: Float64Array;
+  private readonly work = new Workspace();
+
+  constructor(private readonly grid: HeadGrid, longest: number) {
+    this.x = new Float64Array(3 * longest);
+    this.rest = new Float64Array(Math.max(longest - 1, 0));
+  }
+
+  /** Re-places the strand of `count` points at points[offset..] when it reaches into the head. */
+  strand(points: Float32Array, offset: number, count: number): void {
+    const { x, rest, grid, work } = this;
+    if (count < 2 || !reachesIn(points, offset, count, grid)) return;
+    if (3 * count > x.length) throw new Error(`KeepOut has room for ${x.length / 3} points a strand, got ${count}`);
     for (let k = 0; k < 3 * count; k++) x[k] = points[offset + k];
     for (let i = 1; i < count; i++) {
       const a = 3 * i;
@@ -38,9 +52,8 @@ export function keepOut(points: Float32Array, offsets: ArrayLike<number>, grid: 
       if (round > 0 && !reachesIn(x, 0, count, grid)) break;
       walk(x, rest, count, grid, work);
     }
-    for (let k = 0; k < 3 * count; k++) out[offset + k] = x[k];
+    for (let k = 0; k < 3 * count; k++) points[offset + k] = x[k];
   }
-  return out;
 }
 
 /** Offsets of n strands of p points each. */
@@ -48,12 +61,18 @@ export function evenOffsets(n: number, p: number): Uint32Array {
   return Uint32Array.from({ length: n + 1 }, (_, i) => i * p);
 }
 
-/** Whether a point past the root is inside the head; the nearest node culls the far ones. */
+/**
+ * Whether a point past the root is inside the head. Points the grid finds clear are outside for
+ * sure; of the others, the nearest node culls the far ones, as Python's does.
+ */
 function reachesIn(x: ArrayLike<number>, offset: number, points: number, grid: HeadGrid): boolean {
   const step = grid.spec.step;
   for (let i = 1; i < points; i++) {
     const a = offset + 3 * i;
-    if (grid.nearest(x[a], x[a + 1], x[a + 2]) < step && grid.distance(x[a], x[a + 1], x[a + 2]) < 0) return true;
+    const px = x[a];
+    const py = x[a + 1];
+    const pz = x[a + 2];
+    if (!grid.clear(px, py, pz) && grid.nearest(px, py, pz) < step && grid.distance(px, py, pz) < 0) return true;
   }
   return false;
 }
@@ -73,7 +92,8 @@ function walk(x: Float64Array, rest: Float64Array, points: number, grid: HeadGri
     toward(x, p, x[p + 3], x[p + 4], x[p + 5], r, q);
     // place(): push out, back to the rest length, twice (the length restore can dip back in).
     for (let pass = 0; pass < 2; pass++) {
-      const d = grid.distance(q[0], q[1], q[2], w.n);
+      // A point the grid finds clear is outside: no push, as the exact read would say.
+      const d = grid.clear(q[0], q[1], q[2]) ? 1 : grid.distance(q[0], q[1], q[2], w.n);
       if (d < 0) {
         const push = Math.min(margin, -ramp * d) - d;
         q[0] += push * w.n[0];

@@ -33,8 +33,9 @@ export interface GenerateRequest {
 }
 
 /**
- * The same hairstyle at the recipe's curliness: only compose runs when the worker's last
- * hairstyle differs from the recipe in curliness alone, else it generates the recipe anew.
+ * The same hairstyle at the recipe's curliness (a slider on its way: the page coalesces these).
+ * The worker does as little as its last hairstyle allows, for this and for a generate: another
+ * curliness composes its bands anew, another curl seed runs the curl graphs alone (worker.ts).
  */
 export interface RecomposeRequest {
   type: 'recompose';

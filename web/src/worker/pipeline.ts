@@ -6,7 +6,8 @@ import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair
 import { guideCurlCodes, latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
 import { StyleError, styleLatents, type StylePrior, type StyleSpec } from '../hair/styles';
 import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
-import { evenOffsets, keepOut } from '../hair/keepOut';
+import { CurlBands } from '../hair/curlBands';
+import { KeepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
 
 export const MANIFEST_FORMAT = 'tress-models';
@@ -208,6 +209,8 @@ export interface Generation {
   denseLow: Float32Array; // N * LOW_POINTS * 3, root-centred
   denseHigh: Float32Array; // N * HIGH_COEFFS * 3, curl DCT coefficients
   strands: Float32Array; // N * N_POINTS * 3, composed at the recipe's curliness, kept out of the head
+  /** The strand stages' parts: what recompose and recurlGeneration start from. */
+  dense: Strands;
   timings: Record<string, number>;
   /** What the page should tell the user (modelNotice): '' for a recipe made with these models. */
   notice: string;
@@ -231,14 +234,55 @@ export async function generate(
   options: GenerateOptions = {},
 ): Promise<Generation> {
   const checked = makeRecipe(recipe);
+  const { z, curl } = recipeLatents(manifest, styles, checked);
+  return generateFrom(runner, manifest, uv, head, checked, z, curl, options);
+}
+
+/** The recipe's guide latent z and, for a style, its curl latent (else null: curl_field draws it). */
+function recipeLatents(manifest: Manifest, styles: StylePrior | null, recipe: Recipe): { z: Float32Array; curl: Float32Array | null } {
   const { latent: latentSize, curl_latent: curlLatentSize } = manifest.model;
   // float32 latent times float32 temperature, rounded to float32: numpy's float32 product.
-  const e = latent(checked.seed, latentSize);
-  const temperature = Math.fround(checked.temperature);
+  const e = latent(recipe.seed, latentSize);
+  const temperature = Math.fround(recipe.temperature);
   for (let i = 0; i < e.length; i++) e[i] = Math.fround(e[i] * temperature);
-  const zCurl = latent(checked.curl_seed, curlLatentSize, STREAM_CURL);
-  const { z, curl } = asRecipeError(() => styleLatents(styles, checked.style, checked.seed, e, zCurl));
-  return generateFrom(runner, manifest, uv, head, checked, z, curl, options);
+  const zCurl = latent(recipe.curl_seed, curlLatentSize, STREAM_CURL);
+  return asRecipeError(() => styleLatents(styles, recipe.style, recipe.seed, e, zCurl));
+}
+
+/**
+ * `gen` with the recipe's curl seed and curliness, the recipe otherwise gen's: new curls on the
+ * same roots and low band (bit for bit), what a full generation of the recipe gives, with only
+ * curl_field and curl_curves run.
+ */
+export async function recurlGeneration(
+  runner: GraphRunner, manifest: Manifest, head: HeadGrid, styles: StylePrior | null, gen: Generation, recipe: Recipe,
+  options: GenerateOptions = {},
+): Promise<Generation> {
+  const checked = makeRecipe(recipe);
+  const start = performance.now();
+  const { z, curl: styleCurl } = recipeLatents(manifest, styles, checked);
+  const { curl, guideCodes } = await curls(runner, manifest, checked, tensor(z, [1, manifest.model.latent]), styleCurl);
+  const curlField = performance.now() - start;
+  options.onProgress?.('curl_field', 1);
+  const dense = await recurlStages(runner, head, gen.dense, {
+    guideUv: gen.guideUv, denseUv: gen.denseUv, denseRoot: gen.denseRoot, curl, guideCodes, curliness: checked.curliness,
+  }, options);
+  return {
+    ...gen, recipe: makeRecipe({ ...checked, model_id: manifest.model_id }), denseHigh: dense.high, strands: dense.strands, dense,
+    timings: { curl_field: curlField, ...dense.timings, total: curlField + dense.timings.strands }, notice: modelNotice(checked, manifest),
+  };
+}
+
+/** The curl latent (a style's, else curl_field's draw from p(g | z)) and a curl phase a guide. */
+async function curls(runner: GraphRunner, manifest: Manifest, recipe: Recipe, z: Float32Tensor, styleCurl: Float32Array | null,
+): Promise<{ curl: Float32Tensor; guideCodes: Float32Tensor }> {
+  const { curl_latent: curlLatentSize, curl_code: curlCode } = manifest.model;
+  const zCurl = latent(recipe.curl_seed, curlLatentSize, STREAM_CURL);
+  const curl = styleCurl !== null ? tensor(styleCurl, [1, curlLatentSize])
+    : output(await runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatentSize]), z }), 'curl_field', 'curl');
+  // Each strand curls with its nearest guide's phase (docs/model.md "Curls").
+  const G = recipe.guides;
+  return { curl, guideCodes: tensor(guideCurlCodes(recipe.curl_seed, G, curlCode), [1, G, curlCode]) };
 }
 
 /**
@@ -251,7 +295,7 @@ export async function generateFrom(
   styleCurl: Float32Array | null, options: GenerateOptions = {},
 ): Promise<Generation> {
   const checked = makeRecipe(recipe);
-  const { latent: latentSize, curl_latent: curlLatentSize, curl_code: curlCode, min_guides: minGuides } = manifest.model;
+  const { latent: latentSize, min_guides: minGuides } = manifest.model;
   if (checked.guides < minGuides) {
     throw new RecipeError(`guides must be at least ${minGuides} for these models, got ${checked.guides}`);
   }
@@ -266,7 +310,6 @@ export async function generateFrom(
     options.onProgress?.(stage, fraction);
   };
 
-  const zCurl = latent(checked.curl_seed, curlLatentSize, STREAM_CURL);
   const zTensor = tensor(z, [1, latentSize]);
   const field = await runner.run('guide_field', { z: zTensor });
   const grid = output(field, 'guide_field', 'grid');
@@ -288,21 +331,18 @@ export async function generateFrom(
   const guideLow = sized(guideLowTensor, 'guide_curves', 'guide_low', G * LOW_POINTS * 3);
   lap('guide_curves');
 
-  // A style's curl is the sampler's; the paper's prior draws it from p(g | z).
-  const curl = styleCurl !== null ? tensor(styleCurl, [1, curlLatentSize])
-    : output(await runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatentSize]), z: zTensor }), 'curl_field', 'curl');
-  // One curl phase a guide; each strand curls with its nearest guide's (docs/model.md "Curls").
-  const guideCodes = tensor(guideCurlCodes(checked.curl_seed, G, curlCode), [1, G, curlCode]);
+  const { curl, guideCodes } = await curls(runner, manifest, checked, zTensor, styleCurl);
   lap('curl_field');
 
   const dense = await strandStages(runner, head, {
     grid, guideUv, guideFeatures, guideLow: guideLowTensor, denseUv, denseRoot, curl, guideCodes, curliness: checked.curliness,
   }, options);
-  timings.total = Object.values(timings).reduce((a, b) => a + b, 0) + dense.timings.strands + dense.timings.compose + dense.timings.keep_out;
+  // The chunks are composed and kept out of the head within the strands' wall time.
+  timings.total = Object.values(timings).reduce((a, b) => a + b, 0) + dense.timings.strands;
   Object.assign(timings, dense.timings);
   return {
     recipe: makeRecipe({ ...checked, model_id: manifest.model_id }),
-    guideUv, guideRoot, guideLow, denseUv, denseRoot, denseLow: dense.low, denseHigh: dense.high, strands: dense.strands, timings,
+    guideUv, guideRoot, guideLow, denseUv, denseRoot, denseLow: dense.low, denseHigh: dense.high, strands: dense.strands, dense, timings,
     notice: modelNotice(checked, manifest),
   };
 }
@@ -335,87 +375,144 @@ export interface StrandInputs {
   exact?: boolean;
 }
 
-/** What strandStages made, and its timings (ms): strands (wall), compose, keep_out, and the busy densify, curl_curves. */
+/**
+ * What strandStages made, and its timings (ms): strands (the wall time of the chunks, each
+ * composed and kept out of the head as it comes), and the busy densify, curl_curves, compose and
+ * keep_out summed over the chunks.
+ */
 export interface Strands {
   low: Float32Array; // N * LOW_POINTS * 3
   high: Float32Array; // N * HIGH_COEFFS * 3
   strands: Float32Array; // N * N_POINTS * 3, composed at the curliness, kept out of the head
+  /** What another curliness composes from (recompose). */
+  bands: CurlBands;
+  /** densify's dense_features, chunk by chunk: what new curls are drawn from (recurlStages). */
+  features: Float32Tensor[];
+  /** Strands a chunk. */
+  chunk: number;
   timings: Record<string, number>;
 }
 
 /**
  * The per-strand stages of docs/generation.md, as Python's strand_stages, shared by generation
- * and the edits: densify and curl_curves in chunks (chunk k on lane k mod lanes), compose at the
- * curliness, then keep-out over all strands. Progress: 'strands' per chunk, 'compose', 'keep_out'.
+ * and the edits: densify and curl_curves in chunks (chunk k on lane k mod lanes), each chunk
+ * composed at the curliness and kept out of the head as soon as its curls come, while the lanes
+ * run the next. Progress: 'strands' per chunk, then 'compose' and 'keep_out'.
  */
 export async function strandStages(runner: GraphRunner, head: HeadGrid, inputs: StrandInputs, options: GenerateOptions = {}): Promise<Strands> {
-  const { grid, guideUv, guideFeatures, guideLow, denseUv, denseRoot, curl, guideCodes, curliness, low, exact = false } = inputs;
+  const { grid, guideUv, guideFeatures, guideLow, denseUv, denseRoot, low, exact = false } = inputs;
   const G = guideUv.length / 2;
   const N = denseUv.length / 2;
   if (low !== undefined && low.length !== N * LOW_POINTS * 3) {
     throw new Error(`Expected ${N} x ${LOW_POINTS} x 3 own low curves, got ${low.length} values`);
   }
+  const guideUvTensor = tensor(guideUv, [1, G, 2]);
+  const denseLow = low ?? new Float32Array(N * LOW_POINTS * 3);
+  const curves = exact ? 'dense_blend' : 'dense_low';
+  const features: Float32Tensor[] = [];
+  return inChunks(runner, head, inputs, new CurlBands(denseRoot), denseLow, features, options, async (part, busy) => {
+    const dense = await runner.run('densify', {
+      grid, guide_uv: guideUvTensor, guide_features: guideFeatures, guide_low: guideLow, dense_uv: part.uv, dense_root: part.root,
+    }, part.lane);
+    if (low === undefined) denseLow.set(sized(output(dense, 'densify', curves), 'densify', curves, part.n * LOW_POINTS * 3), part.start * LOW_POINTS * 3);
+    features[part.index] = output(dense, 'densify', 'dense_features');
+    busy.densify += performance.now() - part.began;
+    return true;
+  });
+}
+
+/**
+ * strandStages' strands with new curls (another curl seed: `inputs`' curl and guideCodes): the
+ * same roots and low band, bit for bit, and only curl_curves run, on the features densify gave
+ * `before` (inputs as before otherwise).
+ */
+export async function recurlStages(runner: GraphRunner, head: HeadGrid, before: Strands, inputs: CurlInputs,
+  options: GenerateOptions = {}): Promise<Strands> {
+  return inChunks(runner, head, inputs, before.bands.recurled(), before.low, before.features,
+    { ...options, chunk: before.chunk }, async () => false);
+}
+
+/** What curl_curves and compose take besides a chunk's own inputs. */
+type CurlInputs = Pick<StrandInputs, 'guideUv' | 'denseUv' | 'denseRoot' | 'curl' | 'guideCodes' | 'curliness'>;
+
+/** One chunk of the strands, as its lane runs it. */
+interface Chunk {
+  index: number;
+  start: number;
+  n: number;
+  lane: number;
+  uv: Float32Tensor; // (1, n, 2)
+  root: Float32Tensor; // (1, n, 3)
+  began: number;
+}
+
+/**
+ * The chunks of strandStages and recurlStages: `first` runs what comes before the curls and says
+ * whether the chunk's low band is new (or shared with the hairstyle before), then curl_curves, then
+ * the chunk is composed and kept out of the head.
+ */
+async function inChunks(
+  runner: GraphRunner, head: HeadGrid, inputs: CurlInputs, bands: CurlBands, denseLow: Float32Array, features: Float32Tensor[],
+  options: GenerateOptions, first: (part: Chunk, busy: Record<string, number>) => Promise<boolean>,
+): Promise<Strands> {
+  const { guideUv, denseUv, denseRoot, curl, guideCodes, curliness } = inputs;
+  const G = guideUv.length / 2;
+  const N = denseUv.length / 2;
   const lanes = Math.max(1, runner.lanes ?? 1);
   // At least one chunk a lane, as tress generate gives each worker thread its part.
   const chunk = options.chunk ?? Math.min(CHUNK, Math.ceil(N / lanes));
   if (!Number.isInteger(chunk) || chunk < 1) throw new Error(`chunk must be a positive integer, got ${chunk}`);
   const guideUvTensor = tensor(guideUv, [1, G, 2]);
-  const denseLow = low ?? new Float32Array(N * LOW_POINTS * 3);
   const denseHigh = new Float32Array(N * HIGH_COEFFS * 3);
+  const strands = new Float32Array(N * N_POINTS * 3);
+  const stage = new KeepOut(head, N_POINTS);
   const timings = { strands: 0, compose: 0, keep_out: 0, densify: 0, curl_curves: 0 };
-  const curves = exact ? 'dense_blend' : 'dense_low';
   let done = 0;
   const began = performance.now();
   const lane = async (index: number): Promise<void> => {
     for (let start = index * chunk; start < N; start += lanes * chunk) {
       const end = Math.min(start + chunk, N);
       const n = end - start;
-      const partUv = tensor(denseUv.subarray(2 * start, 2 * end), [1, n, 2]);
-      const partRoot = tensor(denseRoot.subarray(3 * start, 3 * end), [1, n, 3]);
-      const before = performance.now();
-      const dense = await runner.run('densify', {
-        grid, guide_uv: guideUvTensor, guide_features: guideFeatures, guide_low: guideLow, dense_uv: partUv, dense_root: partRoot,
-      }, index);
-      const own = low === undefined ? output(dense, 'densify', curves)
-        : tensor(low.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3), [1, n, LOW_POINTS, 3]);
-      if (low === undefined) denseLow.set(sized(own, 'densify', curves, n * LOW_POINTS * 3), start * LOW_POINTS * 3);
+      const part: Chunk = {
+        index: start / chunk, start, n, lane: index, began: performance.now(),
+        uv: tensor(denseUv.subarray(2 * start, 2 * end), [1, n, 2]), root: tensor(denseRoot.subarray(3 * start, 3 * end), [1, n, 3]),
+      };
+      const madeLow = await first(part, timings);
+      const own = denseLow.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3);
       const middle = performance.now();
       const high = await runner.run('curl_curves', {
-        curl, dense_uv: partUv, dense_root: partRoot, dense_low: own,
-        dense_features: output(dense, 'densify', 'dense_features'), guide_uv: guideUvTensor, guide_codes: guideCodes,
+        curl, dense_uv: part.uv, dense_root: part.root, dense_low: tensor(own, [1, n, LOW_POINTS, 3]),
+        dense_features: features[part.index], guide_uv: guideUvTensor, guide_codes: guideCodes,
       }, index);
-      denseHigh.set(sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), start * HIGH_COEFFS * 3);
-      timings.densify += middle - before;
+      const chunkHigh = sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3);
+      denseHigh.set(chunkHigh, start * HIGH_COEFFS * 3);
       timings.curl_curves += performance.now() - middle;
+      const composing = performance.now();
+      bands.set(start, n, madeLow ? own : null, chunkHigh);
+      timings.compose += performance.now() - composing;
+      bands.compose(curliness, stage, strands, start, end, timings);
       done += n;
       options.onProgress?.('strands', done / N);
     }
   };
   await Promise.all(Array.from({ length: lanes }, (_, index) => lane(index)));
-  const stranded = performance.now();
-  timings.strands = stranded - began;
-  const composed = compose(denseRoot, denseLow, denseHigh, curliness);
-  const composedAt = performance.now();
-  timings.compose = composedAt - stranded;
+  timings.strands = performance.now() - began;
   options.onProgress?.('compose', 1);
-  const strands = keepOut(composed, evenOffsets(N, N_POINTS), head);
-  timings.keep_out = performance.now() - composedAt;
   options.onProgress?.('keep_out', 1);
-  return { low: denseLow, high: denseHigh, strands, timings };
+  return { low: denseLow, high: denseHigh, strands, bands, features, chunk, timings };
 }
 
 /**
- * The same hairstyle at another curliness, without running the models again: compose and
- * keep-out. Its timings are those of this recomposition alone.
+ * The same hairstyle at another curliness, without running the models again: its bands composed
+ * and kept out of the head. Its timings are those of this recomposition alone.
  */
 export function recompose(gen: Generation, curliness: number, head: HeadGrid): Generation {
   const recipe = makeRecipe({ ...gen.recipe, curliness });
   const start = performance.now();
-  const composed = compose(gen.denseRoot, gen.denseLow, gen.denseHigh, curliness);
-  const middle = performance.now();
-  const strands = keepOut(composed, evenOffsets(gen.denseUv.length / 2, N_POINTS), head);
-  const end = performance.now();
-  return { ...gen, recipe, strands, timings: { compose: middle - start, keep_out: end - middle, total: end - start } };
+  const strands = new Float32Array(gen.dense.bands.count * N_POINTS * 3);
+  const times = { compose: 0, keep_out: 0 };
+  gen.dense.bands.compose(curliness, new KeepOut(head, N_POINTS), strands, 0, gen.dense.bands.count, times);
+  return { ...gen, recipe, strands, timings: { ...times, total: performance.now() - start } };
 }
 
 /**

@@ -13,7 +13,7 @@ import { loadOrt, OrtRunner } from './ortRunner';
 import { declaredSize, download, fetchOk, verify } from './packageFiles';
 import { LANE_GRAPHS, StrandLanes } from './StrandLanes';
 import {
-  generate, modelNotice, nearestGuideCopy, parseManifest, recompose, type Generation, type GraphRunner, type Manifest,
+  generate, modelNotice, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type Generation, type GraphRunner, type Manifest,
 } from './pipeline';
 
 const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
@@ -37,8 +37,8 @@ let newest = 0; // id of the newest generate / recompose request received
 // Every request waits for the one before (and for init): the models run one job at a time anyway,
 // and a recompose must see the hairstyle of the generate sent before it.
 let queue: Promise<void> = Promise.resolve();
-// The last finished hairstyle, for recompose. Its strands went to the page (transferred, so
-// detached here); recompose rebuilds strands from the parts it keeps.
+// The last finished hairstyle, for the next request's shortcuts (produce). Its strands went to the
+// page (transferred, so detached here); recompose rebuilds strands from the parts it keeps.
 let current: Generation | null = null;
 
 // onnxruntime-web starts its WASM threads as module workers on the script that holds it, which is
@@ -206,11 +206,20 @@ async function serve(request: Exclude<WorkerRequest, InitRequest>): Promise<void
   }
 }
 
+/**
+ * The request's hairstyle, from as little work as the last one allows: another curliness only
+ * composes the last one's bands anew, another curl seed runs the curl graphs alone; anything else
+ * generates. Each gives what a full generation of the recipe gives (tests/web/generate.test.ts).
+ */
 async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest | EditRequest>): Promise<Generation> {
-  if (request.type === 'recompose' && current !== null && sameButCurliness(current, request.recipe)) {
-    return { ...recompose(current, request.recipe.curliness, p.head), notice: modelNotice(request.recipe, p.manifest) };
+  const { recipe } = request;
+  if (current !== null && sameHair(current, recipe)) {
+    if (current.recipe.curl_seed === recipe.curl_seed) {
+      return { ...recompose(current, recipe.curliness, p.head), notice: modelNotice(recipe, p.manifest) };
+    }
+    return recurlGeneration(p.runner, p.manifest, p.head, p.styles, current, recipe, progress(request.id));
   }
-  return generate(p.runner, p.manifest, p.uv, p.head, p.styles, request.recipe, progress(request.id));
+  return generate(p.runner, p.manifest, p.uv, p.head, p.styles, recipe, progress(request.id));
 }
 
 /** Stage progress for request `id`, which stops the work once a newer request has arrived. */
@@ -235,10 +244,11 @@ async function edit(p: Package, request: EditRequest): Promise<EditedHair> {
     guides: compose(gen.guideRoot, gen.guideLow, null, 0), parts: null, timings: gen.timings };
 }
 
-function sameButCurliness(gen: Generation, recipe: Recipe): boolean {
+/** Whether the recipe is `gen`'s hairstyle, its curls (curl seed, curliness) aside. */
+function sameHair(gen: Generation, recipe: Recipe): boolean {
   const a = gen.recipe;
-  return a.seed === recipe.seed && a.strands === recipe.strands && a.curl_seed === recipe.curl_seed
-    && a.temperature === recipe.temperature && a.guides === recipe.guides && a.style === recipe.style;
+  return a.seed === recipe.seed && a.strands === recipe.strands && a.temperature === recipe.temperature
+    && a.guides === recipe.guides && a.style === recipe.style;
 }
 
 function sendEdited(request: EditRequest, made: EditedHair): void {
