@@ -38,7 +38,8 @@ from tress.synth.styles import StyleSpec
 N_GUIDES = 300  # guides grown in full: ~1.8 cm apart on the scalp, enough for a fringe's edge
 MAX_STRANDS = 1_000_000  # dense strands per hairstyle: 100 points each is ~1.2 GB of float32
 WAVE_SHEET = 3.0  # cycles per uv unit (~12 cm on the scalp) of the wave phase field
-TIE_SPREAD = 0.01  # metres below the tie over which a strand moves out to its place in the bundle
+TIE_SPREAD = (0.03, 0.01)  # metres before and after the tie over which a strand moves out to
+#   its place in the bundle (gradually: a sideways step of the bundle's radius kinks it)
 
 
 def style_key(style: str) -> int:
@@ -65,10 +66,19 @@ def groom(spec: StyleSpec, style: str, seed: int, n_strands: int, n_points: int)
     if tie_index is not None:  # ponytail: toward the tie, strands take the guides' positions
         anchor = detail.ramp(np.arange(n_points, dtype=np.float32)[None], max(tie_index, 1))
     x = interpolate(guides, weights, roots.points, anchor)  # (N, P, 3)
+    tie = None
+    if tie_index is not None:
+        # Blended index by index, a strand rooted near the tie crowds its first tie_index
+        # points into the few millimetres it has to go; equal segments forced on those fold
+        # it back and forth. Its own path at equal arc steps first, so the lengths below only
+        # stretch it; where it passes the tie is kept as a share of its length.
+        s = arc_lengths(x)
+        tie = s[:, tie_index:tie_index + 1] / np.maximum(s[:, -1:], 1e-9)
+        x = cut(x, s[:, -1])
     # Blending guides that point different ways shortens the strand (a chord of their
     # directions): give it back the blend of their lengths.
     follow_the_leader(x, weights.blend(arc_lengths(guides)[:, -1]) / (n_points - 1))
-    x = _detail(look, x, roots, tie_index, dense_rng)  # resampled to equal arc steps last
+    x = _detail(look, x, roots, tie, dense_rng)  # resampled to equal arc steps last
     # Equal segments: follow-the-leader evens out what chords at bends leave; the collision
     # pass keeps them equal.
     rest = (arc_lengths(x)[:, -1] / (n_points - 1)).astype(np.float32)
@@ -77,13 +87,14 @@ def groom(spec: StyleSpec, style: str, seed: int, n_strands: int, n_points: int)
     return Hairstyle.from_dense(x, root_uv=roots.uv.astype(np.float32))
 
 
-def _detail(look: Look, x: np.ndarray, roots: Roots, tie_index: int | None,
+def _detail(look: Look, x: np.ndarray, roots: Roots, tie: np.ndarray | None,
             rng: np.random.Generator) -> np.ndarray:
     """Clumps, curls or waves, a ponytail's spread, frizz, then uneven tips, on (N, P, 3).
 
     Clumping comes before curling (as in Blender's node order), and on strands not yet cut to
     their uneven lengths: a clump's strands then coil in step, point for point, instead of
-    their phases drifting apart and the blend of their coils flattening them.
+    their phases drifting apart and the blend of their coils flattening them. tie: for a
+    ponytail, the (N, 1) share of each strand's length at which it passes the tie.
     """
     p = look.draw
     n = len(x)
@@ -108,11 +119,13 @@ def _detail(look: Look, x: np.ndarray, roots: Roots, tie_index: int | None,
         wave = np.sin(phase[:, None] + 2 * np.pi * s / p.wave.wavelength)
         amp = p.wave.amplitude * rng.uniform(0.8, 1.2, n)[:, None] * detail.ramp(s, p.wave.start)
         offsets.append((amp * wave, np.zeros_like(s)))
-    if tie_index is not None:  # each strand keeps its own place in the bundle below the tie
-        past = np.maximum(s - s[:, tie_index:tie_index + 1], 0.0)
-        spread = np.sqrt(rng.uniform(0.0, 1.0, (n, 1))) * (p.tie.radius + p.tie.flare * past)
+    if tie is not None:  # each strand keeps its own place in the bundle below the tie
+        before, after = TIE_SPREAD
+        past = s - tie * s[:, -1:]
+        before = np.minimum(before, tie * s[:, -1:])  # from the root at the earliest
+        spread = np.sqrt(rng.uniform(0.0, 1.0, (n, 1))) * (p.tie.radius + p.tie.flare * np.maximum(past, 0.0))
         angle = np.broadcast_to(rng.uniform(0, 2 * np.pi, (n, 1)), s.shape)
-        offsets.append((spread * detail.ramp(past, TIE_SPREAD), angle))
+        offsets.append((spread * detail.ramp(past + before, before + after), angle))
     if offsets:
         side = np.cross(x[:, 1] - x[:, 0], roots.normals.astype(np.float32))  # along the skin
         x = detail.frame_offset(x, side, offsets)

@@ -11,7 +11,7 @@ import numpy as np
 
 from tress.collision import follow_the_leader
 from tress.head import canonical_scalp
-from tress.synth.curves import arc_lengths, sample_arc, unit
+from tress.synth.curves import arc_lengths, cut, sample_arc, unit
 from tress.synth.growth import Flow, Growth, grow
 from tress.synth.headgrid import HeadGrid
 
@@ -21,6 +21,8 @@ MERGE = 0.015  # metres over which a guide's offset from the tie fades into the 
 TAIL_LEAVE = (0.0, 0.35, -1.0)  # a tail leaves the tie backward and a little up, then falls
 TAIL_GRAVITY = 0.9  # the tail hangs nearly straight once it has left the tie
 TAIL_STIFFNESS = 0.06  # metres: the tail springs out of the tie before it hangs
+ROUND_REACH = 0.03  # metres either side of where a guide joins the tail that are smoothed
+ROUND_PASSES = 20  # passes of the smoothing filter there
 TAIL_POINTS = 120  # points of the shared tail curve the guides are sampled from (linearly)
 
 
@@ -56,15 +58,32 @@ def gather(x: np.ndarray, lengths: np.ndarray, tie, grid: HeadGrid) -> tuple[np.
     merged = on_tail + start[:, None] * np.exp(-along / MERGE)[..., None]
     after = np.arange(x.shape[1])[None] > capture[:, None]
     x = np.where(after[..., None], merged, x)
+    x = _round_tie(x, np.abs(s - s_cap[:, None]) < ROUND_REACH)
+    # Equal arc steps along each guide's own path before its length is restored: stretching
+    # uneven steps to one length folds a guide back on itself.
+    s = arc_lengths(x)
+    share = s[rows, capture] / np.maximum(s[:, -1], 1e-9)  # where it joins, along its length
+    x = cut(x, s[:, -1])
     follow_the_leader(x, lengths / (x.shape[1] - 1))
 
     # Resample: the way to the tie onto points 0..tie_index, the tail onto the rest.
     tie_index = int(np.median(capture))
     s = arc_lengths(x)
-    s_cap = s[rows, capture][:, None]
+    s_cap = share[:, None] * s[:, -1:]
     before = np.linspace(0.0, 1.0, tie_index + 1)[None] * s_cap
     beyond = s_cap + np.linspace(0.0, 1.0, x.shape[1] - tie_index)[None, 1:] * (s[:, -1:] - s_cap)
     return sample_arc(x, np.concatenate([before, beyond], axis=1)), tie_index
+
+
+def _round_tie(x: np.ndarray, near: np.ndarray) -> np.ndarray:
+    """(K, P, 3) guides with their points where (K, P) near is set smoothed along the guide
+    (ROUND_PASSES passes of the 1-2-1 filter): a guide meets the tail at an angle, and a
+    corner there hooks the dense strands blended from it."""
+    x = x.copy()
+    inner = near[:, 1:-1, None]
+    for _ in range(ROUND_PASSES):
+        x[:, 1:-1] = np.where(inner, (x[:, :-2] + 2 * x[:, 1:-1] + x[:, 2:]) / 4, x[:, 1:-1])
+    return x
 
 
 def _tail(centre: np.ndarray, length: float, grid: HeadGrid) -> np.ndarray:
