@@ -88,6 +88,18 @@ def test_no_penetration_and_equal_segments(groomed, style):
     assert segment_deviation(hair).max() <= 0.01
 
 
+@pytest.mark.parametrize("style", sorted(set(STYLES) - {"coily"}))
+def test_strands_do_not_fold(groomed, style):
+    """Under 10 % of strands turn back on themselves anywhere (over 90 degrees between two
+    segments; short hair has 7 %). Coily hair turns that far by design; a ponytail's strands, blended index by
+    index toward the tie, once folded in most of its strands."""
+    x = groomed[style].dense().astype(np.float64)
+    step = np.diff(x, axis=1)
+    step /= np.linalg.norm(step, axis=-1, keepdims=True)
+    folded = ((step[:, 1:] * step[:, :-1]).sum(-1) < 0).any(axis=1)
+    assert folded.mean() < 0.1
+
+
 def test_roots_are_stratified():
     """Jittered sampling: far fewer near-coincident roots than uniform sampling gives."""
     rng = np.random.default_rng(0)
