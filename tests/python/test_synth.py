@@ -91,8 +91,8 @@ def test_no_penetration_and_equal_segments(groomed, style):
 @pytest.mark.parametrize("style", sorted(set(STYLES) - {"coily"}))
 def test_strands_do_not_fold(groomed, style):
     """Under 10 % of strands turn back on themselves anywhere (over 90 degrees between two
-    segments; short hair has 7 %). Coily hair turns that far by design; a ponytail's strands, blended index by
-    index toward the tie, once folded in most of its strands."""
+    segments; short hair has 7 %). Coily hair turns that far by design; a ponytail's strands,
+    blended index by index toward the tie, once folded in most of its strands."""
     x = groomed[style].dense().astype(np.float64)
     step = np.diff(x, axis=1)
     step /= np.linalg.norm(step, axis=-1, keepdims=True)
