@@ -27,7 +27,7 @@ METHODS: tuple[str, ...] = ("kmedoids", "grid", "fps", "kmeans", "random")
 
 MAX_EXACT = 12_000  # 4 * 12,000^2 bytes = 576 MB of distance matrix; above it, sample
 MAX_ITER = 3  # FasterPAM swap passes: from k-means++ seeds, 3 passes land within 0.1 % of the
-# converged loss in half the time (10,000 strands, k = 512; docs/guides.md has the figures)
+# converged loss in half the time (10,000 strands, k = 512; docs/representation.md)
 REFINE_ROUNDS = 10  # alternating refinement rounds after a sampled run (stops early when stable)
 
 

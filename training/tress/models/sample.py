@@ -1,4 +1,4 @@
-"""Inference: roots from density maps, and the whole generation path (design map, "Generation").
+"""Inference: roots from density maps, and the whole generation path (docs/generation.md).
 
     z -> decode -> density maps + feature field
       -> n_guides roots from the guide map -> guide curves

@@ -1,4 +1,4 @@
-// The view modes of the panel and what each shows (design.md "Web app"). Part names are those the
+// The view modes of the panel and what each shows. Part names are those the
 // page gives the Viewer: the head, the dense hair, its guides, and the nearest-guide copy baseline.
 import type { View } from '../render/Viewer';
 
