@@ -60,7 +60,7 @@ def head_constants() -> dict:
             "warp_degrees": conform.WARP_DEGREES, "warp_height": conform.WARP_HEIGHT,
             "warp_grid": list(conform.WARP_GRID), "warp_roots": conform.WARP_ROOTS,
             "root_fade": conform.ROOT_FADE, "root_height": conform.ROOT_HEIGHT,
-            "margin": conform.MARGIN, "margin_ramp": conform.MARGIN_RAMP,
+            "margin": conform.SKIN_CLEARANCE, "margin_ramp": conform.MARGIN_RAMP,
             "push_width": conform.PUSH_WIDTH, "push_slope": conform.PUSH_SLOPE,
             "push_rounds": conform.PUSH_ROUNDS,
         },

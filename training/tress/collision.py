@@ -15,9 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from tress.hairstyle import Hairstyle
-from tress.head import CANONICAL_HEAD, Head
+from tress.head import CANONICAL_HEAD, SKIN_CLEARANCE, Head
 
-MARGIN = 0.001  # metres kept between hair and skin: hair lies on the scalp, not in it
 
 
 @dataclass(frozen=True)
@@ -31,7 +30,7 @@ class CollisionResult:
     max_depth_mm: float
 
 
-def resolve_collisions(hair: Hairstyle, head: Head = CANONICAL_HEAD, *, margin: float = MARGIN,
+def resolve_collisions(hair: Hairstyle, head: Head = CANONICAL_HEAD, *, margin: float = SKIN_CLEARANCE,
                        iterations: int = 8) -> CollisionResult:
     """Push a hairstyle's points out of `head`, keeping roots and segment lengths."""
     if iterations < 1:

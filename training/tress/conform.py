@@ -12,8 +12,8 @@ smooth deformations follow, each of which bends strands gently instead of kinkin
    fades along the strand to nothing at ROOT_FADE (or the strand's length), except where the
    strand still lies on or in the head: points less than ROOT_HEIGHT above the skin move with
    the root, so hair lying on the scalp moves with it rather than being pushed out after.
-3. push-out: points still closer to the skin than the clearance (MARGIN, ramping up from the
-   root over MARGIN_RAMP) move along the head's normal by a smooth envelope of what each needs:
+3. push-out: points still closer to the skin than the clearance (SKIN_CLEARANCE, ramping up
+   from the root over MARGIN_RAMP) move along the head's normal by a smooth envelope of what each needs:
    a raised-cosine bump along the strand per point, at least PUSH_WIDTH wide and wide enough
    that its slope stays under PUSH_SLOPE, so the strand bends over a few centimetres instead of
    at one point. The root stays.
@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from tress.hairstyle import Hairstyle
-from tress.head import CANONICAL_HEAD, Head
+from tress.head import CANONICAL_HEAD, SKIN_CLEARANCE, Head
 
 WARP_DEGREES = 15.0  # angular width of the smoothing of root distances
 WARP_HEIGHT = 0.06  # metres above the skin where the warp has faded out
@@ -31,8 +31,7 @@ WARP_GRID = (48, 96)  # polar x azimuth cells the smoothed distance is tabulated
 WARP_ROOTS = 4000  # roots the smoothing looks at, at most (a seeded sample)
 ROOT_FADE = 0.03  # metres along the strand over which a root's move fades out
 ROOT_HEIGHT = 0.01  # metres above the skin over which it fades out where the strand lies low
-MARGIN = 0.001  # metres kept between hair and skin
-MARGIN_RAMP = 0.01  # metres from the root over which the clearance grows to MARGIN
+MARGIN_RAMP = 0.01  # metres from the root over which the clearance grows to SKIN_CLEARANCE
 PUSH_WIDTH = 0.03  # metres: least half width of a push-out bump along the strand
 PUSH_SLOPE = 0.25  # steepest rise of a bump (metres of push per metre along the strand)
 PUSH_ROUNDS = 3
@@ -130,7 +129,7 @@ def push_out(points: np.ndarray, offsets: np.ndarray, head: Head = CANONICAL_HEA
     counts = np.diff(offsets)
     for _ in range(PUSH_ROUNDS):
         arc = _arc(points, offsets)
-        clearance = MARGIN * (1.0 - _fade(arc / MARGIN_RAMP))
+        clearance = SKIN_CLEARANCE * (1.0 - _fade(arc / MARGIN_RAMP))
         need = np.maximum(clearance - head.sdf(points), 0.0)
         need[offsets[:-1]] = 0.0
         strands = np.flatnonzero(np.add.reduceat(need, offsets[:-1]) > 0)

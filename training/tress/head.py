@@ -332,6 +332,8 @@ HAIRLINE: tuple[tuple[float, float], ...] = (
     (125.0, 1.690),  # behind the ears
     (180.0, 1.690),  # nape
 )
+SKIN_CLEARANCE = 0.001  # metres hair keeps above the skin: it lies on the scalp, not in it
+#   (grooming, collision, conforming and keep-out all keep it; it covers the head grid's error)
 EAR_CLEARANCE = 0.012  # metres of bare skin kept around each ear
 UV_MARGIN = 0.01  # uv kept free around the scalp's bounding box
 

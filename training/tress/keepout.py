@@ -5,24 +5,24 @@ after compose, re-places each strand with a point inside from the root outward, 
 the skin (tress.synth.relax.settle, follow-the-leader with push-out): roots stay, every segment
 keeps its length. It reads the head as the model package's distance grid (head_grid.bin), as the
 browser does (web/src/hair/keepOut.ts repeats the arithmetic in numpy's order and precisions),
-and pushes a point d inside to
-min(MARGIN, RAMP d) above the skin rather than straight to MARGIN, along the continuous normal of
-a SmoothHeadGrid: a point a rounding error inside, or near a cell face, then moves by about that
-error, not by a millimetre, and two runs that differ by rounding keep their strands together.
+and pushes a point d inside to min(SKIN_CLEARANCE, RAMP d) above the skin rather than straight
+to SKIN_CLEARANCE, along the continuous normal of a SmoothHeadGrid: a point a rounding error
+inside, or near a cell face, then moves by about that error, not by a millimetre, and two runs
+that differ by rounding keep their strands together.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from tress.synth.headgrid import HeadGrid, SmoothHeadGrid
+from tress.head import SKIN_CLEARANCE
 from tress.synth.relax import reaching_in, settle
 
-MARGIN = 0.001  # metres above the skin a point found inside is put (covers the grid's error)
 RAMP = 10.0  # a point 0.1 mm inside goes 1 mm out; shallower ones go 10x their depth out
 ROUNDS = 1  # passes over the strands (a second took seed 0 from 0.124 % to 0.116 % inside)
 
 
-def keep_out(strands: np.ndarray, grid: HeadGrid, *, margin: float = MARGIN, ramp: float = RAMP,
+def keep_out(strands: np.ndarray, grid: HeadGrid, *, margin: float = SKIN_CLEARANCE, ramp: float = RAMP,
              rounds: int = ROUNDS) -> np.ndarray:
     """(N, P, 3) strands, metres -> (N, P, 3) float32 strands out of the head (a package's
     manifest names its margin, ramp and rounds)."""

@@ -13,6 +13,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 from tress import keepout
+from tress.head import SKIN_CLEARANCE
 from tress.atomic import write_text
 
 MANIFEST = "manifest.json"
@@ -80,7 +81,7 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
                              "bilinear, uv clamped to [0, 1]",
                    "map": "equal-area scalp map of the canonical head (docs/head.md)"},
         "head": {"file": "head.obj", "units": "metres", "frame": "+Y up, face toward +Z"},
-        "head_grid": {**head_grid, "margin": keepout.MARGIN, "ramp": keepout.RAMP, "rounds": keepout.ROUNDS,
+        "head_grid": {**head_grid, "margin": SKIN_CLEARANCE, "ramp": keepout.RAMP, "rounds": keepout.ROUNDS,
                       "use": "keep-out stage after compose (docs/generation.md)"},
         **({"styles": styles} if styles else {}),
         "graphs": {g.name: {"file": f"{g.name}.onnx", "inputs": [tensor(t) for t in g.inputs],

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tress.head import CANONICAL_HEAD
+from tress.head import CANONICAL_HEAD, SKIN_CLEARANCE
 from tress.synth.curves import unit
 from tress.synth.headgrid import HeadGrid
-from tress.synth.relax import MARGIN, place
+from tress.synth.relax import place
 
 DOWN = np.array([0.0, -1.0, 0.0])
 # The face: where hair other than a fringe must not hang. Half width from the symmetry plane
@@ -162,7 +162,7 @@ def grow(roots: np.ndarray, normals: np.ndarray, lengths: np.ndarray, flow: Flow
     d = np.cos(lift) * f + np.sin(lift) * normals  # (K, 3)
     rate = np.minimum(1.0, h / np.broadcast_to(growth.stiffness, (k,))[:, None])
     volume = np.broadcast_to(growth.volume, (k,))
-    clearance = MARGIN
+    clearance = SKIN_CLEARANCE
     for i in range(n_points - 1):
         # The combing field holds hair on the skin; off it, gravity takes over (by hang).
         dist, normal = grid.distance_and_normal(x[:, i])
@@ -173,7 +173,7 @@ def grow(roots: np.ndarray, normals: np.ndarray, lengths: np.ndarray, flow: Flow
             target = target + wander[:, i]
         turn = np.maximum(rate, GUARD_RATE * guard[:, None])
         d = unit(d + turn * (unit(target) - d))
-        clearance = MARGIN + volume * (1 - np.exp(-(i + 1) * h[:, 0] / growth.layer))
+        clearance = SKIN_CLEARANCE + volume * (1 - np.exp(-(i + 1) * h[:, 0] / growth.layer))
         x[:, i + 1] = place(x[:, i], x[:, i] + h * d, h, grid, clearance)
         d = unit(x[:, i + 1] - x[:, i])
     return x

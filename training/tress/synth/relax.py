@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from tress.head import SKIN_CLEARANCE
 from tress.synth.curves import unit
 from tress.synth.headgrid import HeadGrid
 
-MARGIN = 0.001  # metres of clearance hair keeps above the skin (grid distance): lies on it,
-# not in it, and covers the grid's interpolation error (headgrid.py)
 
 
 def push_out(points: np.ndarray, grid: HeadGrid, clearance, trigger=None, ramp: float = 0.0) -> None:
@@ -55,7 +54,7 @@ def reaching_in(x: np.ndarray, grid: HeadGrid) -> np.ndarray:
     return np.flatnonzero(inside.any(axis=1))
 
 
-def settle(x: np.ndarray, grid: HeadGrid, rest: np.ndarray, *, margin: float = MARGIN,
+def settle(x: np.ndarray, grid: HeadGrid, rest: np.ndarray, *, margin: float = SKIN_CLEARANCE,
            rounds: int = 2, ramp: float = 0.0) -> np.ndarray:
     """Take (N, P, 3) strands out of the head, keeping their segment lengths rest, (N,) one a
     strand or (N, P - 1) one a segment; returns x (modified in place).
