@@ -3,7 +3,7 @@
 // the stats, the share link and the page state always describe what is on screen.
 import type { Alignment } from './hair/align';
 import { N_POINTS } from './hair/compose';
-import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, type Recipe } from './hair/recipe';
+import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, sameHairstyle, type Recipe } from './hair/recipe';
 import { FormatError } from './io/errors';
 import { GUIDE_FORMATS, READ_FORMATS, WRITE_FORMATS } from './io/formats';
 import { fromDense, pointCount, strandCount, type Hairstyle } from './io/hairstyle';
@@ -99,6 +99,18 @@ export class App {
     this.progress = new ProgressBar(elements.progress);
     this.errors = new ErrorBanner(elements.error);
     this.notice = new ErrorBanner(elements.notice);
+    // The worker first: it downloads the models and makes its first session (seconds) while the
+    // page makes its WebGL context (most of a second) and draws the head. Its messages come
+    // once the constructor is done.
+    this.client = new GenerationClient(models, engine, {
+      download: ({ loaded, total }) => this.progress.show(`Downloading the models: ${mb(loaded)} of ${mb(total)}`, loaded / total),
+      ready: (ready) => this.ready(ready),
+      stage: (stage, fraction) => this.progress.show(`${ACTIVITY[this.activity]}: ${stage}`, fraction),
+      guides: (guides) => void this.showGuides(guides),
+      result: (result) => void this.showResult(result),
+      edited: (edited) => void this.showEdited(edited),
+      error: (message) => this.fail(message),
+    });
     // The head's download starts before the viewer, whose WebGL context takes most of a second.
     const head = HeadMesh.load(models);
     this.viewer = new Viewer(elements.viewport, (camera) => publish({ camera }), (frame) => publish({ frame }));
@@ -130,14 +142,6 @@ export class App {
     this.intake = new FileIntake(document.body, [...READ_FORMATS, '.json'], (name, bytes) => this.open(name, bytes),
       (message) => this.errors.show(message));
 
-    this.client = new GenerationClient(models, engine, {
-      download: ({ loaded, total }) => this.progress.show(`Downloading the models: ${mb(loaded)} of ${mb(total)}`, loaded / total),
-      ready: (ready) => this.ready(ready),
-      stage: (stage, fraction) => this.progress.show(`${ACTIVITY[this.activity]}: ${stage}`, fraction),
-      result: (result) => void this.showResult(result),
-      edited: (edited) => void this.showEdited(edited),
-      error: (message) => this.fail(message),
-    });
     // The worker queues this behind its model download.
     this.request('generate', recipe);
     window.addEventListener('hashchange', () => this.followLink());
@@ -158,7 +162,8 @@ export class App {
   private request(kind: 'generate' | 'recompose', recipe: Recipe): void {
     this.requested = recipe;
     this.activity = 'generate';
-    const copy = needsCopy(this.panel.settings.view);
+    // The copy baseline has no curls: the one on screen serves the same hairstyle at any.
+    const copy = needsCopy(this.panel.settings.view) && !(this.sameStrands(recipe) && this.shown?.hasCopy === true);
     if (kind === 'generate') {
       this.client.generate(recipe, copy);
     } else {
@@ -166,7 +171,7 @@ export class App {
       // A slider on its way: the hairstyles until it stops are drawn light (Viewer.busy).
       this.viewer.busy();
     }
-    publish({ state: 'generating', sent: { ...this.client.sent } });
+    publish({ state: 'generating', sent: { ...this.client.sent }, guidesShown: null, shownAt: null });
   }
 
   /** Runs an edit (docs/edit.md) on the hairstyle on screen, which stays until the edit's comes. */
@@ -246,20 +251,53 @@ export class App {
     const colour = this.panel.settings.colour;
     // Another answer is on its way (a coalesced slider drag): this one is drawn light.
     if (this.client.busy) this.viewer.busy();
-    this.viewer.set('hair', this.hairMesh(result.strands, hairstyle.offsets));
-    this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
-    this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
+    const hair = this.viewer.get('hair');
+    const before = this.shown;
+    if (this.sameStrands(result.recipe) && hair instanceof HairMesh) {
+      // The hairstyle on screen with other curls: its guides and copy stay, its strands move,
+      // drawn first as while a slider moves (a share of them, at once), then whole.
+      hair.setPoints(result.strands);
+      this.viewer.busy();
+      if (result.copy !== null) this.viewer.set('copy', new HairMesh(result.copy, hairstyle.offsets, colour));
+    } else {
+      this.viewer.set('hair', this.hairMesh(result.strands, hairstyle.offsets));
+      this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
+      this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
+    }
+    const hasCopy = result.copy !== null || (before?.hasCopy === true && this.viewer.get('copy') !== undefined);
     const meshes = performance.now() - start;
     // total: the worker's stages and the meshes, from request to something to draw.
     const timings = { ...result.timings, meshes, total: (result.timings.total ?? 0) + meshes };
     const r = result.recipe;
-    this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy: result.copy !== null, note: '',
+    this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy, note: '',
       guides: { points: result.guides, uv: result.guideUv } };
     this.writtenHash = recipeToHash(r);
     history.replaceState(null, '', this.writtenHash);
     // A recipe made with other models still runs; the user is told it is not the hairstyle it was made as.
     this.showNotice(result.notice);
+    const shown = this.shown;
+    void this.viewer.shown().then((at) => {
+      if (this.shown === shown) publish({ shownAt: at });
+    });
     await this.drawn(timings);
+  }
+
+  /**
+   * A new hairstyle's guides, ahead of its strands: drawn as its hair (and as its guides) until
+   * the strands come, so the head is not left bare, nor showing the hairstyle asked to be replaced,
+   * for the seconds the strands take. Nothing is on screen to save or edit meanwhile.
+   */
+  private async showGuides(guides: Float32Array): Promise<void> {
+    // Other curls of the hairstyle on screen keep it there until they come.
+    if (this.activity !== 'generate' || this.sameStrands(this.requested)) return;
+    const g = guides.length / (3 * N_POINTS);
+    this.viewer.set('hair', this.hairMesh(guides, fromDense(g, N_POINTS, guides).offsets));
+    this.viewer.set('guides', new GuideLines(guides, N_POINTS));
+    this.viewer.set('copy', null);
+    this.shown = null;
+    const hair = this.viewer.get('hair');
+    const at = await this.viewer.shown();
+    if (this.viewer.get('hair') === hair) publish({ guidesShown: at });
   }
 
   /** An edit's hairstyle: its dense strands drawn as hair, its guides as guides; saved whole. */
@@ -359,6 +397,12 @@ export class App {
     const state = this.client.busy ? 'generating' : 'ready';
     if (state === 'ready') this.progress.hide();
     publish({ state, strands, points, recipe: shown.recipe, timings });
+  }
+
+  /** Whether the recipe's strands are those on screen, but for their curls (another curliness or curl seed). */
+  private sameStrands(recipe: Recipe): boolean {
+    const shown = this.shown?.recipe;
+    return shown !== undefined && shown !== null && sameHairstyle(shown, recipe);
   }
 
   /** The dense strands' mesh, faint in the overlay view (HairMesh.setOverlay). */

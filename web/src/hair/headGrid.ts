@@ -62,11 +62,14 @@ export class HeadGrid {
    */
   clear(x: number, y: number, z: number): boolean {
     const c = this.cells ??= cellTable(this.values, this.spec);
-    const i = Math.min(Math.floor(Math.min(Math.max((x - c.x0) * c.scale, 0), c.lastX)), c.lastX - 1);
-    const j = Math.min(Math.floor(Math.min(Math.max((y - c.y0) * c.scale, 0), c.lastY)), c.lastY - 1);
-    const k = Math.min(Math.floor(Math.min(Math.max((z - c.z0) * c.scale, 0), c.lastZ)), c.lastZ - 1);
-    // NaN coordinates give an index of NaN, a read of undefined and false: the exact reads decide.
-    return c.floors[(i * c.lastY + j) * c.lastZ + k] > CLEAR_ABOVE;
+    // Truncation is the floor of these non-negative values; int32 indices keep the read fast.
+    const i = Math.min(Math.min(Math.max((x - c.x0) * c.scale, 0), c.lastX) | 0, c.lastX - 1);
+    const j = Math.min(Math.min(Math.max((y - c.y0) * c.scale, 0), c.lastY) | 0, c.lastY - 1);
+    const k = Math.min(Math.min(Math.max((z - c.z0) * c.scale, 0), c.lastZ) | 0, c.lastZ - 1);
+    // A NaN coordinate (index 0 above) is not clear: the exact reads decide.
+    if (Number.isNaN(x + y + z)) return false;
+    const cell = (i * c.lastY + j) * c.lastZ + k;
+    return (c.clear[cell >> 3] & (1 << (cell & 7))) !== 0;
   }
 
   /** Value of the node nearest to (x, y, z): one read, for culling far points. */
@@ -173,7 +176,8 @@ const CLEAR_ABOVE = 1e-6;
  */
 /** clear()'s table and the numbers it reads, made on its first call. */
 interface CellTable {
-  floors: Float32Array;
+  /** A bit a cell, set where its floor (cellFloors) is above CLEAR_ABOVE: small enough to stay in the cache. */
+  clear: Uint8Array;
   x0: number;
   y0: number;
   z0: number;
@@ -188,26 +192,33 @@ interface CellTable {
 function cellTable(values: Float32Array, spec: HeadGridSpec): CellTable {
   const [x0, y0, z0] = spec.lo;
   const [nx, ny, nz] = spec.shape;
-  return { floors: cellFloors(values, spec.shape), x0, y0, z0, scale: 1 / spec.step, lastX: nx - 1, lastY: ny - 1, lastZ: nz - 1 };
+  const floors = cellFloors(values, spec.shape);
+  const clear = new Uint8Array(Math.ceil(floors.length / 8));
+  for (let cell = 0; cell < floors.length; cell++) if (floors[cell] > CLEAR_ABOVE) clear[cell >> 3] |= 1 << (cell & 7);
+  return { clear, x0, y0, z0, scale: 1 / spec.step, lastX: nx - 1, lastY: ny - 1, lastZ: nz - 1 };
 }
 
 function cellFloors(values: Float32Array, shape: [number, number, number]): Float32Array {
-  const [nx, ny, nz] = shape;
   let from = values;
-  let dims = [nx, ny, nz];
+  let dims: [number, number, number] = [...shape];
   for (let axis = 0; axis < 3; axis++) {
-    const out = dims.map((n, a) => (a === axis ? n - 1 : n));
-    const next = new Float32Array(out[0] * out[1] * out[2]);
-    const inStride = axis === 0 ? dims[1] * dims[2] : axis === 1 ? dims[2] : 1;
     const n = dims[axis];
-    for (let a = 0; a < out[0]; a++) {
-      for (let b = 0; b < out[1]; b++) {
-        for (let c = 0; c < out[2]; c++) {
-          const at = [a, b, c][axis];
-          const base = (a * dims[1] + b) * dims[2] + c - at * inStride;
-          let least = Infinity;
-          for (let m = Math.max(at - 1, 0); m <= Math.min(at + 2, n - 1); m++) least = Math.min(least, from[base + m * inStride]);
-          next[(a * out[1] + b) * out[2] + c] = least;
+    const out: [number, number, number] = [...dims];
+    out[axis] = n - 1;
+    const next = new Float32Array(out[0] * out[1] * out[2]);
+    // Lines along the axis: `inner` of them side by side (the axes after it), `outer` such groups.
+    const inner = axis === 0 ? dims[1] * dims[2] : axis === 1 ? dims[2] : 1;
+    const outer = axis === 0 ? 1 : axis === 1 ? dims[0] : dims[0] * dims[1];
+    for (let o = 0; o < outer; o++) {
+      for (let l = 0; l < inner; l++) {
+        const src = o * n * inner + l;
+        const dst = o * (n - 1) * inner + l;
+        for (let at = 0; at < n - 1; at++) {
+          let least = from[src + at * inner];
+          least = Math.min(least, from[src + (at + 1) * inner]);
+          if (at > 0) least = Math.min(least, from[src + (at - 1) * inner]);
+          if (at + 2 < n) least = Math.min(least, from[src + (at + 2) * inner]);
+          next[dst + at * inner] = least;
         }
       }
     }

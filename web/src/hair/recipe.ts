@@ -67,6 +67,15 @@ export function makeRecipe(fields: Partial<Recipe> = {}, maxStrands: number = MA
 }
 
 /** A recipe from its parsed JSON file: format, version and every field checked; unknown fields refused. */
+/**
+ * Whether two recipes give the same hairstyle but for its curls (curl seed, curliness): the same
+ * guides, roots and low band, so one is the other with its curls redrawn or rescaled.
+ */
+export function sameHairstyle(a: Recipe, b: Recipe): boolean {
+  return a.seed === b.seed && a.strands === b.strands && a.temperature === b.temperature && a.guides === b.guides
+    && a.style === b.style;
+}
+
 export function recipeFromJson(data: unknown, maxStrands: number = MAX_STRANDS): Recipe {
   if (!isObject(data) || data.format !== RECIPE_FORMAT) {
     throw new RecipeError(`Not a Tress recipe (expected a JSON object with "format": "${RECIPE_FORMAT}")`);

@@ -79,7 +79,7 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
    * @param points P * 3 strand points, strand after strand, root first (kept, not copied).
    * @param offsets N + 1: strand i is points offsets[i] .. offsets[i + 1] - 1.
    */
-  constructor(points: Float32Array, offsets: Uint32Array, colour: THREE.ColorRepresentation) {
+  constructor(points: Float32Array, private readonly offsets: Uint32Array, colour: THREE.ColorRepresentation) {
     const { geometry, segmentsBefore } = strandGeometry(points, offsets);
     super(geometry, new THREE.ShaderMaterial({
       lights: true,
@@ -122,6 +122,24 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
     return Math.min(Math.max(Math.ceil(share * this.strandCount), 0), this.strandCount);
   }
 
+  /**
+   * The same strands in new places (another curliness or curl seed: N strands of the same point
+   * counts): positions and tangents replaced, the index and the rest kept, so nothing but the
+   * points is built or uploaded again.
+   */
+  setPoints(points: Float32Array): void {
+    const position = this.geometry.getAttribute('position') as THREE.BufferAttribute;
+    if (points.length !== position.array.length) {
+      throw new Error(`setPoints needs ${position.array.length / 3} points, got ${points.length / 3}`);
+    }
+    const tangent = this.geometry.getAttribute('strandTangent') as THREE.BufferAttribute;
+    writeTangents(points, this.offsets, tangent.array as Int8Array);
+    // The attribute keeps its GL buffer and uploads the new array into it.
+    position.array = points;
+    position.needsUpdate = true;
+    tangent.needsUpdate = true;
+  }
+
   setColour(colour: THREE.ColorRepresentation): void {
     (this.material.uniforms.diffuse.value as THREE.Color).set(colour);
   }
@@ -139,25 +157,12 @@ function strandGeometry(points: Float32Array, offsets: Uint32Array): { geometry:
   // Int8 tangents and a Uint8 position along the strand: 5 bytes a point beside the 12 of xyz,
   // which keeps 100,000 strands of 100 points within a browser's buffer budget.
   const tangent = new Int8Array(count * 4);
+  writeTangents(points, offsets, tangent);
   const along = new Uint8Array(count);
   for (let s = 0; s < n; s++) {
     const first = offsets[s];
     const last = offsets[s + 1] - 1;
-    const variation = Math.round(127 * strandVariation(s));
-    for (let i = first; i <= last; i++) {
-      // Central differences inside the strand, one-sided at its ends.
-      const a = 3 * Math.max(i - 1, first);
-      const b = 3 * Math.min(i + 1, last);
-      const dx = points[b] - points[a];
-      const dy = points[b + 1] - points[a + 1];
-      const dz = points[b + 2] - points[a + 2];
-      const scale = 127 / (Math.hypot(dx, dy, dz) || 1);
-      tangent[4 * i] = Math.round(dx * scale);
-      tangent[4 * i + 1] = Math.round(dy * scale);
-      tangent[4 * i + 2] = Math.round(dz * scale);
-      tangent[4 * i + 3] = variation;
-      along[i] = Math.round((255 * (i - first)) / Math.max(last - first, 1));
-    }
+    for (let i = first; i <= last; i++) along[i] = Math.round((255 * (i - first)) / Math.max(last - first, 1));
   }
   const index = new Uint32Array((count - n) * 2);
   const segmentsBefore = new Uint32Array(n + 1);
@@ -177,6 +182,30 @@ function strandGeometry(points: Float32Array, offsets: Uint32Array): { geometry:
   geometry.setAttribute('along', new THREE.BufferAttribute(along, 1, true));
   geometry.setIndex(new THREE.BufferAttribute(index, 1));
   return { geometry, segmentsBefore };
+}
+
+/**
+ * Each point's unit tangent, Int8 (central differences inside the strand, one-sided at its
+ * ends), and in w its strand's colour variation.
+ */
+function writeTangents(points: Float32Array, offsets: Uint32Array, tangent: Int8Array): void {
+  for (let s = 0; s < offsets.length - 1; s++) {
+    const first = offsets[s];
+    const last = offsets[s + 1] - 1;
+    const variation = Math.round(127 * strandVariation(s));
+    for (let i = first; i <= last; i++) {
+      const a = 3 * Math.max(i - 1, first);
+      const b = 3 * Math.min(i + 1, last);
+      const dx = points[b] - points[a];
+      const dy = points[b + 1] - points[a + 1];
+      const dz = points[b + 2] - points[a + 2];
+      const scale = 127 / (Math.hypot(dx, dy, dz) || 1);
+      tangent[4 * i] = Math.round(dx * scale);
+      tangent[4 * i + 1] = Math.round(dy * scale);
+      tangent[4 * i + 2] = Math.round(dz * scale);
+      tangent[4 * i + 3] = variation;
+    }
+  }
 }
 
 /** A fixed pseudo-random value in [-1, 1] per strand index, so a hairstyle always looks the same. */

@@ -119,6 +119,8 @@ export class Viewer {
   /** Quick frames in a row since the last slow one. */
   private quickFrames = QUICK_FRAMES_TO_DAMP;
   private waiting: (() => void)[] = [];
+  /** shown()'s promises: resolved once the next frame's commands are done on the GPU. */
+  private showing: ((at: number) => void)[] = [];
   private readonly clock: FrameClock;
   /** GPU milliseconds a line segment costs, from the frames timed so far (0: none yet). */
   private msPerSegment = 0;
@@ -300,6 +302,17 @@ export class Viewer {
   }
 
   /**
+   * Resolves with performance.now() once a frame showing what is set now (whole, or a share of
+   * the strands while the view moves or fills in) is done on the GPU: when it is on screen.
+   */
+  shown(): Promise<number> {
+    return new Promise((resolve) => {
+      this.showing.push(resolve);
+      this.requestRender();
+    });
+  }
+
+  /**
    * Mean milliseconds per frame over `frames` frames of what is set now, drawn back to back, each
    * finished before the next (a one-pixel read back waits for the GPU). One frame first, not
    * counted, so uploads and shader compiles are not frame time.
@@ -384,10 +397,15 @@ export class Viewer {
     this.fresh = false;
     this.draw(from, to, moving);
     this.filled = to;
+    const showing = this.showing;
+    this.showing = [];
     const timed = this.clock.time((ms) => {
       if (ms !== null) this.timed(ms, wait, fresh, (to - from) * segments);
+      for (const resolve of showing) resolve(performance.now());
       this.resume();
     });
+    // Untimed (no fence, or one still pending): the frame is taken as shown once issued.
+    if (!timed) for (const resolve of showing) resolve(performance.now());
     // A frame the clock could not time still counts for damping by how long it waited.
     if (!timed && wait > DAMPING_MAX_FRAME_MS) this.damp(wait);
     const { lightFrames, fillFrames } = this.frameState;

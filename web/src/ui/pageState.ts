@@ -21,6 +21,13 @@ export interface PageStatus {
   camera: CameraState | null;
   /** performance.now() (ms since navigation) when the head mesh was first drawn; null before. */
   headDrawn: number | null;
+  /**
+   * performance.now() when the guides of the hairstyle being generated were on screen, ahead of
+   * its strands (null: not yet, since the last request).
+   */
+  guidesShown: number | null;
+  /** performance.now() when the answer to the last request was first on screen (a frame done on the GPU); null before. */
+  shownAt: number | null;
   /** What the last frame drew (null before the first). */
   frame: FrameState | null;
   /** Requests sent to the generation worker so far, by kind. */
@@ -40,7 +47,7 @@ declare global {
 }
 
 const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {}, camera: null,
-  headDrawn: null, frame: null, sent: { generate: 0, recompose: 0, edit: 0 } };
+  headDrawn: null, guidesShown: null, shownAt: null, frame: null, sent: { generate: 0, recompose: 0, edit: 0 } };
 window.__tress = status;
 
 export function publish(update: Partial<PageStatus>): void {

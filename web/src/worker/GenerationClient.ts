@@ -11,6 +11,8 @@ export interface GenerationEvents {
   download(progress: DownloadProgress): void;
   ready(ready: Ready): void;
   stage(stage: string, fraction: number): void;
+  /** The newest request's guides (G * N_POINTS * 3), ahead of its hairstyle. */
+  guides(guides: Float32Array): void;
   result(result: Result): void;
   /** An edit's hairstyle. */
   edited(edited: Edited): void;
@@ -115,6 +117,9 @@ export class GenerationClient {
         break;
       case 'stage':
         if (reply.id === this.latest) this.events.stage(reply.stage, reply.fraction);
+        break;
+      case 'guides':
+        if (reply.id === this.latest) this.events.guides(reply.guides);
         break;
       case 'result':
         if (reply.id !== this.latest) break;

@@ -92,6 +92,13 @@ export interface StageProgress {
   fraction: number;
 }
 
+/** The guides of request `id`'s hairstyle, ahead of its strands (G * N_POINTS * 3, as Result.guides). */
+export interface GuidesPreview {
+  type: 'guides';
+  id: number;
+  guides: Float32Array;
+}
+
 /** A hairstyle; its arrays arrive as transferred buffers. */
 export interface Result {
   type: 'result';
@@ -135,7 +142,7 @@ export interface Failure {
   message: string;
 }
 
-export type WorkerReply = DownloadProgress | Ready | StageProgress | Result | Edited | Failure;
+export type WorkerReply = DownloadProgress | Ready | StageProgress | GuidesPreview | Result | Edited | Failure;
 
 // ---------------------------------------------------------------------- worker <-> strand lanes
 /** What the generation worker says to a strand lane (strandWorker.ts). */

@@ -46,6 +46,13 @@ export class OrtRunner implements GraphRunner {
     return this.enqueue(() => this.runNow(graph, feeds));
   }
 
+  /** Makes the graph's session now (in the queue), so its first run does not wait for it. */
+  prepare(graph: string): Promise<void> {
+    return this.enqueue(async () => {
+      await this.session(graph);
+    });
+  }
+
   /** Releases every session once the queued runs are done; a later run makes its session anew. */
   release(): Promise<void> {
     return this.enqueue(async () => {

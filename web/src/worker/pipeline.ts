@@ -221,6 +221,8 @@ export interface GenerateOptions {
   chunk?: number;
   /** Called after each stage with its name (a key of `timings`) and the share of it done. */
   onProgress?: (stage: string, fraction: number) => void;
+  /** Called with the guides (G * 3 roots, G * LOW_POINTS * 3 curves) once they exist, before the strands. */
+  onGuides?: (guideRoot: Float32Array, guideLow: Float32Array) => void;
 }
 
 /**
@@ -330,6 +332,7 @@ export async function generateFrom(
   const guideLowTensor = output(guides, 'guide_curves', 'guide_low');
   const guideLow = sized(guideLowTensor, 'guide_curves', 'guide_low', G * LOW_POINTS * 3);
   lap('guide_curves');
+  options.onGuides?.(guideRoot, guideLow);
 
   const { curl, guideCodes } = await curls(runner, manifest, checked, zTensor, styleCurl);
   lap('curl_field');

@@ -19,11 +19,15 @@ async function start(graphs: Extract<StrandLaneRequest, { type: 'init' }>['graph
   ort.env.wasm.numThreads = 1;
   const specs = Object.fromEntries(Object.entries(graphs).map(([name, g]) => [name, { file: g.file }]));
   const bytes = new Map(Object.values(graphs).map((g) => [g.file, g.bytes]));
-  return new OrtRunner(ort, specs, async (file) => {
+  const lane = new OrtRunner(ort, specs, async (file) => {
     const found = bytes.get(file);
     if (found === undefined) throw new Error(`${file} is not a strand lane graph`);
     return found;
   }, ['wasm']);
+  // The sessions now, while the generation worker makes the guides, not on the first chunk; a
+  // failure here is the first run's to report.
+  for (const name of Object.keys(graphs)) lane.prepare(name).catch(() => {});
+  return lane;
 }
 
 async function serve(id: number, graph: string, feeds: Extract<StrandLaneRequest, { type: 'run' }>['feeds']): Promise<void> {

@@ -2,18 +2,18 @@
 // imports it), downloads the model package, and runs the recipes and edits the page sends, one
 // at a time, answering only the newest (messages.ts).
 import { compose, N_POINTS } from '../hair/compose';
-import type { Recipe } from '../hair/recipe';
+import { sameHairstyle } from '../hair/recipe';
 import { HeadGrid } from '../hair/headGrid';
 import { StylePrior } from '../hair/styles';
 import { UVTable } from '../hair/uvtable';
 import { fromDense } from '../io/hairstyle';
 import { densify, type Edited as EditedHair, guideCurves, recurl, vary } from './edit';
 import type { Backend, BackendChoice, Edited, EditRequest, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
-import { loadOrt, OrtRunner } from './ortRunner';
+import { loadOrt, type Ort, OrtRunner } from './ortRunner';
 import { declaredSize, download, fetchOk, verify } from './packageFiles';
 import { LANE_GRAPHS, StrandLanes } from './StrandLanes';
 import {
-  generate, modelNotice, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type Generation, type GraphRunner, type Manifest,
+  generate, modelNotice, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type GenerateOptions, type Generation, type GraphRunner, type Manifest,
 } from './pipeline';
 
 const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
@@ -69,55 +69,78 @@ function describe(error: unknown): string {
 // ---------------------------------------------------------------------- init
 async function init(request: InitRequest): Promise<void> {
   if (pkg !== null) throw new Error('The generation worker is already initialised');
-  const manifest = parseManifest(await (await fetchOk(new URL('manifest.json', request.models))).json());
-  const files = [manifest.uv_map.file, manifest.head_grid.file, ...GENERATION_GRAPHS.map((graph) => manifest.graphs[graph].file)];
-  if (manifest.styles !== undefined) files.push(manifest.styles.file);
-  const total = files.reduce((sum, file) => sum + declaredSize(manifest, file), 0);
-  let loaded = 0;
-  reply({ type: 'download', loaded, total });
-  const downloads = await Promise.all(files.map((file) => download(new URL(file, request.models), (bytes) => {
-    loaded += bytes;
-    reply({ type: 'download', loaded, total });
-  })));
-  await Promise.all(files.map((file, i) => verify(manifest, file, downloads[i])));
-  const bytes = new Map(files.map((file, i) => [file, downloads[i]]));
-  const uv = new UVTable(downloads[0], manifest.uv_map.size);
-  const head = new HeadGrid(downloads[1], manifest.head_grid);
-  const { latent, curl_latent: curlLatent } = manifest.model;
-  const styles = manifest.styles === undefined ? null
-    : new StylePrior(bytes.get(manifest.styles.file)!, manifest.styles, latent, curlLatent);
-
   // Threads need SharedArrayBuffer, which only a cross-origin isolated page has.
   // One core is left to the page and the browser's GPU process: on the 2-core test machine one
   // WASM thread generated 10,000 strands in 3.1-3.5 s and two threads in 5.3-5.7 s (headless
   // chromium, first run; web/README.md).
   const threads = !self.crossOriginIsolated ? 1
     : request.engine.threads ?? Math.max(1, Math.min((navigator.hardwareConcurrency || 1) - 1, MAX_THREADS));
+  // onnxruntime-web's WASM (15 MB) is fetched and compiled while the models download: the two
+  // took about as long each, one after the other.
+  const builds = new Map<Backend, Promise<Ort>>();
+  const ortFor = (chosen: Backend): Promise<Ort> => {
+    let build = builds.get(chosen);
+    if (build === undefined) {
+      build = loadOrt(chosen).then((ort) => {
+        ort.env.wasm.numThreads = threads;
+        return ort;
+      });
+      builds.set(chosen, build);
+    }
+    return build;
+  };
+  const picked = pickBackend(request.engine.backend);
+  void picked.then(({ backend }) => ortFor(backend)).catch(() => {}); // its failure is met where it is awaited
+  const manifest = parseManifest(await (await fetchOk(new URL('manifest.json', request.models))).json());
+  const files = [manifest.uv_map.file, manifest.head_grid.file, ...GENERATION_GRAPHS.map((graph) => manifest.graphs[graph].file)];
+  if (manifest.styles !== undefined) files.push(manifest.styles.file);
+  const total = files.reduce((sum, file) => sum + declaredSize(manifest, file), 0);
+  let loaded = 0;
+  reply({ type: 'download', loaded, total });
+  // Each file is used as soon as it is in (checked), not once all are: the strand lanes start on
+  // their two small graphs while guide_field is still coming.
+  const bytes = new Map<string, Promise<Uint8Array>>(files.map((file) => [file, download(new URL(file, request.models), (chunk) => {
+    loaded += chunk;
+    reply({ type: 'download', loaded, total });
+  }).then(async (got) => {
+    await verify(manifest, file, got);
+    return got;
+  })]));
+  for (const pending of bytes.values()) pending.catch(() => {}); // reported where awaited
   // The other graphs (the guide encoder, for the edits) come on their first run, so start-up
   // downloads what generation needs alone.
-  const load = async (file: string): Promise<Uint8Array> => {
-    const known = bytes.get(file);
-    if (known !== undefined) return known;
-    if (!Object.values(manifest.graphs).some((graph) => graph.file === file)) throw new Error(`${file} is not a graph of the model package`);
-    const size = declaredSize(manifest, file);
-    let got = 0;
-    const fetched = await download(new URL(file, request.models), (chunk) => {
-      got += chunk;
-      reply({ type: 'download', loaded: got, total: size });
-    });
-    await verify(manifest, file, fetched);
-    bytes.set(file, fetched);
-    return fetched;
+  const load = (file: string): Promise<Uint8Array> => {
+    let known = bytes.get(file);
+    if (known === undefined) {
+      if (!Object.values(manifest.graphs).some((graph) => graph.file === file)) throw new Error(`${file} is not a graph of the model package`);
+      const size = declaredSize(manifest, file);
+      let got = 0;
+      known = download(new URL(file, request.models), (chunk) => {
+        got += chunk;
+        reply({ type: 'download', loaded: got, total: size });
+      }).then(async (fetched) => {
+        await verify(manifest, file, fetched);
+        return fetched;
+      });
+      // A failed download is tried again on the next run that needs it.
+      known.catch(() => bytes.delete(file));
+      bytes.set(file, known);
+    }
+    return known;
   };
-  const runnerFor = async (chosen: Backend): Promise<OrtRunner> => {
-    const ort = await loadOrt(chosen);
-    ort.env.wasm.numThreads = threads;
-    return new OrtRunner(ort, manifest.graphs, load, [chosen]);
-  };
-  let { backend, adapter, fallback } = await pickBackend(request.engine.backend);
+  let { backend, adapter, fallback } = await picked;
+  const [uvBytes, headBytes] = await Promise.all([load(manifest.uv_map.file), load(manifest.head_grid.file)]);
+  const uv = new UVTable(uvBytes, manifest.uv_map.size);
+  const head = new HeadGrid(headBytes, manifest.head_grid);
+  const { latent, curl_latent: curlLatent } = manifest.model;
+  const styles = manifest.styles === undefined ? null
+    : new StylePrior(await load(manifest.styles.file), manifest.styles, latent, curlLatent);
+
+  const runnerFor = async (chosen: Backend): Promise<OrtRunner> => new OrtRunner(await ortFor(chosen), manifest.graphs, load, [chosen]);
   let runner = await runnerFor(backend);
   try {
-    await warmUp(runner, manifest);
+    // WebGPU runs a graph before it is trusted; WASM only makes the first session.
+    await (backend === 'webgpu' ? warmUp(runner, manifest) : runner.prepare('guide_field'));
   } catch (error) {
     // An adapter that cannot run the graphs (a driver or browser short of a kernel they need): WASM can.
     if (backend !== 'webgpu') throw error;
@@ -126,9 +149,12 @@ async function init(request: InitRequest): Promise<void> {
     backend = 'wasm';
     adapter = '';
     runner = await runnerFor(backend);
-    await warmUp(runner, manifest);
+    await runner.prepare('guide_field');
   }
-  const strandRunner: GraphRunner = backend === 'wasm' ? withLanes(runner, manifest, bytes) : runner;
+  // The lanes start once guide_field's session is made: on two cores, starting them beside it
+  // made it longer, and it comes first. They start, and make their sessions, while the guides are
+  // generated.
+  const strandRunner: GraphRunner = backend !== 'wasm' ? runner : await startLanes(manifest, load, runner);
   pkg = { manifest, uv, head, styles, runner: strandRunner };
   reply({ type: 'ready', backend, adapter, threads, lanes: strandRunner.lanes ?? 1, modelId: manifest.model_id,
     styles: styles === null ? [] : [...styles.names],
@@ -138,18 +164,18 @@ async function init(request: InitRequest): Promise<void> {
 /**
  * On WASM, densify and curl_curves run in strand lanes, one a core (up to MAX_THREADS): on the
  * 2-core machine this took 10,000 strands from 2.1 s to 1.1 s and 100,000 from 20.6 s to 9.4 s
- * (headless chromium, web/README.md).
+ * (headless chromium, web/README.md). Each lane makes its sessions as it starts, not on its first
+ * chunk. `main` runs the other graphs; it alone where there is one core.
  */
-function withLanes(runner: OrtRunner, manifest: Manifest, bytes: Map<string, Uint8Array>): GraphRunner {
-  const lanes = Math.min(navigator.hardwareConcurrency || 1, MAX_THREADS);
-  if (lanes < 2) return runner;
-  const graph = (name: (typeof LANE_GRAPHS)[number]) => {
+async function startLanes(manifest: Manifest, load: (file: string) => Promise<Uint8Array>, main: GraphRunner): Promise<GraphRunner> {
+  const count = Math.min(navigator.hardwareConcurrency || 1, MAX_THREADS);
+  if (count < 2) return main;
+  const graph = async (name: (typeof LANE_GRAPHS)[number]) => {
     const file = manifest.graphs[name].file;
-    const found = bytes.get(file);
-    if (found === undefined) throw new Error(`${file} was not downloaded`);
-    return { file, bytes: found };
+    return { file, bytes: await load(file) };
   };
-  return new StrandLanes(runner, lanes, { densify: graph('densify'), curl_curves: graph('curl_curves') });
+  const [densifyGraph, curlGraph] = await Promise.all([graph('densify'), graph('curl_curves')]);
+  return new StrandLanes(main, count, { densify: densifyGraph, curl_curves: curlGraph });
 }
 
 /** What the worker needs of a WebGPU adapter; WebGPU's types are not in TypeScript's DOM library. */
@@ -213,7 +239,7 @@ async function serve(request: Exclude<WorkerRequest, InitRequest>): Promise<void
  */
 async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest | EditRequest>): Promise<Generation> {
   const { recipe } = request;
-  if (current !== null && sameHair(current, recipe)) {
+  if (current !== null && sameHairstyle(current.recipe, recipe)) {
     if (current.recipe.curl_seed === recipe.curl_seed) {
       return { ...recompose(current, recipe.curliness, p.head), notice: modelNotice(recipe, p.manifest) };
     }
@@ -222,12 +248,19 @@ async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest |
   return generate(p.runner, p.manifest, p.uv, p.head, p.styles, recipe, progress(request.id));
 }
 
-/** Stage progress for request `id`, which stops the work once a newer request has arrived. */
-function progress(id: number): { onProgress: (stage: string, fraction: number) => void } {
+/**
+ * Stage progress for request `id`, which stops the work once a newer request has arrived, and
+ * its guides for the page to show while the strands are made.
+ */
+function progress(id: number): Required<Pick<GenerateOptions, 'onProgress' | 'onGuides'>> {
   return {
     onProgress: (stage, fraction) => {
       if (id !== newest) throw new Superseded();
       reply({ type: 'stage', id, stage, fraction });
+    },
+    onGuides: (guideRoot, guideLow) => {
+      const guides = compose(guideRoot, guideLow, null, 0);
+      reply({ type: 'guides', id, guides }, [guides.buffer]);
     },
   };
 }
@@ -242,13 +275,6 @@ async function edit(p: Package, request: EditRequest): Promise<EditedHair> {
   const n = gen.recipe.strands;
   return { hairstyle: fromDense(n, N_POINTS, gen.strands, { rootUv: gen.denseUv }), dense: n,
     guides: compose(gen.guideRoot, gen.guideLow, null, 0), parts: null, timings: gen.timings };
-}
-
-/** Whether the recipe is `gen`'s hairstyle, its curls (curl seed, curliness) aside. */
-function sameHair(gen: Generation, recipe: Recipe): boolean {
-  const a = gen.recipe;
-  return a.seed === recipe.seed && a.strands === recipe.strands && a.temperature === recipe.temperature
-    && a.guides === recipe.guides && a.style === recipe.style;
 }
 
 function sendEdited(request: EditRequest, made: EditedHair): void {
