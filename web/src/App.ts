@@ -3,6 +3,7 @@
 // the stats, the share link and the page state always describe what is on screen.
 import type { Alignment } from './hair/align';
 import { N_POINTS } from './hair/compose';
+import { evenOffsets } from './hair/keepOut';
 import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, sameHairstyle, type Recipe } from './hair/recipe';
 import { FormatError } from './io/errors';
 import { GUIDE_FORMATS, READ_FORMATS, WRITE_FORMATS } from './io/formats';
@@ -86,6 +87,8 @@ export class App {
   private engineNotice = '';
   /** The head mesh on screen (or its failure reported): a hairstyle is drawn with it. */
   private readonly head: Promise<void>;
+  /** The mesh the chunks of the hairstyle being generated fill in (showStrands), until it comes whole. */
+  private filling: HairMesh | null = null;
   /** Whether the worker has the models: until then it is generating the page's first hairstyle. */
   private modelsReady = false;
   private shown: Shown | null = null;
@@ -107,6 +110,7 @@ export class App {
       ready: (ready) => this.ready(ready),
       stage: (stage, fraction) => this.progress.show(`${ACTIVITY[this.activity]}: ${stage}`, fraction),
       guides: (guides) => void this.showGuides(guides),
+      strands: (start, strands) => this.showStrands(start, strands),
       result: (result) => void this.showResult(result),
       edited: (edited) => void this.showEdited(edited),
       error: (message) => this.fail(message),
@@ -171,7 +175,7 @@ export class App {
       // A slider on its way: the hairstyles until it stops are drawn light (Viewer.busy).
       this.viewer.busy();
     }
-    publish({ state: 'generating', sent: { ...this.client.sent }, guidesShown: null, shownAt: null });
+    publish({ state: 'generating', sent: { ...this.client.sent }, guidesShown: null, strandsShown: 0, shownAt: null });
   }
 
   /** Runs an edit (docs/edit.md) on the hairstyle on screen, which stays until the edit's comes. */
@@ -253,7 +257,14 @@ export class App {
     if (this.client.busy) this.viewer.busy();
     const hair = this.viewer.get('hair');
     const before = this.shown;
-    if (this.sameStrands(result.recipe) && hair instanceof HairMesh) {
+    const filled = hair === this.filling && hair instanceof HairMesh && hair.strandCount === n;
+    this.filling = null;
+    if (filled) {
+      // The mesh the chunks filled in: its strands as they are, whole.
+      hair.setPoints(result.strands);
+      this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
+      this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
+    } else if (this.sameStrands(result.recipe) && hair instanceof HairMesh) {
       // The hairstyle on screen with other curls: its guides and copy stay, its strands move,
       // drawn first as while a slider moves (a share of them, at once), then whole.
       hair.setPoints(result.strands);
@@ -298,6 +309,27 @@ export class App {
     const hair = this.viewer.get('hair');
     const at = await this.viewer.shown();
     if (this.viewer.get('hair') === hair) publish({ guidesShown: at });
+  }
+
+  /**
+   * Strands of the hairstyle being made, final, ahead of the rest: put in place in the mesh on
+   * screen (the hairstyle's own, for other curls; else one made for it at the first chunk, its
+   * strands not yet made at the origin, out of view), so the hair fills in chunk by chunk.
+   */
+  private showStrands(start: number, strands: Float32Array): void {
+    if (this.activity !== 'generate') return;
+    const n = this.requested.strands;
+    let hair = this.viewer.get('hair');
+    if (!this.sameStrands(this.requested) && hair !== this.filling) {
+      this.filling = this.hairMesh(new Float32Array(n * N_POINTS * 3), evenOffsets(n, N_POINTS));
+      this.viewer.set('hair', this.filling);
+      this.shown = null;
+      hair = this.filling;
+    }
+    if (!(hair instanceof HairMesh) || hair.strandCount !== n) return;
+    hair.setStrands(start, strands);
+    this.viewer.requestRender();
+    publish({ strandsShown: window.__tress.strandsShown + strands.length / (3 * N_POINTS) });
   }
 
   /** An edit's hairstyle: its dense strands drawn as hair, its guides as guides; saved whole. */

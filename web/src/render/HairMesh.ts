@@ -134,9 +134,33 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
     }
     const tangent = this.geometry.getAttribute('strandTangent') as THREE.BufferAttribute;
     writeTangents(points, this.offsets, tangent.array as Int8Array);
-    // The attribute keeps its GL buffer and uploads the new array into it.
+    // The attribute keeps its GL buffer and uploads the new array into it, whole (setStrands'
+    // parts still to go are in it).
     position.array = points;
+    for (const attribute of [position, tangent]) {
+      attribute.clearUpdateRanges();
+      attribute.needsUpdate = true;
+    }
+  }
+
+  /**
+   * Strands `first`.. in new places (`points`, N_POINTS-long strands' worth of them, as many as
+   * it holds): written into the mesh's points, and only their part uploaded.
+   */
+  setStrands(first: number, points: Float32Array): void {
+    const position = this.geometry.getAttribute('position') as THREE.BufferAttribute;
+    const from = 3 * this.offsets[first];
+    if (from + points.length > position.array.length) {
+      throw new Error(`setStrands: ${points.length / 3} points from strand ${first} run past the mesh's ${position.array.length / 3}`);
+    }
+    (position.array as Float32Array).set(points, from);
+    let last = first;
+    while (last < this.strandCount && 3 * this.offsets[last + 1] <= from + points.length) last++;
+    const tangent = this.geometry.getAttribute('strandTangent') as THREE.BufferAttribute;
+    writeTangents(position.array as Float32Array, this.offsets, tangent.array as Int8Array, first, last);
+    position.addUpdateRange(from, points.length);
     position.needsUpdate = true;
+    tangent.addUpdateRange(4 * this.offsets[first], 4 * (this.offsets[last] - this.offsets[first]));
     tangent.needsUpdate = true;
   }
 
@@ -186,10 +210,10 @@ function strandGeometry(points: Float32Array, offsets: Uint32Array): { geometry:
 
 /**
  * Each point's unit tangent, Int8 (central differences inside the strand, one-sided at its
- * ends), and in w its strand's colour variation.
+ * ends), and in w its strand's colour variation; of strands from..to.
  */
-function writeTangents(points: Float32Array, offsets: Uint32Array, tangent: Int8Array): void {
-  for (let s = 0; s < offsets.length - 1; s++) {
+function writeTangents(points: Float32Array, offsets: Uint32Array, tangent: Int8Array, from = 0, to = offsets.length - 1): void {
+  for (let s = from; s < to; s++) {
     const first = offsets[s];
     const last = offsets[s + 1] - 1;
     const variation = Math.round(127 * strandVariation(s));

@@ -26,6 +26,8 @@ export interface PageStatus {
    * its strands (null: not yet, since the last request).
    */
   guidesShown: number | null;
+  /** Strands of the hairstyle being generated put on screen ahead of it, chunk by chunk (0 since the last request). */
+  strandsShown: number;
   /** performance.now() when the answer to the last request was first on screen (a frame done on the GPU); null before. */
   shownAt: number | null;
   /** What the last frame drew (null before the first). */
@@ -47,7 +49,7 @@ declare global {
 }
 
 const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {}, camera: null,
-  headDrawn: null, guidesShown: null, shownAt: null, frame: null, sent: { generate: 0, recompose: 0, edit: 0 } };
+  headDrawn: null, guidesShown: null, strandsShown: 0, shownAt: null, frame: null, sent: { generate: 0, recompose: 0, edit: 0 } };
 window.__tress = status;
 
 export function publish(update: Partial<PageStatus>): void {

@@ -13,6 +13,8 @@ export interface GenerationEvents {
   stage(stage: string, fraction: number): void;
   /** The newest request's guides (G * N_POINTS * 3), ahead of its hairstyle. */
   guides(guides: Float32Array): void;
+  /** The newest request's strands from `start` on, ahead of its hairstyle. */
+  strands(start: number, strands: Float32Array): void;
   result(result: Result): void;
   /** An edit's hairstyle. */
   edited(edited: Edited): void;
@@ -120,6 +122,9 @@ export class GenerationClient {
         break;
       case 'guides':
         if (reply.id === this.latest) this.events.guides(reply.guides);
+        break;
+      case 'strands':
+        if (reply.id === this.latest) this.events.strands(reply.start, reply.strands);
         break;
       case 'result':
         if (reply.id !== this.latest) break;

@@ -99,6 +99,14 @@ export interface GuidesPreview {
   guides: Float32Array;
 }
 
+/** Request `id`'s strands from `start` on (N_POINTS * 3 values each), final, ahead of the whole hairstyle. */
+export interface StrandsPreview {
+  type: 'strands';
+  id: number;
+  start: number;
+  strands: Float32Array;
+}
+
 /** A hairstyle; its arrays arrive as transferred buffers. */
 export interface Result {
   type: 'result';
@@ -142,7 +150,7 @@ export interface Failure {
   message: string;
 }
 
-export type WorkerReply = DownloadProgress | Ready | StageProgress | GuidesPreview | Result | Edited | Failure;
+export type WorkerReply = DownloadProgress | Ready | StageProgress | GuidesPreview | StrandsPreview | Result | Edited | Failure;
 
 // ---------------------------------------------------------------------- worker <-> strand lanes
 /** What the generation worker says to a strand lane (strandWorker.ts). */

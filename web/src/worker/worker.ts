@@ -250,9 +250,9 @@ async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest |
 
 /**
  * Stage progress for request `id`, which stops the work once a newer request has arrived, and
- * its guides for the page to show while the strands are made.
+ * its guides and strands, chunk by chunk, for the page to show while the rest are made.
  */
-function progress(id: number): Required<Pick<GenerateOptions, 'onProgress' | 'onGuides'>> {
+function progress(id: number): Required<Pick<GenerateOptions, 'onProgress' | 'onGuides' | 'onStrands'>> {
   return {
     onProgress: (stage, fraction) => {
       if (id !== newest) throw new Superseded();
@@ -261,6 +261,11 @@ function progress(id: number): Required<Pick<GenerateOptions, 'onProgress' | 'on
     onGuides: (guideRoot, guideLow) => {
       const guides = compose(guideRoot, guideLow, null, 0);
       reply({ type: 'guides', id, guides }, [guides.buffer]);
+    },
+    onStrands: (start, chunk) => {
+      // A copy: the whole hairstyle goes at the end, transferred.
+      const strands = chunk.slice();
+      reply({ type: 'strands', id, start, strands }, [strands.buffer]);
     },
   };
 }
