@@ -168,13 +168,10 @@ export class App {
     this.activity = 'generate';
     // The copy baseline has no curls: the one on screen serves the same hairstyle at any.
     const copy = needsCopy(this.panel.settings.view) && !(this.sameStrands(recipe) && this.shown?.hasCopy === true);
-    if (kind === 'generate') {
-      this.client.generate(recipe, copy);
-    } else {
-      this.client.recompose(recipe, copy);
-      // A slider on its way: the hairstyles until it stops are drawn light (Viewer.busy).
-      this.viewer.busy();
-    }
+    // A slider's answers are drawn light as they come (showResult); nothing changes on screen yet,
+    // and a frame asked for now would only hold the answer's back while the GPU drew it.
+    if (kind === 'generate') this.client.generate(recipe, copy);
+    else this.client.recompose(recipe, copy);
     publish({ state: 'generating', sent: { ...this.client.sent }, guidesShown: null, strandsShown: 0, shownAt: null });
   }
 
@@ -420,6 +417,8 @@ export class App {
     const shown = this.shown;
     await this.head;
     await this.viewer.drawn();
+    // A slider's answer is drawn light first: 'ready' waits for the whole picture.
+    await this.viewer.whole();
     if (shown !== this.shown || shown === null) return; // replaced while drawing
     const strands = strandCount(shown.hairstyle);
     const points = pointCount(shown.hairstyle);

@@ -119,6 +119,8 @@ export class Viewer {
   /** Quick frames in a row since the last slow one. */
   private quickFrames = QUICK_FRAMES_TO_DAMP;
   private waiting: (() => void)[] = [];
+  /** whole()'s promises: resolved by the next frame that completes the picture. */
+  private completing: (() => void)[] = [];
   /** shown()'s promises: resolved once the next frame's commands are done on the GPU. */
   private showing: ((at: number) => void)[] = [];
   private readonly clock: FrameClock;
@@ -302,6 +304,15 @@ export class Viewer {
   }
 
   /**
+   * Resolves once the picture on the canvas is whole (every strand of what is set drawn): at once
+   * if it is, else with the frame that completes it (after the view rests, if it moves).
+   */
+  whole(): Promise<void> {
+    if (!this.fresh && this.filled >= 1 && this.frame === 0 && !this.deferred) return Promise.resolve();
+    return new Promise((resolve) => this.completing.push(resolve));
+  }
+
+  /**
    * Resolves with performance.now() once a frame showing what is set now (whole, or a share of
    * the strands while the view moves or fills in) is done on the GPU: when it is on screen.
    */
@@ -414,6 +425,11 @@ export class Viewer {
     if (to < 1 && moving) this.restAfter(start);
     else if (to < 1) this.schedule();
     if (to >= 1 || moving) this.release();
+    if (to >= 1) {
+      const completing = this.completing;
+      this.completing = [];
+      for (const resolve of completing) resolve();
+    }
     this.onFrame?.(this.frameState);
   }
 
