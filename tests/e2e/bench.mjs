@@ -119,7 +119,7 @@ try {
       progress(`${strands.toLocaleString('en-US')} strands, run ${run + 1}/${runs}: total ${seconds(status.timings.total)}, `
         + `on screen ${seconds(seeds[run].shownMs)}, whole ${seconds(seeds[run].readyMs)}`);
     }
-    /** @type {{ shownMs: number, readyMs: number, workerMs: number }[]} */
+    /** @type {{ shownMs: number, readyMs: number, workerMs: number, meshMs: number }[]} */
     const moves = [];
     for (let move = 0; move < MOVES; move++) {
       const value = [1.37, 0.62, 1.18, 0.85, 1.5][move % 5];
@@ -134,9 +134,9 @@ try {
         return at;
       }, value);
       const status = await waitForHairstyle(page, { strands, recipe: { seed, curliness: value } });
-      moves.push({ ...await onScreen(page, asked), workerMs: status.timings.compose + status.timings.keep_out });
+      moves.push({ ...await onScreen(page, asked), workerMs: status.timings.compose + status.timings.keep_out, meshMs: status.timings.meshes });
       progress(`${strands.toLocaleString('en-US')} strands, curliness ${value}: on screen ${seconds(moves[move].shownMs)}, `
-        + `whole ${seconds(moves[move].readyMs)} (compose + keep-out ${seconds(moves[move].workerMs)})`);
+        + `whole ${seconds(moves[move].readyMs)} (compose + keep-out ${seconds(moves[move].workerMs)}, the mesh ${seconds(moves[move].meshMs)})`);
     }
     /** @type {{ shownMs: number, readyMs: number, workerMs: number }[]} */
     const rerolls = [];
@@ -397,7 +397,8 @@ function interactionTable(r) {
     rows.push(
       [`new seed, ${count} strands: on screen / whole`, `${seconds(i.seeds.shownMs)} / ${seconds(i.seeds.readyMs)}`,
         total === undefined ? '' : `${seconds(total)} (generate)`, ratio(i.seeds.shownMs, total)],
-      [`curliness move, ${count}: on screen / whole`, `${seconds(i.moves.shownMs)} / ${seconds(i.moves.readyMs)}`,
+      [`curliness move, ${count}: on screen / whole (of which compose + keep-out, the mesh)`,
+        `${seconds(i.moves.shownMs)} / ${seconds(i.moves.readyMs)} (${seconds(i.moves.workerMs)}, ${seconds(i.moves.meshMs)})`,
         recompose === undefined ? '' : `${seconds(recompose)} (its compose + keep-out)`, ratio(i.moves.shownMs, recompose)],
       [`curl re-roll, ${count}: on screen / whole`, `${seconds(i.rerolls.shownMs)} / ${seconds(i.rerolls.readyMs)}`,
         total === undefined ? '' : `${seconds(total)} (generate)`, ratio(i.rerolls.shownMs, total)],

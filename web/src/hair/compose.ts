@@ -196,20 +196,32 @@ export function bands(
   lowInto: Float32Array, curlInto: Float32Array,
 ): void {
   const { fromLow, fromHigh } = operators();
-  const points = new Float64Array(N_POINTS * 3);
-  const scaled = new Float64Array(HIGH_COEFFS * 3);
   for (let s = from; s < to; s++) {
-    if (low !== null) {
-      points.fill(0);
-      expand(fromLow, LOW_POINTS, low, s, 1, scaled, points);
-      lowInto.set(points, s * N_POINTS * 3);
-    }
-    if (high !== null) {
-      points.fill(0);
-      expand(fromHigh, HIGH_COEFFS, high, s, 1, scaled, points);
-      curlInto.set(points, s * N_POINTS * 3);
+    for (let p = 0; p < N_POINTS; p++) {
+      const o = (s * N_POINTS + p) * 3;
+      if (low !== null) bandPoint(fromLow, LOW_POINTS, low, s * LOW_POINTS * 3, p, lowInto, o);
+      if (high !== null) bandPoint(fromHigh, HIGH_COEFFS, high, s * HIGH_COEFFS * 3, p, curlInto, o);
     }
   }
+}
+
+/**
+ * Row p of `operator` (N_POINTS x cols) times the cols x 3 values of `input` from `base`: xyz,
+ * summed in float64 and rounded once on the way into `into` at `o`.
+ */
+function bandPoint(operator: Float64Array, cols: number, input: Float32Array, base: number, p: number, into: Float32Array, o: number): void {
+  let x = 0;
+  let y = 0;
+  let z = 0;
+  for (let j = 0; j < cols; j++) {
+    const a = operator[p * cols + j];
+    x += a * input[base + 3 * j];
+    y += a * input[base + 3 * j + 1];
+    z += a * input[base + 3 * j + 2];
+  }
+  into[o] = x;
+  into[o + 1] = y;
+  into[o + 2] = z;
 }
 
 /**

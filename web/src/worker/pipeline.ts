@@ -474,26 +474,37 @@ async function inChunks(
   const timings = { strands: 0, compose: 0, keep_out: 0, densify: 0, curl_curves: 0 };
   let done = 0;
   const began = performance.now();
+  /** A chunk's graphs: its curls, and whether its low band is new. */
+  const graphs = async (start: number, index: number): Promise<{ part: Chunk; high: Float32Array; madeLow: boolean }> => {
+    const end = Math.min(start + chunk, N);
+    const n = end - start;
+    const part: Chunk = {
+      index: start / chunk, start, n, lane: index, began: performance.now(),
+      uv: tensor(denseUv.subarray(2 * start, 2 * end), [1, n, 2]), root: tensor(denseRoot.subarray(3 * start, 3 * end), [1, n, 3]),
+    };
+    const madeLow = await first(part, timings);
+    const own = denseLow.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3);
+    const middle = performance.now();
+    const curls = await runner.run('curl_curves', {
+      curl, dense_uv: part.uv, dense_root: part.root, dense_low: tensor(own, [1, n, LOW_POINTS, 3]),
+      dense_features: features[part.index], guide_uv: guideUvTensor, guide_codes: guideCodes,
+    }, index);
+    timings.curl_curves += performance.now() - middle;
+    return { part, high: sized(output(curls, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), madeLow };
+  };
   const lane = async (index: number): Promise<void> => {
-    for (let start = index * chunk; start < N; start += lanes * chunk) {
-      const end = Math.min(start + chunk, N);
-      const n = end - start;
-      const part: Chunk = {
-        index: start / chunk, start, n, lane: index, began: performance.now(),
-        uv: tensor(denseUv.subarray(2 * start, 2 * end), [1, n, 2]), root: tensor(denseRoot.subarray(3 * start, 3 * end), [1, n, 3]),
-      };
-      const madeLow = await first(part, timings);
-      const own = denseLow.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3);
-      const middle = performance.now();
-      const high = await runner.run('curl_curves', {
-        curl, dense_uv: part.uv, dense_root: part.root, dense_low: tensor(own, [1, n, LOW_POINTS, 3]),
-        dense_features: features[part.index], guide_uv: guideUvTensor, guide_codes: guideCodes,
-      }, index);
-      const chunkHigh = sized(output(high, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3);
-      denseHigh.set(chunkHigh, start * HIGH_COEFFS * 3);
-      timings.curl_curves += performance.now() - middle;
+    let next = index * chunk < N ? graphs(index * chunk, index) : null;
+    while (next !== null) {
+      const { part, high, madeLow } = await next;
+      const { start, n } = part;
+      const end = start + n;
+      // The lane's next chunk goes before this one is composed, so the lane never waits for it.
+      next = start + lanes * chunk < N ? graphs(start + lanes * chunk, index) : null;
+      // Handled here as well as where it is awaited: a generation abandoned meanwhile never awaits it.
+      next?.catch(() => {});
+      denseHigh.set(high, start * HIGH_COEFFS * 3);
       const composing = performance.now();
-      bands.set(start, n, madeLow ? own : null, chunkHigh);
+      bands.set(start, n, madeLow ? denseLow.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3) : null, high);
       timings.compose += performance.now() - composing;
       bands.compose(curliness, stage, strands, start, end, timings);
       options.onStrands?.(start, strands.subarray(start * N_POINTS * 3, end * N_POINTS * 3));
