@@ -237,6 +237,8 @@ export class App {
   }
 
   private fail(text: string): void {
+    // A preview of what failed stays, drawn whole.
+    this.viewer.setPreview(false);
     this.progress.hide();
     this.errors.show(text);
     publish({ state: 'error' });
@@ -256,6 +258,7 @@ export class App {
     const before = this.shown;
     const filled = hair === this.filling && hair instanceof HairMesh && hair.strandCount === n;
     this.filling = null;
+    this.viewer.setPreview(false);
     if (filled) {
       // The mesh the chunks filled in: its strands as they are, whole.
       hair.setPoints(result.strands);
@@ -299,6 +302,7 @@ export class App {
     // Other curls of the hairstyle on screen keep it there until they come.
     if (this.activity !== 'generate' || this.sameStrands(this.requested)) return;
     const g = guides.length / (3 * N_POINTS);
+    this.viewer.setPreview(true);
     this.viewer.set('hair', this.hairMesh(guides, fromDense(g, N_POINTS, guides).offsets));
     this.viewer.set('guides', new GuideLines(guides, N_POINTS));
     this.viewer.set('copy', null);
@@ -317,6 +321,7 @@ export class App {
     if (this.activity !== 'generate') return;
     const n = this.requested.strands;
     let hair = this.viewer.get('hair');
+    this.viewer.setPreview(true);
     if (!this.sameStrands(this.requested) && hair !== this.filling) {
       this.filling = this.hairMesh(new Float32Array(n * N_POINTS * 3), evenOffsets(n, N_POINTS));
       this.viewer.set('hair', this.filling);
@@ -332,6 +337,7 @@ export class App {
   /** An edit's hairstyle: its dense strands drawn as hair, its guides as guides; saved whole. */
   private async showEdited(edited: Edited): Promise<void> {
     publish({ state: 'drawing', recipe: null });
+    this.viewer.setPreview(false);
     const { hairstyle, dense, guides } = edited;
     const start = performance.now();
     const offsets = hairstyle.offsets.subarray(0, dense + 1);
@@ -401,6 +407,7 @@ export class App {
 
   private showOpened(name: string, hairstyle: Hairstyle, note: string): void {
     this.client.cancel();
+    this.viewer.setPreview(false);
     publish({ state: 'drawing' });
     this.viewer.set('hair', this.hairMesh(hairstyle.points, hairstyle.offsets));
     this.viewer.set('guides', null);

@@ -133,6 +133,8 @@ export class Viewer {
   /** Whether the next frame starts a new picture (something changed) rather than fills one in. */
   private fresh = true;
   private frameState: FrameState = { share: 0, step: 1, lightFrames: 0, fillFrames: 0 };
+  /** Whether what is set is a preview (setPreview): its picture is not filled in. */
+  private previewing = false;
   /** Whether a pointer holds the camera (between OrbitControls' start and end). */
   private held = false;
   /** When the camera or the scene last moved (performance.now()). */
@@ -241,6 +243,18 @@ export class Viewer {
   busy(): void {
     this.lastMotion = performance.now();
     this.requestRender();
+  }
+
+  /**
+   * Whether what is set is a preview of something on its way (a hairstyle's guides and first
+   * strands while the rest are made): its pictures are one frame each, not filled in, since on a
+   * slow renderer the frames that fill them in take the CPU the rest is being made with. Off
+   * draws the picture whole.
+   */
+  setPreview(on: boolean): void {
+    if (this.previewing === on) return;
+    this.previewing = on;
+    if (!on) this.requestRender();
   }
 
   /** Something on screen changed: a new picture is drawn. */
@@ -423,7 +437,7 @@ export class Viewer {
     this.frameState = { share: to, step: this.stepFor(segments, false, true), lightFrames: lightFrames + (moving && to < 1 ? 1 : 0),
       fillFrames: fillFrames + (from > 0 ? 1 : 0) };
     if (to < 1 && moving) this.restAfter(start);
-    else if (to < 1) this.schedule();
+    else if (to < 1 && !this.previewing) this.schedule();
     if (to >= 1 || moving) this.release();
     if (to >= 1) {
       const completing = this.completing;
