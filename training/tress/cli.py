@@ -253,21 +253,39 @@ def _sample(args):
     return data, f"wrote {args.out}: {args.strands} strands + {data['guides']} guides"
 
 
-def _fit_styles(args):
+def _save_checkpoint(ckpt: dict, path) -> None:
     import torch
 
     from tress.atomic import atomic_path
+
+    with atomic_path(path) as tmp:
+        torch.save(ckpt, tmp)
+
+
+def _fit_styles(args):
     from tress.style_prior import fit_model
     from tress.train import load_model
 
     model, ckpt = load_model(args.checkpoint)
     prior = fit_model(model, args.data, guides=ckpt["train"]["guides"], components=args.components)
     ckpt["style_prior"] = prior.state()
-    with atomic_path(args.checkpoint) as tmp:
-        torch.save(ckpt, tmp)
+    _save_checkpoint(ckpt, args.checkpoint)
     counts = {name: int((prior.style == i).sum()) for i, name in enumerate(prior.names)}
     return ({"checkpoint": str(args.checkpoint), "styles": list(prior.names), "components": counts},
             f"{args.checkpoint}: style prior of {len(prior.names)} styles, {len(prior.style)} components")
+
+
+def _fit_exact(args):
+    from tress.exact_blend import fit_sharpness
+    from tress.train import load_model
+
+    model, ckpt = load_model(args.checkpoint)
+    before, after = fit_sharpness(model, args.data, hairstyles=args.hairstyles,
+                                  guides=ckpt["train"]["guides"])
+    ckpt["model"]["blend.log_sharpness_exact"] = model.blend.log_sharpness_exact.detach().clone()
+    _save_checkpoint(ckpt, args.checkpoint)
+    return ({"checkpoint": str(args.checkpoint), "sharpness_before": before, "sharpness": after},
+            f"{args.checkpoint}: exact-guide blend sharpness {before:.3g} -> {after:.3g}")
 
 
 def _export(args):
@@ -586,6 +604,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--checkpoint", type=Path, required=True)
     p.add_argument("--data", type=Path, required=True)
     p.add_argument("--components", type=int, default=2, help="Gaussians per style")
+    p = command("fit-exact", _fit_exact, "fit the exact-guide blend's sharpness (tress densify's) "
+                "on the dataset's training hairstyles, their guides encoded alone, and store it")
+    p.add_argument("--checkpoint", type=Path, required=True)
+    p.add_argument("--data", type=Path, required=True)
+    p.add_argument("--hairstyles", type=int, default=24, help="training hairstyles fitted on")
     p = command("generate", _generate, "generate a hairstyle with onnxruntime from the model "
                 "package; writes FILE and FILE.recipe.json")
     p.add_argument("--recipe", type=Path, help="regenerate a recipe (other options ignored)")

@@ -41,6 +41,7 @@ import torch
 
 from tress.atomic import write_text
 from tress.data.loader import HairDataset
+from tress.exact_blend import exact_from_guides
 from tress.metrics import chamfer, pairwise_distance
 from tress.models.densify import nearest_guide_copy
 from tress.models.hair import HairModel
@@ -88,7 +89,7 @@ def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict[str,
         copied_true = nearest_guide_copy(item["dense_uv"], item["guide_uv"], item["guide_low"])
         add("dense_nearest_true_guide", chamfer(world(item["dense_root"], copied_true), true_dense) / UNIT)
         add("dense_from_true_guides",
-            chamfer(world(item["dense_root"], from_guides(model, item)), true_dense) / UNIT)
+            chamfer(world(item["dense_root"], exact_from_guides(model, item)), true_dense) / UNIT)
 
         scale = model.cfg.high_scale
         style = data.styles[int(item["style"])]
@@ -99,16 +100,6 @@ def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict[str,
             add(f"curl_amplitude_ratio{key}",
                 float(recon.dense_high.abs().mean() / item["dense_high"].abs().mean()))
     return {k: _summary(v) for k, v in rows.items()}
-
-
-def from_guides(model: HairModel, item: dict[str, torch.Tensor]) -> torch.Tensor:
-    """Densified from the item's true guides as `tress densify` does (tress.edit): the guides
-    alone encoded, their own curves blended as exact guides -> (1, D, 16, 3)."""
-    guides_only = {**item, "dense_uv": item["guide_uv"], "dense_low": item["guide_low"]}
-    field, _ = model.decode(model.encode(guides_only)[0])
-    features = model.guide_features(field, model.roots(item["guide_uv"], item["guide_root"]))
-    return model.densify(field, model.roots(item["dense_uv"], item["dense_root"]), item["guide_uv"],
-                         features, item["guide_low"]).blend
 
 
 CURLY_STYLES = ("wavy", "curly", "coily")  # the groomer's styles with a high band (Table 5 by style)

@@ -45,6 +45,8 @@ TURNS_RANGE = 0.15  # a strand's turns within +-15 % of its pitch times its leng
 TURNS_SEARCH = ((1 - TURNS_RANGE, 1 + TURNS_RANGE, 13), (0.975, 1.025, 5))  # the targets' grid
 TURNS_WEIGHT = 10.0  # L1 weight of the turns factor against the shape's millimetres: 1 % ~ 0.1 mm
 MIN_RADIUS_MM = 0.01  # a straight hairstyle's radius is floored here before the log
+MIN_TURNS = 1.0  # a fit of fewer turns along the median strand is a bend, not a curl: the
+#   hairstyle counts as straight (short hair's stray strands fitted radii of millimetres)
 MAX_FLATNESS = 1.5  # |counter-winding| / |winding|: 0 a round helix, 1 a planar wave
 
 
@@ -82,6 +84,8 @@ class CurlVAE(nn.Module):
         radius = shape[..., 0].median(-1).values
         flatness = (shape[..., 1:].norm(dim=-1).median(-1).values / (radius + 1e-9)).clamp(max=MAX_FLATNESS)
         radius_mm = (radius * self.cfg.curl_scale).clamp(min=MIN_RADIUS_MM)
+        bend = pitch * length.median(-1).values < MIN_TURNS
+        radius_mm = torch.where(bend, torch.full_like(radius_mm, MIN_RADIUS_MM), radius_mm)
         return torch.stack([pitch.log(), radius_mm.log(), flatness], -1)
 
     def _best_pitch(self, frame, high, length, pitches: torch.Tensor) -> torch.Tensor:
