@@ -67,7 +67,7 @@ def world(root: torch.Tensor, low: torch.Tensor) -> np.ndarray:
 
 
 @torch.no_grad()
-def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict[str, dict[str, float]]:
+def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict:
     """Tables 2, 3 and 5, means over the test hairstyles (chamfers x 1e-4)."""
     rows: dict[str, list[float]] = {}
 
@@ -99,7 +99,12 @@ def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict[str,
             # How much curl survives: 1 reproduces the data's amplitude, 0 is the low-pass hair.
             add(f"curl_amplitude_ratio{key}",
                 float(recon.dense_high.abs().mean() / item["dense_high"].abs().mean()))
-    return {k: _summary(v) for k, v in rows.items()}
+            add(f"curl_amplitude{key}", float(recon.dense_high.abs().mean()) * scale)
+    report = {k: _summary(v) for k, v in rows.items()}
+    # Over the split's strands together: the per-hairstyle ratio above is dominated by straight
+    # hairstyles, whose high band is a hundredth of a curly one's.
+    report["curl_amplitude_pooled"] = report["curl_amplitude"]["mean"] / report["curl_mae_zero"]["mean"]
+    return report
 
 
 CURLY_STYLES = ("wavy", "curly", "coily")  # the groomer's styles with a high band (Table 5 by style)
@@ -356,6 +361,7 @@ TABLE_ROWS = (  # (section, key, label); a section "a.b" is report["a"]["b"]
     ("reconstruction", "curl_mae", "Table 5: curl coefficient MAE (x100 units)"),
     ("reconstruction", "curl_mae_zero", "Table 5: ... predicting zero"),
     ("reconstruction", "curl_amplitude_ratio", "Curl amplitude, reconstructed / true"),
+    ("reconstruction", "curl_amplitude_pooled", "... over all test strands together"),
     *(("reconstruction", f"{key}_{style}", f"Table 5, {style}: {label}") for style in CURLY_STYLES
       for key, label in (("curl_mae", "curl MAE"), ("curl_mae_zero", "predicting zero"),
                          ("curl_amplitude_ratio", "amplitude ratio"))),
