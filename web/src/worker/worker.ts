@@ -250,9 +250,10 @@ async function produce(p: Package, request: Exclude<WorkerRequest, InitRequest |
 
 /**
  * Stage progress for request `id`, which stops the work once a newer request has arrived, and
- * its guides and strands, chunk by chunk, for the page to show while the rest are made.
+ * its guides and first strands for the page to show while the rest are made.
  */
 function progress(id: number): Required<Pick<GenerateOptions, 'onProgress' | 'onGuides' | 'onStrands'>> {
+  let previews = 0;
   return {
     onProgress: (stage, fraction) => {
       if (id !== newest) throw new Superseded();
@@ -263,6 +264,10 @@ function progress(id: number): Required<Pick<GenerateOptions, 'onProgress' | 'on
       reply({ type: 'guides', id, guides }, [guides.buffer]);
     },
     onStrands: (start, chunk) => {
+      // The first chunks only, one a lane: on two cores with a software renderer each preview's
+      // mesh work and frame came out of the generation's time (100,000 strands: 3.5 s more of
+      // 15 with every chunk shown).
+      if (previews++ >= (pkg?.runner.lanes ?? 1)) return;
       // A copy: the whole hairstyle goes at the end, transferred.
       const strands = chunk.slice();
       reply({ type: 'strands', id, start, strands }, [strands.buffer]);
