@@ -7,17 +7,21 @@ import torch
 from tress.cli import main
 from tress.data.loader import HairDataset
 from tress.exact_blend import GRID, exact_from_guides, fit_sharpness
-from tress.models.losses import curve_losses
+from tress.evaluate import world
+from tress.metrics import chamfer
 from tress.train import load_model
 
 
 def _loss(model, data) -> float:
+    """The fit's measure: chamfer of the exact blend to the true dense curves, summed."""
     train = HairDataset(data, "train", n_guides=16, n_dense=64, augment=False)
-    s = model.cfg.low_scale
+    total = 0.0
     with torch.no_grad():
-        return sum(float(sum(curve_losses(exact_from_guides(model, {k: v[None] for k, v in train[i].items()}) * s,
-                                          train[i]["dense_low"][None] * s)))
-                   for i in range(len(train)))
+        for i in range(len(train)):
+            item = {k: v[None] for k, v in train[i].items()}
+            total += chamfer(world(item["dense_root"], exact_from_guides(model, item)),
+                             world(item["dense_root"], item["dense_low"]))
+    return total
 
 
 def test_fitted_sharpness_is_no_worse_and_on_the_grid(tiny_checkpoint, tiny_dataset, one_torch_thread):

@@ -4,8 +4,10 @@
 the guide blend's second sharpness (docs/model.md "Guide blend"). Training fits that sharpness
 on features of guides and dense strands encoded together, and guides alone encode a smoother
 field; so it is fitted again here the way densify uses it: over training hairstyles, the
-sharpness whose blend of the true guides' curves comes nearest the true dense curves (the
-dense_exact loss: curve and derivative MSE), from a grid in log k.
+sharpness whose blend of the true guides' curves comes nearest the true dense hair by chamfer
+distance (Table 3's measure), from a grid in log k. Not by the training loss: a pointwise MSE
+rewards averaging the neighbours (on the shipped model it picks k = 2.2, which loses to copying
+the nearest guide by chamfer), while hair is many distinct strands.
 """
 from __future__ import annotations
 
@@ -13,8 +15,8 @@ import math
 
 import torch
 
+from tress.metrics import chamfer
 from tress.models.hair import HairModel
-from tress.models.losses import curve_losses
 
 GRID = (2.0, 32.0, 25)  # k from, to, and how many, log-spaced (1 / d^k weights before the scores)
 
@@ -45,6 +47,7 @@ def fit_sharpness(model: HairModel, data, *, hairstyles: int = 24, guides: int =
     from tqdm import tqdm
 
     from tress.data.loader import HairDataset
+    from tress.evaluate import world
 
     if model.blend is None:
         raise ValueError("this model has no guide blend (config guide_blend is off): nothing to fit")
@@ -53,15 +56,15 @@ def fit_sharpness(model: HairModel, data, *, hairstyles: int = 24, guides: int =
     parameter = model.blend.log_sharpness_exact
     before = float(parameter.exp())
     grid = torch.logspace(math.log10(GRID[0]), math.log10(GRID[1]), GRID[2])
-    loss = torch.zeros(len(grid))
-    s = model.cfg.low_scale
+    loss = torch.zeros(len(grid), dtype=torch.float64)
     model.eval()
     for i in tqdm(picks, desc="fitting the exact blend", unit="hairstyle", disable=None):
         item = {k: v[None] for k, v in train[i].items()}
         field, features = guides_only(model, item)
+        true = world(item["dense_root"], item["dense_low"])
         for j, k in enumerate(grid):
             parameter.fill_(float(k.log()))
             blend = exact_from_guides(model, item, field, features)
-            loss[j] += sum(curve_losses(blend * s, item["dense_low"] * s))
+            loss[j] += chamfer(world(item["dense_root"], blend), true)
     parameter.fill_(float(grid[loss.argmin()].log()))
     return before, float(parameter.exp())
