@@ -223,8 +223,8 @@ export interface GenerateOptions {
   onProgress?: (stage: string, fraction: number) => void;
   /** Called with the guides (G * 3 roots, G * LOW_POINTS * 3 curves) once they exist, before the strands. */
   onGuides?: (guideRoot: Float32Array, guideLow: Float32Array) => void;
-  /** Called with each chunk's strands (from `start`, N_POINTS * 3 values each) once they are final. */
-  onStrands?: (start: number, strands: Float32Array) => void;
+  /** Called with each chunk's strands (from `start`, N_POINTS * 3 values each, of `total`) once they are final. */
+  onStrands?: (start: number, strands: Float32Array, total: number) => void;
 }
 
 /**
@@ -507,7 +507,7 @@ async function inChunks(
       bands.set(start, n, madeLow ? denseLow.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3) : null, high);
       timings.compose += performance.now() - composing;
       bands.compose(curliness, stage, strands, start, end, timings);
-      options.onStrands?.(start, strands.subarray(start * N_POINTS * 3, end * N_POINTS * 3));
+      options.onStrands?.(start, strands.subarray(start * N_POINTS * 3, end * N_POINTS * 3), N);
       done += n;
       options.onProgress?.('strands', done / N);
     }

@@ -13,7 +13,7 @@ import { loadOrt, type Ort, OrtRunner } from './ortRunner';
 import { declaredSize, download, fetchOk, verify } from './packageFiles';
 import { LANE_GRAPHS, StrandLanes } from './StrandLanes';
 import {
-  generate, modelNotice, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type GenerateOptions, type Generation, type GraphRunner, type Manifest,
+  CHUNK, generate, modelNotice, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type GenerateOptions, type Generation, type GraphRunner, type Manifest,
 } from './pipeline';
 
 const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
@@ -263,11 +263,13 @@ function progress(id: number): Required<Pick<GenerateOptions, 'onProgress' | 'on
       const guides = compose(guideRoot, guideLow, null, 0);
       reply({ type: 'guides', id, guides }, [guides.buffer]);
     },
-    onStrands: (start, chunk) => {
-      // The first chunks only, one a lane: on two cores with a software renderer each preview's
-      // mesh work and frame came out of the generation's time (100,000 strands: 3.5 s more of
-      // 15 with every chunk shown).
-      if (previews++ >= (pkg?.runner.lanes ?? 1)) return;
+    onStrands: (start, chunk, total) => {
+      // The first chunks only, one a lane, and only where more are to come after them (a round
+      // of chunks that is the whole hairstyle comes with it): on two cores with a software
+      // renderer each preview's mesh work and frame came out of the generation's time (100,000
+      // strands: 3.5 s more of 15 with every chunk shown).
+      const lanes = pkg?.runner.lanes ?? 1;
+      if (total <= lanes * CHUNK || previews++ >= lanes) return;
       // A copy: the whole hairstyle goes at the end, transferred.
       const strands = chunk.slice();
       reply({ type: 'strands', id, start, strands }, [strands.buffer]);
