@@ -206,10 +206,10 @@ export function bands(
 }
 
 /**
- * Row p of `operator` (N_POINTS x cols) times the cols x 3 values of `input` from `base`: xyz,
+ * Row p of `operator` (rows of `cols` values) times the cols x 3 values of `input` from `base`: xyz,
  * summed in float64 and rounded once on the way into `into` at `o`.
  */
-function bandPoint(operator: Float64Array, cols: number, input: Float32Array, base: number, p: number, into: Float32Array, o: number): void {
+export function bandPoint(operator: Float64Array, cols: number, input: Float32Array, base: number, p: number, into: Float32Array, o: number): void {
   let x = 0;
   let y = 0;
   let z = 0;

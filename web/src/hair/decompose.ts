@@ -5,7 +5,7 @@
 // operator matrices, and decomposing is one small matrix product per strand.
 import { type Hairstyle, strandCount } from '../io/hairstyle';
 import { resampleStrands } from '../io/resample';
-import { dctMatrix, HIGH_COEFFS, HIGH_CUT, LOW_CUT, LOW_POINTS, N_POINTS, solveInPlace, splineOperator } from './compose';
+import { bandPoint, dctMatrix, HIGH_COEFFS, HIGH_CUT, LOW_CUT, LOW_POINTS, N_POINTS, solveInPlace, splineOperator } from './compose';
 import { toUv } from './scalp';
 
 const N_DERIVATIVE = N_POINTS - 1;
@@ -145,22 +145,7 @@ export function decompose(h: Hairstyle): Spectrum {
 function apply(operator: Float64Array, rows: number, strands: Float32Array, n: number): Float32Array {
   const out = new Float32Array(n * rows * 3);
   for (let s = 0; s < n; s++) {
-    const base = s * N_POINTS * 3;
-    for (let r = 0; r < rows; r++) {
-      let x = 0;
-      let y = 0;
-      let z = 0;
-      for (let p = 0; p < N_POINTS; p++) {
-        const a = operator[r * N_POINTS + p];
-        x += a * strands[base + 3 * p];
-        y += a * strands[base + 3 * p + 1];
-        z += a * strands[base + 3 * p + 2];
-      }
-      const o = (s * rows + r) * 3;
-      out[o] = x;
-      out[o + 1] = y;
-      out[o + 2] = z;
-    }
+    for (let r = 0; r < rows; r++) bandPoint(operator, N_POINTS, strands, s * N_POINTS * 3, r, out, (s * rows + r) * 3);
   }
   return out;
 }
