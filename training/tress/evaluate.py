@@ -101,8 +101,9 @@ def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict:
                 float(recon.dense_high.abs().mean() / item["dense_high"].abs().mean()))
             add(f"curl_amplitude{key}", float(recon.dense_high.abs().mean()) * scale)
     report = {k: _summary(v) for k, v in rows.items()}
-    # Over the split's strands together: the per-hairstyle ratio above is dominated by straight
-    # hairstyles, whose high band is a hundredth of a curly one's.
+    # Over the split's strands together (predicting zero's error is the true amplitude): the
+    # per-hairstyle ratio above is dominated by straight hairstyles, whose high band is a
+    # hundredth of a curly one's.
     report["curl_amplitude_pooled"] = report["curl_amplitude"]["mean"] / report["curl_mae_zero"]["mean"]
     return report
 
