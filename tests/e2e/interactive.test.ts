@@ -47,7 +47,9 @@ describe('progressive display', () => {
     await page.waitForFunction(() => window.__tress.strandsShown > 0, null, { timeout: 600_000, polling: 20 });
     const filling = await pageStatus(page);
     const part = await screenshot(page, 'interactive-strands-filling');
-    expect(filling.state, 'strands still to come').toBe('generating');
+    // Not the state: on a quiet machine the last chunk can finish between the wait and this read
+    // ('drawing'); what matters is that the whole hairstyle is not on screen yet.
+    expect(filling.shownAt, 'the whole hairstyle not shown yet').toBeNull();
     expect(filling.strandsShown).toBeLessThan(MANY.strands);
     expectDrawn(part.image, part.view, 'the first chunks of strands');
     const done = await waitForHairstyle(page, { strands: MANY.strands, recipe: MANY }, 600_000);
