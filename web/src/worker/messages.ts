@@ -158,6 +158,8 @@ export type StrandLaneRequest =
   | { type: 'init'; graphs: Record<string, { file: string; bytes: Uint8Array }> }
   | { type: 'run'; id: number; graph: string; feeds: Record<string, Float32Tensor> };
 
+/** 'failed': the lane could not start (onnxruntime-web or a session), and takes no chunks. */
 export type StrandLaneReply =
   | { type: 'result'; id: number; outputs: Record<string, Float32Tensor> }
-  | { type: 'error'; id: number; message: string };
+  | { type: 'error'; id: number; message: string }
+  | { type: 'failed'; message: string };

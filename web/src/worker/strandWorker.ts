@@ -8,7 +8,7 @@ let runner: Promise<OrtRunner> | null = null;
 self.addEventListener('message', (event: MessageEvent<StrandLaneRequest>) => {
   const request = event.data;
   if (request.type === 'init') {
-    runner = start(request.graphs);
+    runner = startOrFail(request.graphs);
     return;
   }
   void serve(request.id, request.graph, request.feeds);
@@ -24,10 +24,19 @@ async function start(graphs: Extract<StrandLaneRequest, { type: 'init' }>['graph
     if (found === undefined) throw new Error(`${file} is not a strand lane graph`);
     return found;
   }, ['wasm']);
-  // The sessions now, while the generation worker makes the guides, not on the first chunk; a
-  // failure here is the first run's to report.
-  for (const name of Object.keys(graphs)) lane.prepare(name).catch(() => {});
+  // The sessions now, while the generation worker makes the guides, not on the first chunk.
+  await Promise.all(Object.keys(graphs).map((name) => lane.prepare(name)));
   return lane;
+}
+
+/** Starts the lane; one that cannot says so, and StrandLanes sends its chunks elsewhere. */
+function startOrFail(graphs: Extract<StrandLaneRequest, { type: 'init' }>['graphs']): Promise<OrtRunner> {
+  const started = start(graphs);
+  started.catch((error: unknown) => {
+    const reply: StrandLaneReply = { type: 'failed', message: `a strand lane could not start: ${error instanceof Error ? error.message : String(error)}` };
+    self.postMessage(reply);
+  });
+  return started;
 }
 
 async function serve(id: number, graph: string, feeds: Extract<StrandLaneRequest, { type: 'run' }>['feeds']): Promise<void> {
