@@ -12,6 +12,7 @@ import { GuideLines } from './render/GuideLines';
 import { HairMesh } from './render/HairMesh';
 import { HeadMesh } from './render/HeadMesh';
 import { Viewer } from './render/Viewer';
+import { PAGE_MAX_STRANDS } from './settings';
 import { CameraKeys } from './ui/cameraKeys';
 import { ControlPanel } from './ui/ControlPanel';
 import { EditFolder } from './ui/EditFolder';
@@ -28,8 +29,6 @@ import { FileClient } from './worker/FileClient';
 import { GenerationClient } from './worker/GenerationClient';
 import type { Edit, Edited, EngineChoice, Ready, Result } from './worker/messages';
 
-/** The most strands a link or a recipe file may ask of the page (docs/generation.md). */
-export const PAGE_MAX_STRANDS = 200_000;
 const DEFAULT_COLOUR = '#4e2f1f';
 /** What the progress line says while each kind of request runs. */
 const ACTIVITY = { generate: 'Generating', densify: 'Densifying', recurl: 'Re-curling', vary: 'Varying' } as const;

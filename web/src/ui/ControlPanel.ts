@@ -7,6 +7,7 @@ import GUI, { type Controller } from 'lil-gui';
 import { makeRecipe, MAX_GUIDES, MIN_GUIDES, type Recipe } from '../hair/recipe';
 import { ANY, PRIOR } from '../hair/styles';
 import type { CameraView } from '../render/Viewer';
+import { SLIDER_MAX_STRANDS, SLIDER_MIN_STRANDS } from '../settings';
 import type { BackendChoice } from '../worker/messages';
 import { CAMERA_KEYS } from './cameraKeys';
 import { EXAMPLES, exampleFields } from './examples';
@@ -48,8 +49,6 @@ export interface PanelActions {
 
 /** Where style.css lays the panel over the view instead of beside it. */
 const NARROW_SCREEN = '(max-width: 700px)';
-const MIN_STRANDS = 1_000;
-const MAX_STRANDS = 100_000;
 /** How long "copy share link" reads "copied ✓" after a copy. */
 const COPIED_MS = 2_000;
 const COPY_LABEL = 'copy share link';
@@ -84,7 +83,7 @@ export class ControlPanel {
     const hairstyle = this.gui.addFolder('hairstyle');
     // Density spans two decades, so the slider moves in log10(strands).
     this.density = { log10: Math.log10(s.strands) };
-    this.densityController = hairstyle.add(this.density, 'log10', Math.log10(MIN_STRANDS), Math.log10(MAX_STRANDS), 0.01)
+    this.densityController = hairstyle.add(this.density, 'log10', Math.log10(SLIDER_MIN_STRANDS), Math.log10(SLIDER_MAX_STRANDS), 0.01)
       .onChange(() => {
         s.strands = strandsAt(this.density.log10);
         this.nameDensity();
@@ -98,7 +97,7 @@ export class ControlPanel {
     // max here, so an out-of-range count reaches makeRecipe and its message, as a link's would.
     const strandCount = tip(hairstyle.add(s, 'strands').step(1).name('strand count'), 'strands')
       .onFinishChange(() => {
-        this.density.log10 = Math.log10(Math.min(Math.max(s.strands, MIN_STRANDS), MAX_STRANDS));
+        this.density.log10 = Math.log10(Math.min(Math.max(s.strands, SLIDER_MIN_STRANDS), SLIDER_MAX_STRANDS));
         this.refresh();
         actions.generate();
       });

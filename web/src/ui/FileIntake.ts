@@ -1,6 +1,6 @@
 // Files the user gives the page, by the file picker or dropped anywhere on it. Sizes are checked
 // before a byte is read, so a mistaken 4 GB drop costs nothing.
-export const MAX_FILE_BYTES = 200 * 1024 * 1024;
+import { MAX_FILE_BYTES } from '../settings';
 
 export class FileIntake {
   private readonly input = document.createElement('input');

@@ -6,14 +6,13 @@ import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair
 import { guideCurlCodes, latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
 import { StyleError, styleLatents, type StylePrior, type StyleSpec } from '../hair/styles';
 import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
+import { CHUNK } from '../settings';
 import { CurlBands } from '../hair/curlBands';
 import { KeepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
 
 export const MANIFEST_FORMAT = 'tress-models';
 export const MANIFEST_VERSION = 4;
-/** Strands per densify / curl_curves run: bounds densify's (N, G) neighbour search's memory. */
-export const CHUNK = 16_384;
 
 /** A float32 tensor: row-major data and its shape. */
 export interface Float32Tensor {
@@ -58,7 +57,8 @@ export interface Manifest {
   files: Record<string, { sha256: string; bytes: number }>;
 }
 
-const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
+/** The graphs a generation runs, in order. */
+export const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
 
 /** manifest.json, checked: its format, version and every field the browser reads. */
 export function parseManifest(json: unknown): Manifest {

@@ -7,17 +7,16 @@ import { HeadGrid } from '../hair/headGrid';
 import { StylePrior } from '../hair/styles';
 import { UVTable } from '../hair/uvtable';
 import { fromDense } from '../io/hairstyle';
+import { CHUNK, MAX_THREADS } from '../settings';
 import { densify, type Edited as EditedHair, guideCurves, recurl, vary } from './edit';
 import type { Backend, BackendChoice, Edited, EditRequest, InitRequest, Result, WorkerReply, WorkerRequest } from './messages';
 import { loadOrt, type Ort, OrtRunner } from './ortRunner';
 import { declaredSize, download, fetchOk, verify } from './packageFiles';
 import { LANE_GRAPHS, StrandLanes } from './StrandLanes';
 import {
-  CHUNK, generate, modelNotice, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type GenerateOptions, type Generation, type GraphRunner, type Manifest,
+  GENERATION_GRAPHS, generate, modelNotice, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type GenerateOptions, type Generation, type GraphRunner, type Manifest,
 } from './pipeline';
 
-const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
-const MAX_THREADS = 4;
 
 interface Package {
   manifest: Manifest;
