@@ -71,8 +71,9 @@ def curl_draws(style: str) -> list[tuple[str, Hairstyle]]:
     field, _ = model.decode(model.encode(item)[0])
     guide_roots = model.roots(item["guide_uv"], item["guide_root"])
     guide_features = model.guide_features(field, guide_roots)
-    features, low, _ = model.densify(field, model.roots(item["dense_uv"], item["dense_root"]),
-                                  item["guide_uv"], guide_features, model.curves(guide_features))
+    dense = model.densify(field, model.roots(item["dense_uv"], item["dense_root"]),
+                          item["guide_uv"], guide_features, model.curves(guide_features))
+    features, low = dense.features, dense.low
     g = model.hairstyle_curl(item["dense_low"], item["dense_root"], item["dense_high"])
 
     def hair(codes: torch.Tensor, curliness: float) -> Hairstyle:

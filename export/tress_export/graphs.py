@@ -5,7 +5,8 @@ Generation runs them in this order (docs/export.md has the contract):
     guide_field   z -> guide grid, guide context, density maps
     guide_curves  guide grid + context, guide roots -> guide features, guide low curves
     densify       guide grid, guides (uv, features, low curves), dense roots -> dense features, low curves
-                  (and the blend of the guides' curves alone, for an artist's guides)
+                  (and the blend of the guides' curves alone, for an artist's guides), and which
+                  guides blended them: the K nearest guides' indices and both blends' weights
     curl_field    z_curl, z -> the hairstyle's curl g (log pitch, log radius, flatness)
     curl_curves   g, dense roots + low curves + features, guides' uv + curl codes -> curl coefficients
 and, for import and edit, guide_encoder. Encoding curls is a least-squares fit
@@ -55,9 +56,13 @@ class Densify(nn.Module):
 
     def forward(self, grid, guide_uv, guide_features, guide_low, dense_uv, dense_root):
         field = Field(grid, grid.new_zeros(grid.shape[0], 0))  # the context is not used here
-        # (B, N, F), (B, N, 16, 3) x 2
-        return tuple(self.model.densify(field, self.model.roots(dense_uv, dense_root), guide_uv,
-                                        guide_features, guide_low))
+        dense = self.model.densify(field, self.model.roots(dense_uv, dense_root), guide_uv,
+                                   guide_features, guide_low)
+        # (B, N, F), (B, N, 16, 3) x 2, (B, N, K) x 3. The indices leave as float32, exact below
+        # 2^24 guides (MAX_GUIDES is 4,096): every tensor of the package stays float32 (the
+        # runners and vectors know one dtype), as groom_closest_guides is float3 in the file.
+        return (dense.features, dense.low, dense.blend, dense.near.float(), dense.low_weights,
+                dense.blend_weights)
 
 
 class CurlField(nn.Module):
@@ -125,7 +130,9 @@ def graphs(model: HairModel) -> list[Graph]:
         Graph("densify", Densify, (t("grid", grid), guide_uv, guide_features,
                                    t("guide_low", ("B", "G", c.low_points, 3)), dense_uv, dense_root),
               (dense_features, t("dense_low", ("B", "N", c.low_points, 3)),
-               t("dense_blend", ("B", "N", c.low_points, 3)))),
+               t("dense_blend", ("B", "N", c.low_points, 3)), t("dense_near", ("B", "N", c.neighbours)),
+               t("dense_low_weights", ("B", "N", c.neighbours)),
+               t("dense_blend_weights", ("B", "N", c.neighbours)))),
         Graph("curl_field", CurlField, (z_curl, z), (curl,)),
         Graph("curl_curves", CurlCurves,
               (curl, dense_uv, dense_root, t("dense_low", ("B", "N", c.low_points, 3)), dense_features,

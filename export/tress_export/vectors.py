@@ -3,12 +3,14 @@
     sampler.json   PCG32 words, uniforms, the first 1,000 normals and roots per seed
     compose.json   strands composed from (root, l^L, l~^H) at several curliness values
     onnx.json      inputs and outputs of every generation graph of the shipped package, and one
-                   whole recipe, for onnxruntime-web (Node, WASM) to match within 1e-4
+                   whole recipe (its strands and closest guides), for onnxruntime-web (Node,
+                   WASM) to match within 1e-4
     keep_out.json  the package's head grid at points around the head, and the keep-out stage on
                    composed strands that reach into the head
     files/         one small hairstyle in every format Python writes (sample.hair, .data, .obj,
                    .ply, .usda) and its strands (sample.json), for the web writers and readers
-    closest_guides.json  hairstyles' closest guides and weights (tress.closest_guides), with ties
+    closest_guides.json  hairstyles' closest guides and weights (tress.closest_guides), with ties,
+                   and a groom's from its blend weights (from_blend) with the .usda it gives
     align.json     tress align and tress.conform on the hairutil fixtures and a partial swatch
                    (tress_export.align_vectors)
     edit.json      tress.edit's densify, recurl and vary on the fitted fixtures
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import base64
 import json
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -154,9 +157,12 @@ def onnx_vectors(package: ModelPackage) -> dict:
         outputs = package.run(name, **feed)
         graphs[name] = {"inputs": {k: encode(np.asarray(v, np.float32)) for k, v in feed.items()},
                         "outputs": {k: encode(v) for k, v in outputs.items()}}
+    closest = gen.closest_guides()
     return {"model_id": package.model_id, "tolerance": 1e-4, "recipe": recipe.to_json(),
             "graphs": graphs, "strands": encode(gen.strands),
-            "guide_uv": encode(gen.guide_uv), "dense_uv": encode(gen.dense_uv)}
+            "guide_uv": encode(gen.guide_uv), "dense_uv": encode(gen.dense_uv),
+            "closest_guides": encode(closest.guides.astype(np.uint32)),
+            "closest_weights": encode(closest.weights)}
 
 
 def keep_out_vectors(package: ModelPackage) -> dict:
@@ -233,7 +239,34 @@ def closest_guide_vectors() -> dict:
         if with_uv:
             case["root_uv"] = encode(uv)
         cases.append(case)
-    return {"spec": "tress.closest_guides", "cases": cases}
+    return {"spec": "tress.closest_guides", "cases": cases, "blend": blend_vector(rng)}
+
+
+def blend_vector(rng: np.random.Generator) -> dict:
+    """A generated groom's closest guides from its blend (closest_guides.from_blend) and the .usda
+    written with them: 10 guides after 20 strands, each strand's 8 neighbours a random order of
+    the guides and weights in sixteenths (ties)."""
+    from tress import formats
+    from tress.closest_guides import from_blend
+    from tress.hairstyle import Hairstyle
+
+    n, g, b = 20, 10, 8
+    strands = np.cumsum(rng.normal(0, 0.01, (n + g, 5, 3)), axis=1).astype(np.float32)
+    strands[:, :, 1] += 1.6
+    hair = Hairstyle.from_dense(strands, root_uv=rng.random((n + g, 2)).astype(np.float32),
+                                guide=np.arange(n + g) >= n)  # as Generation.hairstyle lays it out
+    near = np.stack([rng.permutation(g)[:b] for _ in range(n)]).astype(np.float32)
+    weights = rng.integers(0, 5, (n, b)).astype(np.float32) + np.eye(b, dtype=np.float32)[0]
+    weights /= weights.sum(1, keepdims=True)
+    closest = from_blend(near, weights, np.arange(n), n + np.arange(g))
+    with tempfile.TemporaryDirectory() as tmp:
+        formats.write(Path(tmp) / "blend.usda", hair, closest=closest)
+        usda = (Path(tmp) / "blend.usda").read_text()
+    return {"points": encode(hair.points), "offsets": [int(o) for o in hair.offsets],
+            "guide": [bool(v) for v in hair.guide], "root_uv": encode(hair.root_uv),
+            "near": encode(near), "weights": encode(weights.astype(np.float32)),
+            "closest": encode(closest.guides.astype(np.uint32)), "closest_weights": encode(closest.weights),
+            "usda": usda}
 
 
 def write_vectors(out, package: ModelPackage | None = None) -> list[Path]:

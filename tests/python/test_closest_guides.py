@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from tress.closest_guides import EPS, K, closest_guides
+from tress.closest_guides import EPS, K, closest_guides, from_blend
 from tress.hairstyle import Hairstyle
 
 
@@ -45,3 +45,33 @@ def test_a_strand_on_a_guide_takes_it_and_no_guides_gives_none():
     assert near.weights[0, 0] > 0.9999 and near.weights[0, 2] == 0
     assert closest_guides(Hairstyle.from_dense(strands, root_uv=uv)) is None
     assert closest_guides(Hairstyle.from_dense(strands, root_uv=uv, guide=[False] * 3)) is None
+
+
+def test_from_blend_keeps_the_three_largest_weights_against_a_naive_sort():
+    rng = np.random.default_rng(3)
+    m, b, g = 300, 8, 12
+    near = np.stack([rng.permutation(g)[:b] for _ in range(m)]).astype(np.float32)  # as densify gives
+    weights = rng.integers(0, 4, (m, b)).astype(np.float32) / 8  # many ties
+    weights[:, 5] += 1 / 16  # none all zero
+    strand, guide = np.arange(m), m + np.arange(g)
+    got = from_blend(near, weights, strand, guide)
+    for s in range(m):
+        order = sorted(range(b), key=lambda j: (-weights[s, j], j))[:K]  # ties: the nearer first
+        chosen = weights[s, order].astype(np.float64)
+        np.testing.assert_array_equal(got.guides[s], guide[near[s, order].astype(int)])
+        np.testing.assert_array_equal(got.weights[s], (chosen / chosen.sum()).astype(np.float32))
+    np.testing.assert_array_equal(got.strand, strand)
+    assert got.guides.dtype == np.int64 and got.weights.dtype == np.float32
+    np.testing.assert_allclose(got.weights.sum(1), 1, rtol=1e-6)
+
+
+def test_from_blend_names_what_does_not_fit():
+    near, weights = np.tile(np.arange(8, dtype=np.float32), (2, 1)), np.full((2, 8), 0.125, np.float32)
+    strand, guide = np.arange(2), 2 + np.arange(8)
+    with pytest.raises(ValueError, match=r"Expected neighbours and weights of shape \(2, B >= 3\) for 2 "
+                                         r"strands, got \(2, 2\) and \(2, 8\)"):
+        from_blend(near[:, :2], weights, strand, guide)
+    with pytest.raises(ValueError, match=r"Expected neighbours to be guide positions in 0..7"):
+        from_blend(near + 1, weights, strand, guide)
+    with pytest.raises(ValueError, match="Expected finite, non-negative blend weights"):
+        from_blend(near, -weights, strand, guide)

@@ -71,7 +71,8 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
         guide_roots = model.roots(t(gen.guide_uv), t(gen.guide_root))
         dense_roots = model.roots(t(gen.dense_uv), t(gen.dense_root))
         gf = model.guide_features(field, guide_roots)
-        df, dense_low, _ = model.densify(field, dense_roots, t(gen.guide_uv), gf, model.curves(gf))
+        dense = model.densify(field, dense_roots, t(gen.guide_uv), gf, model.curves(gf))
+        df, dense_low = dense.features, dense.low
         z_curl = t(sampler.latent(9, model.cfg.curl_latent_size, sampler.STREAM_CURL))
         codes = t(sampler.guide_codes(9, 64, CURL_CODE))
         high = model.curl_curves(model.curl_of(z_curl, z), t(gen.dense_uv), t(gen.dense_root),

@@ -62,8 +62,9 @@ def test_format_lists():
     assert formats.READ_FORMATS == (".data", ".hair", ".obj", ".ply", ".bin", ".tfx", ".npz",
                                     ".usda", ".usdc", ".usdz")
     assert formats.WRITE_FORMATS == (".data", ".hair", ".obj", ".ply", ".usda", ".npz", ".abc")
-    assert set(formats.__all__) == {"FormatError", "READ_FORMATS", "WRITE_FORMATS", "read",
-                                    "write"}
+    assert set(formats.__all__) == {"FormatError", "GUIDE_FORMATS", "READ_FORMATS", "WRITE_FORMATS",
+                                    "read", "write"}
+    assert formats.GUIDE_FORMATS == (".usda",)  # the page's GUIDE_FORMATS (web/src/io/formats.ts)
 
 
 def test_format_error_fields_message_and_pickle():

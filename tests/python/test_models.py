@@ -172,6 +172,9 @@ def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
     a = paper(batch["dense_uv"], batch["guide_uv"], points, *near)
     b = learned(batch["dense_uv"], batch["guide_uv"], points, *near)
     torch.testing.assert_close(b, a, rtol=1e-5, atol=1e-6)
+    weights = learned.weights(batch["dense_uv"], batch["guide_uv"], points, *near)
+    inverse = 1 / (near[0] + cfg.distance_eps)
+    torch.testing.assert_close(weights, inverse / inverse.sum(-1, keepdim=True))
     # Starting at zero does not stall it: the scores' last layer gets a gradient.
     (b ** 2).sum().backward()
     assert learned.score.layers[-1].weight.grad.abs().sum() > 0
@@ -253,12 +256,17 @@ def test_a_fresh_guide_blend_starts_at_the_nearest_guide_and_keeps_roots(batch):
     query = batch["guide_uv"][:, [5, 9]] + 1e-4  # next to guides 5 and 9, far from the others
     dist, near = nearest_guides(query, batch["guide_uv"], 8)
     points, features = torch.randn(2, G, 32), torch.randn(2, 2, 48)
-    low, mean = blend(query, features, batch["guide_uv"], points, batch["guide_low"], dist, near)
+    low, mean, weights, exact_weights = blend(query, features, batch["guide_uv"], points,
+                                              batch["guide_low"], dist, near)
     torch.testing.assert_close(low, batch["guide_low"][:, [5, 9]], atol=1e-3, rtol=0)
     assert torch.equal(low, mean)
+    # the weights are what blended the curves: nearly all on the guide next to the query
+    assert weights.shape == (2, 2, 8) and torch.equal(weights, exact_weights)
+    torch.testing.assert_close(weights.sum(-1), torch.ones(2, 2))
+    assert (weights[..., 0] > 0.99).all() and torch.equal(near[..., 0], torch.tensor([[5, 9], [5, 9]]))
     # a learned correction moves the curve, never the root
     torch.nn.init.normal_(blend.correction.layers[-1].weight)
-    moved, still = blend(query, features, batch["guide_uv"], points, batch["guide_low"], dist, near)
+    moved, still, _, _ = blend(query, features, batch["guide_uv"], points, batch["guide_low"], dist, near)
     assert torch.equal(still, mean) and (moved - low).abs().amax() > 1e-2 and torch.equal(moved[..., 0, :], torch.zeros_like(moved[..., 0, :]))
 
 

@@ -186,3 +186,47 @@ def test_cli_inspect_convert_and_guides_take_usd(tmp_path, capsys):
     assert main(["convert", str(tmp_path / "empty.usda"), str(tmp_path / "x.hair")]) == 1
     assert "empty.usda: no curves in the stage" in capsys.readouterr().err
     assert not (tmp_path / "x.hair").exists()
+
+
+def test_generate_writes_a_usda_with_its_guides_and_the_blends_closest_guides(tiny_package, tmp_path):
+    """`tress generate --out x.usda` carries its guides, as the page's save does, and each strand's
+    closest guides are the three the densifier's blend weighted most (not the uv rule)."""
+    from tress.generate import Recipe, generate
+    from tress.package import ModelPackage
+
+    out = tmp_path / "gen.usda"
+    assert main(["generate", "--models", str(tiny_package), "--seed", "5", "--strands", "300",
+                 "--guides", "24", "--out", str(out)]) == 0
+    gen = generate(ModelPackage(tiny_package), Recipe(seed=5, strands=300, guides=24))
+    stage = Usd.Stage.Open(str(out))
+    assert validation_errors(stage) == []
+    strands, guides = (UsdGeom.BasisCurves(stage.GetPrimAtPath(f"/Groom/{name}")) for name in ("Strands", "Guides"))
+    assert len(strands.GetCurveVertexCountsAttr().Get()) == 300
+    assert list(primvar(guides, "groom_id").Get()) == list(range(300, 324))
+    closest = np.array(primvar(strands, "groom_closest_guides").Get())
+    weights = np.array(primvar(strands, "groom_guide_weights").Get())
+    expected = gen.closest_guides()
+    np.testing.assert_array_equal(closest, expected.guides)
+    np.testing.assert_array_equal(weights, expected.weights)
+    # the first is the guide of largest blend weight, and the weights are the blend's, rescaled
+    np.testing.assert_array_equal(closest[:, 0], 300 + gen.blend.near[np.arange(300), gen.blend.weights.argmax(1)])
+    top = -np.sort(-gen.blend.weights, 1)[:, :3]
+    np.testing.assert_allclose(weights, top / top.sum(1, keepdims=True), rtol=1e-6)
+    # not the rule's: a tiny model's sharp blend picks the rule's guides, with its own weights
+    assert np.abs(weights - closest_guides(gen.hairstyle(with_guides=True)).weights).max() > 0.1
+    # points as without guides: the strands are the generation's
+    np.testing.assert_array_equal(np.array(strands.GetPointsAttr().Get()), gen.strands.reshape(-1, 3))
+
+
+def test_generate_without_guides_and_with_guides_elsewhere(tiny_package, tmp_path):
+    common = ["generate", "--models", str(tiny_package), "--seed", "5", "--strands", "200", "--guides", "16"]
+    assert main([*common, "--without-guides", "--out", str(tmp_path / "plain.usda")]) == 0
+    stage = Usd.Stage.Open(str(tmp_path / "plain.usda"))
+    assert [p.GetName() for p in stage.GetDefaultPrim().GetChildren()] == ["Strands"]
+    assert not primvar(UsdGeom.BasisCurves(stage.GetPrimAtPath("/Groom/Strands")), "groom_closest_guides")
+    # formats that do not flag guides: the dense strands alone, unless asked for
+    assert main([*common, "--out", str(tmp_path / "a.ply")]) == 0
+    assert main([*common, "--with-guides", "--out", str(tmp_path / "b.ply")]) == 0
+    assert formats.read(tmp_path / "a.ply").n_strands == 200 and formats.read(tmp_path / "b.ply").n_strands == 216
+    with pytest.raises(SystemExit):
+        main([*common, "--with-guides", "--without-guides", "--out", str(tmp_path / "c.usda")])

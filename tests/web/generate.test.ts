@@ -15,7 +15,7 @@ import { StylePrior } from '../../web/src/hair/styles';
 import { UVTable } from '../../web/src/hair/uvtable';
 import { OrtRunner } from '../../web/src/worker/ortRunner';
 import {
-  generate, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type Float32Tensor, type Generation, type GraphRunner,
+  generate, generationClosest, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type Float32Tensor, type Generation, type GraphRunner,
 } from '../../web/src/worker/pipeline';
 import { decode, maxAbsDiff, readVectors, ROOT, type Encoded } from './vectors';
 
@@ -27,6 +27,8 @@ interface Golden {
   strands: Encoded;
   guide_uv: Encoded;
   dense_uv: Encoded;
+  closest_guides: Encoded;
+  closest_weights: Encoded;
 }
 
 ort.env.wasm.numThreads = 1;
@@ -154,6 +156,13 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
     expect(maxAbsDiff(gen.strands, f32(golden.strands))).toBeLessThanOrEqual(tol);
   });
 
+  it("takes each strand's closest guides from the blend as Python does", () => {
+    const closest = generationClosest(gen);
+    expect(Array.from(closest.strand)).toEqual(Array.from({ length: goldenRecipe.strands }, (_, s) => s));
+    expect(Array.from(closest.guides)).toEqual(Array.from(decode(golden.closest_guides)));
+    expect(maxAbsDiff(closest.weights, f32(golden.closest_weights))).toBeLessThanOrEqual(golden.tolerance);
+  });
+
   it('reports every stage, and times it', () => {
     expect(progress.map(([stage]) => stage)).toEqual(['guide_field', 'roots', 'guide_curves', 'curl_field', 'strands', 'compose', 'keep_out']);
     expect(Object.keys(gen.timings).sort()).toEqual(['compose', 'curl_curves', 'curl_field', 'densify', 'guide_curves', 'guide_field', 'keep_out', 'roots', 'strands', 'total']);
@@ -236,6 +245,8 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
       expect(sameBits(rerolled.denseRoot, before.denseRoot)).toBe(true);
       expect(sameBits(rerolled.denseLow, before.denseLow)).toBe(true);
       expect(sameBits(rerolled.dense.bands.low, before.dense.bands.low)).toBe(true);
+      // the same low band, so the same guides blended it: the same closest guides
+      expect(generationClosest(rerolled)).toEqual(generationClosest(fresh));
       expect(maxAbsDiff(rerolled.denseHigh, before.denseHigh)).toBeGreaterThan(0);
       expect(sameBits(recompose(rerolled, 0.4, headGrid).strands, recompose(fresh, 0.4, headGrid).strands)).toBe(true);
     }

@@ -320,7 +320,7 @@ def _generate(args):
     result = generate(ModelPackage(args.models, workers=args.workers), recipe)
     if result.notice:
         print(f"note: {result.notice}", file=sys.stderr)
-    formats.write(args.out, result.hairstyle(with_guides=args.with_guides))
+    result.write(args.out, with_guides=args.guides_out)
     recipe_path = args.out.with_name(args.out.name + ".recipe.json")
     result.recipe.write(recipe_path)
     timings = {k: round(v, 4) for k, v in result.timings.items()}
@@ -622,7 +622,12 @@ def _parser() -> argparse.ArgumentParser:
                    "them, or prior: the paper's N(0, I)")
     p.add_argument("--models", type=Path, help="the model package (default: $TRESS_MODELS or "
                    "the repository's web/public/models)")
-    p.add_argument("--with-guides", action="store_true", help="also write the guides, flagged")
+    guides = p.add_mutually_exclusive_group()
+    guides.add_argument("--with-guides", dest="guides_out", action="store_const", const=True,
+                        help="also write the guides in formats that do not flag them (after the "
+                        "strands, as strands; .usda and the page's save write them by default)")
+    guides.add_argument("--without-guides", dest="guides_out", action="store_const", const=False,
+                        help="leave the guides out of a .usda (the dense strands alone)")
     p.add_argument("--workers", type=int, default=0,
                    help="strand chunks run in parallel (0: one per CPU core)")
     p.add_argument("--out", type=Path, required=True, help="any writable format")

@@ -22,11 +22,13 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 from tress import sampler
 from tress.atomic import write_text
+from tress.closest_guides import ClosestGuides, from_blend
 from tress.hairstyle import Hairstyle
 from tress.keepout import keep_out
 from tress.package import ModelPackage
@@ -127,6 +129,15 @@ def _check_float(name: str, value, hi: float) -> None:
         raise RecipeError(f"{name} must be a number in 0..{hi}, got {value!r}")
 
 
+class Blend(NamedTuple):
+    """Each dense strand's (N, 8) nearest guides (indices into the guides, nearest first) and the
+    (N, 8) weights densify blended its low curve with (densify's dense_near and
+    dense_low_weights, or dense_blend_weights for exact guides)."""
+
+    near: np.ndarray
+    weights: np.ndarray
+
+
 @dataclass
 class Generation:
     """A generated hairstyle, its parts, and how long each stage took (seconds)."""
@@ -140,6 +151,7 @@ class Generation:
     dense_low: np.ndarray  # (N, 16, 3)
     dense_high: np.ndarray  # (N, 32, 3)
     strands: np.ndarray  # (N, 100, 3) composed with the recipe's curliness, kept out of the head
+    blend: Blend  # which guides made each strand's low curve
     timings: dict[str, float] = field(default_factory=dict)
     notice: str = ""  # what the caller should tell the user: a recipe run on other models
 
@@ -147,6 +159,25 @@ class Generation:
         """The dense strands (and the guides' low-pass curves, flagged) as a Hairstyle."""
         guides = (self.guide_root, self.guide_low, self.guide_uv) if with_guides else None
         return dense_and_guides(self.strands, self.dense_uv, guides)
+
+    def closest_guides(self) -> ClosestGuides:
+        """Each dense strand's three guides of largest blend weight (tress.closest_guides.from_blend),
+        in the indices of hairstyle(with_guides=True): the strands, then the guides."""
+        n, g = len(self.strands), len(self.guide_uv)
+        return from_blend(self.blend.near, self.blend.weights, np.arange(n), n + np.arange(g))
+
+    def write(self, path, with_guides: bool | None = None) -> None:
+        """Write the hairstyle to `path` (tress.formats): the dense strands and, with_guides, the
+        guides after them; None: in the formats that flag guides (formats.GUIDE_FORMATS), where
+        the page saves them too. A .usda with guides gets closest_guides(), not the rule a file's
+        hair gets (docs/interop.md)."""
+        from tress import formats
+
+        suffix = Path(path).suffix.lower()
+        if with_guides is None:
+            with_guides = suffix in formats.GUIDE_FORMATS
+        options = {"closest": self.closest_guides()} if with_guides and suffix == ".usda" else {}
+        formats.write(path, self.hairstyle(with_guides=with_guides), **options)
 
 
 def dense_and_guides(strands: np.ndarray, dense_uv: np.ndarray, guides=None) -> Hairstyle:
@@ -230,16 +261,18 @@ def generate_from(package: ModelPackage, recipe: Recipe, z: np.ndarray,
     timings.update(dense.timings)
     return Generation(replace(recipe, model_id=package.model_id), guide_uv, guide_root,
                       guides["guide_low"][0], dense_uv, dense_root, dense.low, dense.high,
-                      dense.strands, timings, model_notice(recipe, package))
+                      dense.strands, dense.blend, timings, model_notice(recipe, package))
 
 
 @dataclass
 class Strands:
-    """What strand_stages made: (N, 16, 3) low curves, (N, 32, 3) curls, (N, 100, 3) strands."""
+    """What strand_stages made: (N, 16, 3) low curves, (N, 32, 3) curls, (N, 100, 3) strands,
+    and the guides that blended the low curves (None where they were given: `low`)."""
 
     low: np.ndarray
     high: np.ndarray
     strands: np.ndarray
+    blend: Blend | None
     timings: dict[str, float]
 
 
@@ -257,14 +290,15 @@ def strand_stages(package: ModelPackage, grid: np.ndarray, guide_uv: np.ndarray,
     busy_stages = ("densify", "curl_curves", "compose")
     clock = time.perf_counter()
 
-    def strands_of(part: slice) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[float]]:
-        """One chunk of strands, every per-strand stage; returns low, high, strands, and the
-        seconds each stage took."""
+    def strands_of(part: slice) -> tuple[np.ndarray, ...]:
+        """One chunk of strands, every per-strand stage; returns low, high, strands, the blend's
+        neighbours and weights, and the seconds each stage took."""
         times = [time.perf_counter()]
         dense = package.run("densify", grid=grid, guide_uv=guide_uv[None],
                             guide_features=guides["guide_features"], guide_low=guides["guide_low"],
                             dense_uv=dense_uv[None, part], dense_root=dense_root[None, part])
         own = dense["dense_blend" if exact else "dense_low"][0] if low is None else low[part]
+        weights = dense["dense_blend_weights" if exact else "dense_low_weights"][0]
         times.append(time.perf_counter())
         high = package.run("curl_curves", curl=curl, dense_uv=dense_uv[None, part],
                            dense_root=dense_root[None, part], dense_low=own[None],
@@ -274,21 +308,22 @@ def strand_stages(package: ModelPackage, grid: np.ndarray, guide_uv: np.ndarray,
         # float32 before keep-out, as the browser's compose hands it over
         strands = compose(dense_root[part], own, high, curliness=curliness).astype(np.float32)
         times.append(time.perf_counter())
-        return own, high, strands, np.diff(times).tolist()
+        return own, high, strands, dense["dense_near"][0], weights, np.diff(times).tolist()
 
     # Strands are independent: chunks run in parallel on one-threaded sessions (onnxruntime and
     # numpy release the GIL), which on small CPUs beats intra-op threading of each graph.
     with ThreadPoolExecutor(package.workers) as pool:
         results = list(pool.map(strands_of, _parts(len(dense_uv), package.workers)))
     middle = time.perf_counter()
-    dense_low, dense_high, composed = (np.concatenate([r[k] for r in results]) for k in range(3))
+    dense_low, dense_high, composed, near, weights = (np.concatenate([r[k] for r in results]) for k in range(5))
     # Once over all strands: its numpy calls are many and small, so chunks in threads would
     # queue on the GIL (0.47 s busy against 0.17 s for 10,000 strands).
     strands = package_keep_out(package, composed).astype(np.float32)
     timings = {"strands": middle - clock, "keep_out": time.perf_counter() - middle}
     # Summed over the parallel chunks: busy time, not wall time.
-    timings.update({stage: sum(r[3][k] for r in results) for k, stage in enumerate(busy_stages)})
-    return Strands(dense_low, dense_high, strands, timings)
+    timings.update({stage: sum(r[5][k] for r in results) for k, stage in enumerate(busy_stages)})
+    blend = None if low is not None else Blend(near.astype(np.int64), weights)
+    return Strands(dense_low, dense_high, strands, blend, timings)
 
 
 def nearest_guide_low(gen: Generation) -> np.ndarray:

@@ -5,6 +5,7 @@ import type { Alignment } from './hair/align';
 import { N_POINTS } from './hair/compose';
 import { evenOffsets } from './hair/keepOut';
 import { DEFAULT_RECIPE, recipeFromHash, recipeFromJson, recipeToHash, recipeToJson, sameHairstyle, type Recipe } from './hair/recipe';
+import type { ClosestGuides } from './io/closestGuides';
 import { FormatError } from './io/errors';
 import { GUIDE_FORMATS, READ_FORMATS, WRITE_FORMATS } from './io/formats';
 import { fromDense, pointCount, strandCount, type Hairstyle } from './io/hairstyle';
@@ -57,8 +58,9 @@ interface Shown {
   hasCopy: boolean;
   /** What the stats line says first: '' for a generated hairstyle. */
   note: string;
-  /** A generated hairstyle's guides (G * N_POINTS * 3) and their root uv, saved in GUIDE_FORMATS. */
-  guides: { points: Float32Array; uv: Float32Array } | null;
+  /** A generated hairstyle's guides (G * N_POINTS * 3), their root uv and the strands' closest
+   * guides from the blend weights, saved in GUIDE_FORMATS. */
+  guides: { points: Float32Array; uv: Float32Array; closest: ClosestGuides } | null;
 }
 
 export class App {
@@ -281,7 +283,7 @@ export class App {
     const timings = { ...result.timings, meshes, total: (result.timings.total ?? 0) + meshes };
     const r = result.recipe;
     this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy, note: '',
-      guides: { points: result.guides, uv: result.guideUv } };
+      guides: { points: result.guides, uv: result.guideUv, closest: result.closest } };
     this.writtenHash = recipeToHash(r);
     history.replaceState(null, '', this.writtenHash);
     // A recipe made with other models still runs; the user is told it is not the hairstyle it was made as.

@@ -44,8 +44,12 @@ _WRITERS = {
 _PATH_WRITERS = {".abc": alembic.write_path}
 READ_FORMATS = (*_READERS, *_PATH_READERS)
 WRITE_FORMATS = (*_WRITERS, *_PATH_WRITERS)
+# Where a generated hairstyle's guides go by default (tress generate; the page's GUIDE_FORMATS in
+# web/src/io/formats.ts): the groom format whose tools tell guides from strands and read the
+# closest guides. .npz keeps guide flags too but is Tress's own archive, left as it was.
+GUIDE_FORMATS = (".usda",)
 
-__all__ = ["FormatError", "READ_FORMATS", "WRITE_FORMATS", "read", "write"]
+__all__ = ["FormatError", "GUIDE_FORMATS", "READ_FORMATS", "WRITE_FORMATS", "read", "write"]
 
 
 def read(path, **options) -> Hairstyle:
@@ -67,7 +71,8 @@ def read(path, **options) -> Hairstyle:
 def write(path, hairstyle: Hairstyle, **options) -> None:
     """Write a valid hairstyle to `path`, the writer chosen by extension.
 
-    options go to the writer (.ply: ascii; .usda, .abc: default_width). Raises HairstyleError for
+    options go to the writer (.ply: ascii; .usda, .abc: default_width; .usda: closest, the
+    dense strands' closest guides, tress.closest_guides). Raises HairstyleError for
     an invalid hairstyle, FormatError for one the format cannot hold.
     """
     path = Path(path)

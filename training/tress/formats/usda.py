@@ -11,7 +11,9 @@ strands, a BasisCurves "Guides" with those, each in hairstyle order:
     primvars:groom_guide          int per curve, 1 in "Guides", 0 in "Strands" (with guides);
     primvars:groom_root_uv        float2 per curve, the scalp uv (when the hairstyle has it);
     primvars:groom_closest_guides float3 per dense curve, the groom_id of its closest guides,
-    primvars:groom_guide_weights  float3 per dense curve, their weights (tress.closest_guides).
+    primvars:groom_guide_weights  float3 per dense curve, their weights (tress.closest_guides:
+                                  `closest` where given, a generated hairstyle's blend weights;
+                                  else the rule from the roots).
 Per curve is interpolation "uniform". Unreal's UsdToUnreal::ConvertGroomHierarchy
 (USDGroomConversion.cpp) walks the groom prim's children, reads the curves' widths attribute and
 takes every primvar named groom_* as the groom attribute of that name, in the types int, float,
@@ -26,16 +28,20 @@ from typing import BinaryIO
 
 import numpy as np
 
-from tress.closest_guides import closest_guides
+from tress.closest_guides import ClosestGuides, closest_guides
+from tress.formats.errors import FormatError
 from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
 
 TIP_WIDTH = 0.25  # tip width over root width: hair thins towards its tip
 
 
-def write(f: BinaryIO, hairstyle: Hairstyle, path, default_width: float = DEFAULT_WIDTH) -> None:
+def write(f: BinaryIO, hairstyle: Hairstyle, path, default_width: float = DEFAULT_WIDTH,
+          closest: ClosestGuides | None = None) -> None:
+    """closest: the dense strands' closest guides (a generated hairstyle's, from its blend
+    weights); None: tress.closest_guides' rule."""
     width = np.full(hairstyle.n_strands, default_width, np.float32) if hairstyle.width is None \
         else hairstyle.width
-    near = closest_guides(hairstyle)
+    near = closest_guides(hairstyle) if closest is None else _checked(closest, hairstyle, path)
     header = ("#usda 1.0\n(\n"
               '    defaultPrim = "Groom"\n'
               "    metersPerUnit = 1\n"
@@ -51,6 +57,22 @@ def write(f: BinaryIO, hairstyle: Hairstyle, path, default_width: float = DEFAUL
             prims.append(_curves("Strands", hairstyle, near.strand, width, near))
         prims.append(_curves("Guides", hairstyle, np.flatnonzero(hairstyle.guide), width))
     f.write((header + "\n".join(prims) + "}\n").encode("ascii"))
+
+
+def _checked(closest: ClosestGuides, hairstyle: Hairstyle, path) -> ClosestGuides:
+    """`closest`, after checking it describes this hairstyle's strands and guides."""
+    guide = np.zeros(hairstyle.n_strands, bool) if hairstyle.guide is None else hairstyle.guide
+    if not guide.any():
+        raise FormatError(path, None, "closest guides were given for a hairstyle without guide strands")
+    if not np.array_equal(closest.strand, np.flatnonzero(~guide)):
+        raise FormatError(path, None, "closest guides must list every dense (not guide) strand, in order")
+    m = len(closest.strand)
+    if closest.guides.shape != (m, 3) or closest.weights.shape != (m, 3):
+        raise FormatError(path, None, f"Expected closest guides and weights of shape ({m}, 3), got "
+                          f"{closest.guides.shape} and {closest.weights.shape}")
+    if np.any(closest.guides < 0) or np.any(closest.guides >= len(guide)) or not guide[closest.guides].all():
+        raise FormatError(path, None, "closest guides must be indices of guide strands")
+    return closest
 
 
 def _curves(name: str, hairstyle: Hairstyle, index: np.ndarray, width: np.ndarray, near=None) -> str:

@@ -32,6 +32,8 @@ nearest-guide copy baseline (Table 3).
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import torch
 from torch import nn
 
@@ -60,7 +62,8 @@ def gather(values: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
 
 
 class Densifier(nn.Module):
-    """(query uv, guide uv, guide point features) -> query point features (B, Q, C_p)."""
+    """(query uv, guide uv, guide point features) -> query point features (B, Q, C_p); weights()
+    gives the (B, Q, K) weights each neighbour's message gets."""
 
     def __init__(self, point_features: int, width: int, neighbours: int, eps: float,
                  attention: bool = False) -> None:
@@ -75,23 +78,42 @@ class Densifier(nn.Module):
     def forward(self, query_uv: torch.Tensor, guide_uv: torch.Tensor, guide_points: torch.Tensor,
                 dist: torch.Tensor, near: torch.Tensor) -> torch.Tensor:
         """dist, near: the queries' nearest guides (nearest_guides with `neighbours`)."""
+        inputs, h = self._inputs(query_uv, guide_uv, guide_points, near)
+        messages = self.message(inputs) + h  # (B, Q, K, C_p)
+        return (self._weights(inputs, dist)[..., None] * messages).sum(2) / near.shape[-1]
+
+    def weights(self, query_uv: torch.Tensor, guide_uv: torch.Tensor, guide_points: torch.Tensor,
+                dist: torch.Tensor, near: torch.Tensor) -> torch.Tensor:
+        """forward's (B, Q, K) neighbour weights, summing to 1 over K."""
+        return self._weights(self._inputs(query_uv, guide_uv, guide_points, near)[0], dist)
+
+    def _inputs(self, query_uv, guide_uv, guide_points, near) -> tuple[torch.Tensor, torch.Tensor]:
         h = gather(guide_points, near)  # (B, Q, K, C_p)
         offset = gather(guide_uv, near) - query_uv[:, :, None]  # (B, Q, K, 2), r_j - r_i
         r_i = query_uv[:, :, None].expand_as(offset)
-        inputs = torch.cat([r_i, offset, h], -1)  # (B, Q, K, 4 + C_p)
+        return torch.cat([r_i, offset, h], -1), h  # (B, Q, K, 4 + C_p)
+
+    def _weights(self, inputs: torch.Tensor, dist: torch.Tensor) -> torch.Tensor:
         if self.score is None:
             inverse = 1.0 / (dist + self.eps)
-            w = inverse / inverse.sum(-1, keepdim=True)  # (B, Q, K)
-        else:
-            w = (self.score(inputs)[..., 0] - (dist + self.eps).log()).softmax(-1)  # (B, Q, K)
-        messages = self.message(inputs) + h  # (B, Q, K, C_p)
-        return (w[..., None] * messages).sum(2) / near.shape[-1]
+            return inverse / inverse.sum(-1, keepdim=True)  # (B, Q, K)
+        return (self.score(inputs)[..., 0] - (dist + self.eps).log()).softmax(-1)  # (B, Q, K)
+
+
+class Blended(NamedTuple):
+    """GuideBlend's results: (B, Q, P, 3) curves and the (B, Q, K) softmax weights of the
+    neighbours (nearest first, as `near` lists them) that blended them, summing to 1 over K."""
+
+    low: torch.Tensor  # blended and corrected
+    exact: torch.Tensor  # the exact guides' blend alone
+    weights: torch.Tensor  # low's blend, before the correction
+    exact_weights: torch.Tensor
 
 
 class GuideBlend(nn.Module):
     """(query uv and features, guide uv, point features and curves) -> query curves (B, Q, P, 3)
     and the exact guides' blend of `exact_low` (default: the same curves), all in model units;
-    curves root-centred."""
+    curves root-centred; with the weights of both blends (Blended)."""
 
     def __init__(self, point_features: int, features: int, low_points: int, width: int,
                  eps: float) -> None:
@@ -106,22 +128,23 @@ class GuideBlend(nn.Module):
 
     def forward(self, query_uv: torch.Tensor, query_features: torch.Tensor, guide_uv: torch.Tensor,
                 guide_points: torch.Tensor, guide_low: torch.Tensor, dist: torch.Tensor,
-                near: torch.Tensor, exact_low: torch.Tensor | None = None
-                ) -> tuple[torch.Tensor, torch.Tensor]:
+                near: torch.Tensor, exact_low: torch.Tensor | None = None) -> Blended:
         b, g, p, _ = guide_low.shape
         offset = gather(guide_uv, near) - query_uv[:, :, None]  # (B, Q, K, 2)
         f_i = query_features[:, :, None].expand(*near.shape, query_features.shape[-1])
         score = self.score(torch.cat([offset, gather(guide_points, near), f_i], -1))[..., 0]
         log_dist = (dist + self.eps).log()
+        weights = (score - self.log_sharpness.exp() * log_dist).softmax(-1)  # (B, Q, K)
+        exact_weights = (score - self.log_sharpness_exact.exp() * log_dist).softmax(-1)
 
-        def blend(curves: torch.Tensor, log_sharpness: torch.Tensor) -> torch.Tensor:
-            weights = (score - log_sharpness.exp() * log_dist).softmax(-1)  # (B, Q, K)
-            return (weights[..., None] * gather(curves.reshape(b, g, -1), near)).sum(2)  # (B, Q, P 3)
+        def blend(curves: torch.Tensor, w: torch.Tensor) -> torch.Tensor:
+            return (w[..., None] * gather(curves.reshape(b, g, -1), near)).sum(2)  # (B, Q, P 3)
 
-        mean = blend(guide_low, self.log_sharpness)
+        mean = blend(guide_low, weights)
         low = (mean + self.correction(torch.cat([query_features, mean], -1))).view(*near.shape[:2], p, 3)
-        exact = blend(guide_low if exact_low is None else exact_low, self.log_sharpness_exact)
-        return low - low[..., :1, :], exact.view_as(low)  # the root stays on the root
+        exact = blend(guide_low if exact_low is None else exact_low, exact_weights)
+        # the root stays on the root
+        return Blended(low - low[..., :1, :], exact.view_as(low), weights, exact_weights)
 
 
 def nearest_guide_copy(query_uv: torch.Tensor, guide_uv: torch.Tensor,

@@ -46,12 +46,19 @@ class Reconstruction:
 
 
 class Dense(NamedTuple):
-    """Densified strands: (B, Q, F) local features and (B, Q, 16, 3) curves in metres."""
+    """Densified strands: (B, Q, F) local features and (B, Q, 16, 3) curves in metres, and which
+    guides made them: each query's K nearest guides (B, Q, K) and their (B, Q, K) weights,
+    summing to 1 over K (what a groom's closest guides are taken from: tress.closest_guides)."""
 
     features: torch.Tensor
     low: torch.Tensor  # the model's curves: blended from the guides' and corrected
     blend: torch.Tensor  # blended only, as for guides that are exact (an artist's), which the
     #   correction, learned on reconstructed guides, would move (docs/model.md "Guide blend")
+    near: torch.Tensor | None  # int64 guide indices, nearest first (None: the grid baseline,
+    #   which has no densification)
+    low_weights: torch.Tensor | None  # low's blend weights (without the blend: the densifier's message
+    #   weights, the neighbours' shares of the feature its curve is decoded from)
+    blend_weights: torch.Tensor | None  # blend's weights
 
 
 class Output(NamedTuple):
@@ -107,20 +114,22 @@ class HairModel(nn.Module):
         query and the point feature densified from the guides) and curves. exact_low: other
         (B, G, 16, 3) curves the exact-guide blend takes (training: the true ones)."""
         features = sample_grid(field.grid, roots[..., :2])  # (B, Q, C)
-        if self.densifier is None:
+        if self.densifier is None:  # no guide takes part
             low = self.curves(features)
-            return Dense(features, low, low)
+            return Dense(features, low, low, None, None, None)
         c = self.guides.decoder.grid_features
         dist, near = nearest_guides(roots[..., :2], guide_uv, self.cfg.neighbours)
         points = self.densifier(roots[..., :2], guide_uv, guide_features[..., c:], dist, near)
         features = torch.cat([features, points], -1)
         if self.blend is None:
             low = self.curves(features)
-            return Dense(features, low, low)
+            weights = self.densifier.weights(roots[..., :2], guide_uv, guide_features[..., c:], dist, near)
+            return Dense(features, low, low, near, weights, weights)
         s = self.cfg.low_scale
-        low, exact = self.blend(roots[..., :2], features, guide_uv, guide_features[..., c:],
-                                guide_low * s, dist, near, None if exact_low is None else exact_low * s)
-        return Dense(features, low / s, exact / s)
+        blended = self.blend(roots[..., :2], features, guide_uv, guide_features[..., c:],
+                             guide_low * s, dist, near, None if exact_low is None else exact_low * s)
+        return Dense(features, blended.low / s, blended.exact / s, near, blended.weights,
+                     blended.exact_weights)
 
     def curves(self, features: torch.Tensor) -> torch.Tensor:
         """(B, N, F) local features -> (B, N, 16, 3) low curves in metres."""
@@ -161,8 +170,9 @@ class HairModel(nn.Module):
         field, density = self.decode(z)
         guide_features = self.guide_features(field, guide_roots)
         guide_low = self.curves(guide_features)
-        dense_features, dense_low, exact = self.densify(field, dense_roots, batch["guide_uv"],
-                                                        guide_features, guide_low, batch["guide_low"])
+        dense = self.densify(field, dense_roots, batch["guide_uv"], guide_features, guide_low,
+                             batch["guide_low"])
+        dense_features, dense_low, exact = dense.features, dense.low, dense.blend
 
         if curls:
             dense_high, curl_terms, g = self.curl_losses(batch, dense_low.detach(),

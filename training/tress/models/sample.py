@@ -106,7 +106,8 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
     guide_roots, dense_roots = model.roots(guide_uv, guide_root), model.roots(dense_uv, dense_root)
     guide_features = model.guide_features(field, guide_roots)
     guide_low = model.curves(guide_features)
-    dense_features, dense_low, _ = model.densify(field, dense_roots, guide_uv, guide_features, guide_low)
+    dense = model.densify(field, dense_roots, guide_uv, guide_features, guide_low)
+    dense_features, dense_low = dense.features, dense.low
     if z_curl is None:
         z_curl = torch.randn(z.shape[0], model.cfg.curl_latent_size, generator=generator, device=z.device)
     if codes is None:

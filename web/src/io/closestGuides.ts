@@ -1,8 +1,12 @@
 // Each dense strand's closest guides and their weights, as Unreal's groom keeps them
-// (groom_closest_guides / groom_guide_weights); training/tress/closest_guides.py, where the rule
-// is explained, computes the same numbers (tests/vectors/closest_guides.json):
+// (groom_closest_guides / groom_guide_weights); training/tress/closest_guides.py, where both
+// sources are explained, computes the same numbers (tests/vectors/closest_guides.json).
 //
-// the K = 3 guides nearest in root uv (squared float64 distances, ties to the lower strand
+// fromBlend, for generated hair: of the densifier's blend weights over a strand's 8 nearest
+// guides, the K = 3 largest, largest first (ties: the nearer neighbour first), each divided by
+// the three's sum (float64, added in that order; stored float32).
+//
+// closestGuides, for hair from a file (no model weights): the K = 3 guides nearest in root uv (squared float64 distances, ties to the lower strand
 // index), w_j = 1 / (d_j + EPS) normalised to sum 1 (float64, stored float32); root positions
 // where there is no root uv; with fewer than three guides the last slots repeat the nearest
 // guide with weight 0.
@@ -60,5 +64,47 @@ export function closestGuides(h: Hairstyle): ClosestGuides | null {
       out.weights[K * m + q] = inverse[q] / total;
     }
   });
+  return out;
+}
+
+/**
+ * The blend's three largest weights (the rule above) as ClosestGuides. near: (M * neighbours)
+ * each strand's neighbours as positions in `guide`, nearest first (densify's dense_near, float32);
+ * weights: (M * neighbours) their blend weights; strand: (M) the strands' hairstyle indices;
+ * guide: (G) the guides' hairstyle indices.
+ */
+export function fromBlend(near: Float32Array, weights: Float32Array, neighbours: number, strand: Uint32Array,
+  guide: Uint32Array): ClosestGuides {
+  const m = strand.length;
+  if (!Number.isInteger(neighbours) || neighbours < K || near.length !== m * neighbours || weights.length !== near.length) {
+    throw new Error(`Expected neighbours and weights of ${m} x (B >= ${K}) values for ${m} strands, got `
+      + `${near.length} and ${weights.length} with B = ${neighbours}`);
+  }
+  const out: ClosestGuides = { strand, guides: new Uint32Array(K * m), weights: new Float32Array(K * m) };
+  const top = new Int32Array(K);
+  for (let s = 0; s < m; s++) {
+    const row = s * neighbours;
+    top.fill(-1);
+    for (let j = 0; j < neighbours; j++) {
+      const w = weights[row + j];
+      const position = near[row + j];
+      if (!Number.isInteger(position) || position < 0 || position >= guide.length) {
+        throw new Error(`Expected neighbours to be guide positions in 0..${guide.length - 1}, got ${position}`);
+      }
+      if (!Number.isFinite(w) || w < 0) throw new Error(`Expected finite, non-negative blend weights, got ${w}`);
+      // strictly larger to go ahead: ties keep the nearer neighbour first, as a stable sort
+      let slot = 0;
+      while (slot < K && top[slot] >= 0 && weights[row + top[slot]] >= w) slot++;
+      for (let q = K - 1; q > slot; q--) top[q] = top[q - 1];
+      if (slot < K) top[slot] = j;
+    }
+    let total = weights[row + top[0]];
+    for (let q = 1; q < K; q++) total += weights[row + top[q]];
+    if (!(total > 0)) throw new Error('Expected finite, non-negative blend weights with a positive one per strand');
+    for (let q = 0; q < K; q++) {
+      out.guides[K * s + q] = guide[near[row + top[q]]];
+      out.weights[K * s + q] = weights[row + top[q]] / total;
+    }
+  }
   return out;
 }

@@ -6,6 +6,7 @@
 import { readCt2Hair } from './ct2hair';
 import { readCyHair, writeCyHair } from './cyhair';
 import { FormatError } from './errors';
+import type { ClosestGuides } from './closestGuides';
 import { DEFAULT_WIDTH, type Hairstyle, validate } from './hairstyle';
 import { readObj, writeObj } from './obj';
 import { readPly, writePly } from './ply';
@@ -24,6 +25,9 @@ export interface WriteOptions {
   ascii?: boolean;
   /** .usda: the width of every strand when the hairstyle has none (metres). */
   defaultWidth?: number;
+  /** .usda: the dense strands' closest guides (a generated hairstyle's, closestGuides.ts fromBlend);
+   * without, the rule from the roots. */
+  closest?: ClosestGuides;
 }
 
 type Reader = (bytes: Uint8Array, file: string, options: ReadOptions) => Hairstyle;
@@ -42,7 +46,7 @@ const WRITERS = new Map<string, Writer>([
   ['.hair', writeCyHair],
   ['.obj', writeObj],
   ['.ply', (h, _file, options) => writePly(h, options.ascii ?? false)],
-  ['.usda', (h, _file, options) => writeUsda(h, options.defaultWidth ?? DEFAULT_WIDTH)],
+  ['.usda', (h, file, options) => writeUsda(h, options.defaultWidth ?? DEFAULT_WIDTH, options.closest ?? null, file)],
 ]);
 
 /** The written formats that flag guide strands: the page saves its guides in them. */

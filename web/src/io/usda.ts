@@ -6,10 +6,12 @@
 // linear, nonperiodic, curveVertexCounts, points, per-vertex widths tapering from the strand's
 // width (else defaultWidth) at the root to TIP_WIDTH of it at the tip, and per curve (uniform)
 // primvars groom_id (the hairstyle index), groom_guide, groom_root_uv (when the hairstyle has
-// them) and, on the dense curves, groom_closest_guides / groom_guide_weights (closestGuides.ts).
+// them) and, on the dense curves, groom_closest_guides / groom_guide_weights (closestGuides.ts:
+// `closest` where given, a generated hairstyle's blend weights; else the rule from the roots).
 // The stage is upAxis "Y", metersPerUnit 1.
 
 import { type ClosestGuides, closestGuides, K } from './closestGuides';
+import { FormatError } from './errors';
 import { DEFAULT_WIDTH, type Hairstyle, strandCount } from './hairstyle';
 import { formatG } from './printf';
 import { encodeText } from './text';
@@ -20,10 +22,12 @@ export const TIP_WIDTH = 0.25;
 /** The .usda bytes of a valid hairstyle (metres, +Y up: align it first).
  *
  * defaultWidth: every strand's width when the hairstyle has none (stored as float32, as Python
- * does). */
-export function writeUsda(h: Hairstyle, defaultWidth = DEFAULT_WIDTH): Uint8Array {
+ * does). closest: the dense strands' closest guides (a generated hairstyle's, fromBlend); null:
+ * closestGuides' rule. `file` names the file in errors. */
+export function writeUsda(h: Hairstyle, defaultWidth = DEFAULT_WIDTH, closest: ClosestGuides | null = null,
+  file = 'hairstyle.usda'): Uint8Array {
   const n = strandCount(h);
-  const near = closestGuides(h);
+  const near = closest === null ? closestGuides(h) : checked(closest, h, file);
   const header = '#usda 1.0\n(\n'
     + '    defaultPrim = "Groom"\n'
     + '    metersPerUnit = 1\n'
@@ -43,6 +47,29 @@ export function writeUsda(h: Hairstyle, defaultWidth = DEFAULT_WIDTH): Uint8Arra
     prims.push(curves('Guides', h, guides, width, null));
   }
   return encodeText([header, ...prims.flatMap((p, i) => (i > 0 ? ['\n', ...p] : p)), '}\n']);
+}
+
+/** `closest`, after checking it describes this hairstyle's strands and guides (Python's messages). */
+function checked(closest: ClosestGuides, h: Hairstyle, file: string): ClosestGuides {
+  const n = strandCount(h);
+  const flags = h.guide;
+  if (!flags || !flags.some((g) => g !== 0)) {
+    throw new FormatError(file, null, 'closest guides were given for a hairstyle without guide strands');
+  }
+  const dense: number[] = [];
+  for (let s = 0; s < n; s++) if (!flags[s]) dense.push(s);
+  if (closest.strand.length !== dense.length || dense.some((s, m) => closest.strand[m] !== s)) {
+    throw new FormatError(file, null, 'closest guides must list every dense (not guide) strand, in order');
+  }
+  const m = dense.length;
+  if (closest.guides.length !== K * m || closest.weights.length !== K * m) {
+    throw new FormatError(file, null, `Expected closest guides and weights of shape (${m}, ${K}), got `
+      + `${closest.guides.length} and ${closest.weights.length} values`);
+  }
+  if (closest.guides.some((g) => g >= n || !flags[g])) {
+    throw new FormatError(file, null, 'closest guides must be indices of guide strands');
+  }
+  return closest;
 }
 
 /** One BasisCurves of the strands at `index`; `near` for dense strands. */

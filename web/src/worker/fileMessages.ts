@@ -1,4 +1,5 @@
 // What the page and the file worker (fileWorker.ts) say to each other.
+import type { ClosestGuides } from '../io/closestGuides';
 import type { Hairstyle } from '../io/hairstyle';
 import type { ErrorReply } from './WorkerCalls';
 
@@ -9,6 +10,8 @@ export interface Guides {
   /** (G * 2) root uv */
   uv: Float32Array;
   pointsPerGuide: number;
+  /** The strands' closest guides from the blend weights (Result.closest), in the saved layout. */
+  closest: ClosestGuides;
 }
 
 export type FileRequest =

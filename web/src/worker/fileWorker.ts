@@ -17,7 +17,8 @@ self.addEventListener('message', (event: MessageEvent<FileRequest>) => {
     } else {
       const { hairstyle, guides } = request;
       const saved = guides === null ? hairstyle : withGuides(hairstyle, guides.points, guides.uv, guides.pointsPerGuide);
-      const bytes = writeHairstyle(name, saved);
+      // A generated groom's closest guides are the model's (its blend weights), not the rule.
+      const bytes = writeHairstyle(name, saved, guides === null ? {} : { closest: guides.closest });
       reply({ id, type: 'written', bytes }, [bytes.buffer]);
     }
   } catch (error) {

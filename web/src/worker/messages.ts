@@ -2,6 +2,7 @@
 // that grows with every request the page sends: the worker answers only the newest one, so a
 // slider dragged through ten values draws the last value, not ten hairstyles in turn.
 import type { Recipe } from '../hair/recipe';
+import type { ClosestGuides } from '../io/closestGuides';
 import type { Hairstyle } from '../io/hairstyle';
 import type { Float32Tensor } from './pipeline';
 
@@ -121,6 +122,9 @@ export interface Result {
   guides: Float32Array;
   /** G * 2 the guides' root uv. */
   guideUv: Float32Array;
+  /** Each strand's three guides of largest blend weight (fromBlend), as indices of the strands
+   * followed by the guides (withGuides' layout): a saved .usda's closest guides. */
+  closest: ClosestGuides;
   /** N * N_POINTS * 3 nearest-guide copy strands, when the request asked for them. */
   copy: Float32Array | null;
   /** Stage times (ms) of this request alone, with its total. */

@@ -9,6 +9,7 @@ import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
 import { CurlBands } from '../hair/curlBands';
 import { KeepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
+import { type ClosestGuides, fromBlend } from '../io/closestGuides';
 
 export const MANIFEST_FORMAT = 'tress-models';
 export const MANIFEST_VERSION = 4;
@@ -381,12 +382,25 @@ export interface StrandInputs {
 }
 
 /**
+ * Each dense strand's nearest guides (N * neighbours positions among the guides, nearest first:
+ * densify's dense_near) and the weights densify blended its low curve with (dense_low_weights, or
+ * dense_blend_weights for exact guides): what a .usda's closest guides come from (fromBlend).
+ */
+export interface Blend {
+  near: Float32Array;
+  weights: Float32Array;
+  neighbours: number;
+}
+
+/**
  * What strandStages made, and its timings (ms): strands (the wall time of the chunks, each
  * composed and kept out of the head as it comes), and the busy densify, curl_curves, compose and
  * keep_out summed over the chunks.
  */
 export interface Strands {
   low: Float32Array; // N * LOW_POINTS * 3
+  /** Which guides blended the low curves (null where they were given: `low`). */
+  blend: Blend | null;
   high: Float32Array; // N * HIGH_COEFFS * 3
   strands: Float32Array; // N * N_POINTS * 3, composed at the curliness, kept out of the head
   /** What another curliness composes from (recompose). */
@@ -414,16 +428,27 @@ export async function strandStages(runner: GraphRunner, head: HeadGrid, inputs: 
   const guideUvTensor = tensor(guideUv, [1, G, 2]);
   const denseLow = low ?? new Float32Array(N * LOW_POINTS * 3);
   const curves = exact ? 'dense_blend' : 'dense_low';
+  const blendWeights = exact ? 'dense_blend_weights' : 'dense_low_weights';
   const features: Float32Tensor[] = [];
-  return inChunks(runner, head, inputs, new CurlBands(denseRoot), denseLow, features, options, async (part, busy) => {
+  let blend: Blend | null = null;
+  const made = await inChunks(runner, head, inputs, new CurlBands(denseRoot), denseLow, features, options, async (part, busy) => {
     const dense = await runner.run('densify', {
       grid, guide_uv: guideUvTensor, guide_features: guideFeatures, guide_low: guideLow, dense_uv: part.uv, dense_root: part.root,
     }, part.lane);
-    if (low === undefined) denseLow.set(sized(output(dense, 'densify', curves), 'densify', curves, part.n * LOW_POINTS * 3), part.start * LOW_POINTS * 3);
+    if (low === undefined) {
+      denseLow.set(sized(output(dense, 'densify', curves), 'densify', curves, part.n * LOW_POINTS * 3), part.start * LOW_POINTS * 3);
+      const near = output(dense, 'densify', 'dense_near');
+      const neighbours = near.dims[2];
+      blend ??= { near: new Float32Array(N * neighbours), weights: new Float32Array(N * neighbours), neighbours };
+      blend.near.set(sized(near, 'densify', 'dense_near', part.n * blend.neighbours), part.start * blend.neighbours);
+      blend.weights.set(sized(output(dense, 'densify', blendWeights), 'densify', blendWeights, part.n * blend.neighbours),
+        part.start * blend.neighbours);
+    }
     features[part.index] = output(dense, 'densify', 'dense_features');
     busy.densify += performance.now() - part.began;
     return true;
   });
+  return { ...made, blend };
 }
 
 /**
@@ -433,8 +458,10 @@ export async function strandStages(runner: GraphRunner, head: HeadGrid, inputs: 
  */
 export async function recurlStages(runner: GraphRunner, head: HeadGrid, before: Strands, inputs: CurlInputs,
   options: GenerateOptions = {}): Promise<Strands> {
-  return inChunks(runner, head, inputs, before.bands.recurled(), before.low, before.features,
+  // The low band is the one before, so are the guides that blended it.
+  const made = await inChunks(runner, head, inputs, before.bands.recurled(), before.low, before.features,
     { ...options, chunk: before.chunk }, async () => false);
+  return { ...made, blend: before.blend };
 }
 
 /** What curl_curves and compose take besides a chunk's own inputs. */
@@ -459,7 +486,7 @@ interface Chunk {
 async function inChunks(
   runner: GraphRunner, head: HeadGrid, inputs: CurlInputs, bands: CurlBands, denseLow: Float32Array, features: Float32Tensor[],
   options: GenerateOptions, first: (part: Chunk, busy: Record<string, number>) => Promise<boolean>,
-): Promise<Strands> {
+): Promise<Omit<Strands, 'blend'>> {
   const { guideUv, denseUv, denseRoot, curl, guideCodes, curliness } = inputs;
   const G = guideUv.length / 2;
   const N = denseUv.length / 2;
@@ -517,6 +544,19 @@ async function inChunks(
   options.onProgress?.('compose', 1);
   options.onProgress?.('keep_out', 1);
   return { low: denseLow, high: denseHigh, strands, bands, features, chunk, timings };
+}
+
+/**
+ * Each dense strand's three guides of largest blend weight (fromBlend), as indices of the strands
+ * followed by the guides (withGuides' layout): Python's Generation.closest_guides.
+ */
+export function generationClosest(gen: Generation): ClosestGuides {
+  const { blend } = gen.dense;
+  if (blend === null) throw new Error('generationClosest(): the generation has no blend weights');
+  const n = gen.denseUv.length / 2;
+  const g = gen.guideUv.length / 2;
+  return fromBlend(blend.near, blend.weights, blend.neighbours, Uint32Array.from({ length: n }, (_, s) => s),
+    Uint32Array.from({ length: g }, (_, j) => n + j));
 }
 
 /**

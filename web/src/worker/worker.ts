@@ -13,7 +13,7 @@ import { loadOrt, type Ort, OrtRunner } from './ortRunner';
 import { declaredSize, download, fetchOk, verify } from './packageFiles';
 import { LANE_GRAPHS, StrandLanes } from './StrandLanes';
 import {
-  CHUNK, generate, modelNotice, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type GenerateOptions, type Generation, type GraphRunner, type Manifest,
+  CHUNK, generate, generationClosest, modelNotice, nearestGuideCopy, parseManifest, recompose, recurlGeneration, type GenerateOptions, type Generation, type GraphRunner, type Manifest,
 } from './pipeline';
 
 const GENERATION_GRAPHS = ['guide_field', 'guide_curves', 'densify', 'curl_field', 'curl_curves'];
@@ -307,12 +307,14 @@ function send(id: number, gen: Generation, withCopy: boolean): void {
     timings.total += timings.copy;
   }
   const guides = compose(gen.guideRoot, gen.guideLow, null, 0);
+  const closest = generationClosest(gen);
   // The uv are copied, not transferred: recompose and the copy baseline still need them.
   const message: Result = {
     type: 'result', id, recipe: gen.recipe, strands: gen.strands, rootUv: gen.denseUv.slice(), guides,
-    guideUv: gen.guideUv.slice(), copy, timings, notice: gen.notice,
+    guideUv: gen.guideUv.slice(), closest, copy, timings, notice: gen.notice,
   };
-  const transfer: Transferable[] = [gen.strands.buffer, message.rootUv.buffer, guides.buffer, message.guideUv.buffer];
+  const transfer: Transferable[] = [gen.strands.buffer, message.rootUv.buffer, guides.buffer, message.guideUv.buffer,
+    closest.strand.buffer, closest.guides.buffer, closest.weights.buffer];
   if (copy !== null) transfer.push(copy.buffer);
   reply(message, transfer);
 }
