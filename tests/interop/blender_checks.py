@@ -40,9 +40,14 @@ def describe(work: Path, label: str) -> list:
                          attributes={a.name: a.domain for a in attributes})
             if "groom_guide" in attributes:
                 entry["groom_guide"] = sorted({v.value for v in attributes["groom_guide"].data})
+            if "radius" in attributes:  # the first strand's root, as docs/interop.md says
+                entry["root_radius"] = attributes["radius"].data[0].value
         else:
             entry.update(vertices=len(obj.data.vertices), edges=len(obj.data.edges),
                          faces=len(obj.data.polygons))
+        if obj.parent is not None:
+            entry["parent"] = {"name": obj.parent.name, "type": obj.parent.type,
+                               "rotation": list(obj.parent.rotation_euler)}
         np.save(work / f"{label}.{obj.name}.npy", world_points(obj))
         out.append(entry)
     return out

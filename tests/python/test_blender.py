@@ -1,7 +1,7 @@
 """Every file Tress writes for artists, opened in Blender itself (bpy 4.5 from PyPI, headless, on
 the CPU, in its own venv and process: tests/interop/blender_checks.py), and Blender's own USD
-read back by Tress. The groom is laid out as `tress generate --with-guides` lays it out: 2,000
-dense strands, then 64 guides (low-pass curves at their roots), root uv on every strand."""
+read back by Tress. The groom is laid out as `tress generate` lays out a .usda: 2,000 dense
+strands, then 64 guides (low-pass curves at their roots), root uv on every strand."""
 import json
 import os
 import subprocess
@@ -14,6 +14,7 @@ from tress import formats
 from tress.cli import main
 from tress.formats.alembic import blender_python
 from tress.generate import dense_and_guides
+from tress.hairstyle import DEFAULT_WIDTH
 from tress.spectral import decompose
 from tress.synth import groom
 
@@ -78,6 +79,12 @@ def test_usd_imports_as_hair_curves_with_guides_apart(blender):
         assert (got["curves"], got["points"]) == (part.n_strands, part.n_points)
         assert got["groom_guide"] == [flag]
         assert {"groom_id", "groom_root_uv"} <= set(got["attributes"])
+        # under an Empty "Groom" turned +90 degrees about X (the Y-up stage in Z-up Blender), widths
+        # as the radius, half of them (docs/interop.md, Blender step 1)
+        assert got["parent"]["name"] == "Groom" and got["parent"]["type"] == "EMPTY"
+        np.testing.assert_allclose(got["parent"]["rotation"], [np.pi / 2, 0, 0], atol=1e-6)
+        assert got["attributes"]["radius"] == "POINT"
+        assert got["root_radius"] == pytest.approx(DEFAULT_WIDTH / 2, rel=1e-6)
         np.testing.assert_allclose(np.load(work / f"groom.usda.{name}.npy"), _z_up(part.points), atol=TOLERANCE)
     assert objects["Strands"]["attributes"]["groom_closest_guides"] == "CURVE"
     assert objects["Strands"]["attributes"]["groom_guide_weights"] == "CURVE"
