@@ -230,6 +230,30 @@ describe('the app on WASM', () => {
     };
     const guides = (status.recipe as Recipe).guides;
     expect(out).toEqual({ strands: status.strands + guides, guides, errors: 0, prims: ['Strands', 'Guides'] });
+
+    // Its closest guides are the model's blend, as `tress generate --recipe` writes them: the same
+    // triplets (a near tie may flip between WASM's and native kernels' weights) within 1e-4, and
+    // not the uv rule a file's hair gets (docs/interop.md "Which closest guides a file gets").
+    const recipe = keep('usda-page.recipe.json', new TextEncoder().encode(JSON.stringify(recipeToJson(status.recipe as Recipe))));
+    const theirs = keep('usda-python.usda', new Uint8Array());
+    execFileSync('.venv/bin/tress', ['generate', '--recipe', recipe, '--out', theirs], { encoding: 'utf8' });
+    const compare = 'import json, sys; import numpy as np; from pxr import Usd; from tress import formats; '
+      + 'from tress.closest_guides import closest_guides; '
+      + 'strands = lambda s: s.GetPrimAtPath("/Groom/Strands"); '
+      + 'get = lambda f, n: (lambda s: np.array(strands(s).GetAttribute("primvars:" + n).Get()))(Usd.Stage.Open(f)); '
+      + 'mine, theirs = (get(f, "groom_closest_guides") for f in sys.argv[1:]); '
+      + 'w, v = (get(f, "groom_guide_weights") for f in sys.argv[1:]); same = (mine == theirs).all(1); '
+      + 'rule = closest_guides(formats.read(sys.argv[1])); '
+      + 'print(json.dumps({"same": float(same.mean()), "weights": float(np.abs(w - v)[same].max()), '
+      + '"sums": float(np.abs(w.sum(1) - 1).max()), "rule": float(np.abs(w - rule.weights).max())}))';
+    const closest = JSON.parse(execFileSync(PYTHON, ['-c', compare, path, theirs], { encoding: 'utf8' })) as {
+      same: number; weights: number; sums: number; rule: number;
+    };
+    log.push(`closest guides, page against Python: ${JSON.stringify(closest)}`);
+    expect(closest.same).toBeGreaterThanOrEqual(0.99);
+    expect(closest.weights).toBeLessThanOrEqual(1e-4);
+    expect(closest.sums).toBeLessThanOrEqual(1e-6);
+    expect(closest.rule).toBeGreaterThan(0.1);
   });
 
   test("the page's recipe equals `tress generate --recipe` within docs/generation.md's bound", async () => {
