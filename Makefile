@@ -63,7 +63,7 @@ chromium:
 # Speed and memory of the representation on a 10,000-strand, 100-point hairstyle.
 # The web app's (page load, generation stages, frame time in chromium): make bench-web.
 bench: $(STAMP)
-	$(PY) -m tress.bench
+	$(PY) -m tress.tools.bench
 	@echo "The web app's benchmark (chromium, WASM): make bench-web"
 
 bench-web: $(NODE_STAMP) chromium

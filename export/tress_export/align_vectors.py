@@ -3,7 +3,7 @@ hairutil fixtures and a partial swatch of one, for web/src/hair/align.ts and con
 
 Each case has the file's strands as read (float32, file units), the fit (axes, scale, rotation,
 translation, roots' distance before conforming), the similarity-moved strands (float32, what
-conform starts from), the conformed strands in float64 (tress.conform's three steps on them, as
+conform starts from), the conformed strands in float64 (tress.placement.conform's three steps on them, as
 align(conform=True) runs them), their root uv, the coverage and the warnings.
 """
 from __future__ import annotations
@@ -12,10 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
-from tress import conform, formats
-from tress.align import align
-from tress.hairstyle import Hairstyle
-from tress.head import CANONICAL_HEAD
+from tress import formats
+from tress.core.hairstyle import Hairstyle
+from tress.head.sdf import CANONICAL_HEAD
+from tress.placement import conform
+from tress.placement.align import align
 from tress_export.vectors import encode
 
 FIXTURES = Path(__file__).resolve().parents[2] / "tests" / "fixtures" / "hairutil"

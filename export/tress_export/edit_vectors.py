@@ -1,10 +1,10 @@
-"""tests/vectors/edit.json: tress.edit's densify, recurl and vary on the shipped package, for the
+"""tests/vectors/edit.json: tress.runtime.edit's densify, recurl and vary on the shipped package, for the
 page's edits (web/src/worker/edit.ts) to match.
 
 The inputs are the hairutil fixtures fitted as the page fits an opened file (tress align, up and
 front guessed, conformed), ragged as read, so the page's resampling and decomposition run too:
 Bangs_100 as a set of 100 guide curves to densify, Curly_100 as the hairstyle to re-curl and vary.
-Each case holds its settings and tress.edit's result (points, offsets, root uv, guide flags); the
+Each case holds its settings and tress.runtime.edit's result (points, offsets, root uv, guide flags); the
 encoding z (the guide encoder's mu) is there too, for a failure to say which stage differs.
 
     python -m tress_export.edit_vectors [--out tests/vectors] [--models web/public/models]
@@ -17,12 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-from tress import edit, formats
-from tress.align import align
+from tress import formats
 from tress.atomic import write_text
-from tress.hairstyle import Hairstyle
-from tress.package import ModelPackage
-from tress.spectral import decompose
+from tress.core.hairstyle import Hairstyle
+from tress.core.spectral import decompose
+from tress.placement.align import align
+from tress.runtime import edit
+from tress.runtime.package import ModelPackage
 from tress_export.vectors import encode
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -1,10 +1,10 @@
 """`tress export`: a checkpoint -> the model package the browser and `tress generate` load.
 
     OUT/guide_field.onnx ... guide_encoder.onnx  (tress_export.graphs)
-    OUT/uv_table.bin                             the scalp UV map as a point table (tress.uvtable)
+    OUT/uv_table.bin                             the scalp UV map as a point table (tress.head.uvtable)
     OUT/head.obj                                 the canonical head mesh the app draws
-    OUT/head_grid.bin                            its distance grid, for keep-out (tress.keepout)
-    OUT/manifest.json                            hashes, tensors, constants (tress.package)
+    OUT/head_grid.bin                            its distance grid, for keep-out (tress.runtime.keepout)
+    OUT/manifest.json                            hashes, tensors, constants (tress.runtime.package)
 
 ONNX opset 18, TorchScript exporter (GroupNorm becomes InstanceNormalization, which every
 onnxruntime-web backend has), dynamic batch / guide / strand axes. Everything is written to a
@@ -23,13 +23,13 @@ import onnx
 import torch
 from onnx import helper, numpy_helper
 
-from tress.head import CANONICAL_HEAD
+from tress.head.grid import build_grid
+from tress.head.sdf import CANONICAL_HEAD
+from tress.head.uvtable import DEFAULT_SIZE, UVTable
+from tress.learn.train import load_model
 from tress.models.hair import HairModel
-from tress.package import MANIFEST, write_manifest
-from tress.style_prior import StylePrior
-from tress.synth.headgrid import build_grid
-from tress.train import load_model
-from tress.uvtable import DEFAULT_SIZE, UVTable
+from tress.runtime.package import MANIFEST, write_manifest
+from tress.runtime.style_prior import StylePrior
 from tress_export.graphs import Graph, graphs
 
 OPSET = 18
@@ -41,7 +41,7 @@ EXAMPLE_GUIDES, EXAMPLE_STRANDS = 16, 24  # trace sizes; the axes stay dynamic
 
 def example_inputs(model: HairModel, graph: Graph, seed: int = 0) -> dict[str, torch.Tensor]:
     """Plausible random inputs for tracing and parity: uv in [0, 1), roots on the scalp."""
-    from tress.models.sample import scalp_points
+    from tress.runtime.torch_generate import scalp_points
 
     g = torch.Generator().manual_seed(seed)
     sizes = {"B": 1, "G": EXAMPLE_GUIDES, "N": EXAMPLE_STRANDS}

@@ -18,11 +18,11 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from tress.generate import Recipe, generate, nearest_guide_low
-from tress.hairstyle import Hairstyle
-from tress.package import ModelPackage
-from tress.render import contact_sheet, render_hairstyle
-from tress.spectral import compose
+from tress.core.hairstyle import Hairstyle
+from tress.core.spectral import compose
+from tress.runtime.generate import Recipe, generate, nearest_guide_low
+from tress.runtime.package import ModelPackage
+from tress.tools.render import contact_sheet, render_hairstyle
 
 
 CURLY = ("curly", "coily")  # the styles of the curls figures (each one's first test hairstyle)
@@ -60,9 +60,9 @@ def curl_draws(style: str) -> list[tuple[str, Hairstyle]]:
     guide latent, densified at its true roots) with its fitted curl g: three draws of the guides'
     curl phases, then the first draw at curliness 0, 1 and 2."""
     from tress.data.loader import HairDataset
-    from tress.keepout import keep_out
-    from tress.synth.headgrid import head_grid
-    from tress.train import load_model
+    from tress.head.grid import head_grid
+    from tress.learn.train import load_model
+    from tress.runtime.keepout import keep_out
 
     model, _ = load_model(CHECKPOINT)
     test = HairDataset(DATA, "test", n_guides=512, n_dense=8000, augment=False)

@@ -24,7 +24,7 @@ from torch import nn
 from tress.models.curl_vae import CURL_CODE
 from tress.models.dual import Field
 from tress.models.hair import HairModel
-from tress.models.sample import root_weights
+from tress.runtime.torch_generate import root_weights
 
 
 class GuideField(nn.Module):

@@ -1,13 +1,13 @@
 """web/src/hair/head.json: what the page's alignment (web/src/hair/align.ts, conform.ts, head.ts)
 takes from Python, written from the Python definitions so the two cannot drift apart.
 
-    head     CANONICAL_HEAD's parameters (tress.head.Head): the page evaluates the same field
+    head     CANONICAL_HEAD's parameters (tress.head.sdf.Head): the page evaluates the same field
     scalp    the scalp map's rho^2 table at every azimuth knot and every THETA_STEP-th polar
              one (uv within 2.4e-3 of ScalpMap.to_uv on the scalp, the coverage cells are
              0.125 wide), its origin, scale and ray centre,
              the uv cells a whole hairstyle's roots cover (coverage >= 0.5) and the scalp's box
-    align    tress.align's fit weights, axis-guessing thresholds and warning bounds
-    conform  tress.conform's constants
+    align    tress.placement.align's fit weights, axis-guessing thresholds and warning bounds
+    conform  tress.placement.conform's constants
 
 `python -m tress_export.head_constants` rewrites it; tests/python/test_head_constants.py fails
 while it is stale.
@@ -21,9 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from tress import align, conform
 from tress.atomic import write_text
-from tress.head import CANONICAL_HEAD, canonical_scalp
+from tress.head.scalp import canonical_scalp
+from tress.head.sdf import CANONICAL_HEAD
+from tress.placement import align, conform
 from tress_export.vectors import encode
 
 PATH = Path(__file__).resolve().parents[2] / "web" / "src" / "hair" / "head.json"

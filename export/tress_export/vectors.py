@@ -8,10 +8,10 @@
                    composed strands that reach into the head
     files/         one small hairstyle in every format Python writes (sample.hair, .data, .obj,
                    .ply, .usda) and its strands (sample.json), for the web writers and readers
-    closest_guides.json  hairstyles' closest guides and weights (tress.closest_guides), with ties
-    align.json     tress align and tress.conform on the hairutil fixtures and a partial swatch
+    closest_guides.json  hairstyles' closest guides and weights (tress.core.closest_guides), with ties
+    align.json     tress align and tress.placement.conform on the hairutil fixtures and a partial swatch
                    (tress_export.align_vectors)
-    edit.json      tress.edit's densify, recurl and vary on the fitted fixtures
+    edit.json      tress.runtime.edit's densify, recurl and vary on the fitted fixtures
                    (tress_export.edit_vectors)
 
 Arrays travel as {"dtype", "shape", "base64"} of little-endian bytes: exact and compact.
@@ -24,11 +24,11 @@ from pathlib import Path
 
 import numpy as np
 
-from tress import sampler
 from tress.atomic import write_text
-from tress.generate import Recipe, generate
-from tress.package import ModelPackage
-from tress.style_prior import StylePrior, latents
+from tress.runtime import sampler
+from tress.runtime.generate import Recipe, generate
+from tress.runtime.package import ModelPackage
+from tress.runtime.style_prior import StylePrior, latents
 
 SEEDS = (0, 1, 42, sampler.MAX_SEED)
 COUNT = 1000
@@ -103,8 +103,8 @@ def style_vectors() -> dict:
 
 
 def compose_vectors() -> dict:
-    from tress.samples import sample_hairstyle
-    from tress.spectral import compose, decompose
+    from tress.core.spectral import compose, decompose
+    from tress.tools.parametric_hair import sample_hairstyle
 
     spectrum = decompose(sample_hairstyle(6, seed=3, curl_radius=0.006))
     cases = [{"curliness": c, "strands": encode(compose(spectrum.root, spectrum.low, spectrum.high,
@@ -163,8 +163,8 @@ def keep_out_vectors(package: ModelPackage) -> dict:
     """The package's head grid read at points around the head, and the keep-out stage run on
     strands of a generated hairstyle as composed (the ones reaching into the head, and a few
     that do not)."""
-    from tress.generate import package_keep_out
-    from tress.spectral import compose
+    from tress.core.spectral import compose
+    from tress.runtime.generate import package_keep_out
 
     gen = generate(package, Recipe(seed=2, strands=2000, model_id=package.model_id))
     composed = compose(gen.dense_root, gen.dense_low, gen.dense_high, curliness=1.0)
@@ -190,8 +190,8 @@ def format_files(out: Path) -> list[Path]:
     """A 5-strand hairstyle of varying point counts, with guides, widths and root uv, written in
     every format; sample.json holds what each file should read back as."""
     from tress import formats
-    from tress.hairstyle import Hairstyle
-    from tress.samples import sample_hairstyle
+    from tress.core.hairstyle import Hairstyle
+    from tress.tools.parametric_hair import sample_hairstyle
 
     dense = sample_hairstyle(5, seed=8, n_points=12, curl_radius=0.005).dense()
     strands = [dense[i, : 12 - 2 * i] for i in range(5)]  # 12, 10, 8, 6, 4 points
@@ -214,8 +214,8 @@ def closest_guide_vectors() -> dict:
     """Three hairstyles' closest guides: 40 guides among 300 strands on a coarse uv grid (so
     many distances tie, and some strands sit on a guide), the same without root uv (roots in
     3D), and 2 guides (the padded slots)."""
-    from tress.closest_guides import closest_guides
-    from tress.hairstyle import Hairstyle
+    from tress.core.closest_guides import closest_guides
+    from tress.core.hairstyle import Hairstyle
 
     rng = np.random.default_rng(17)
     cases = []

@@ -2,7 +2,7 @@ from pathlib import Path
 
 import pytest
 
-from tress.samples import sample_hairstyle
+from tress.tools.parametric_hair import sample_hairstyle
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures"
 
@@ -48,7 +48,7 @@ def tiny_checkpoint(tiny_dataset, tmp_path_factory):
     for the export tests; these have gone through the training code)."""
     import torch
 
-    from tress.train import TrainConfig, Trainer
+    from tress.learn.train import TrainConfig, Trainer
 
     threads = torch.get_num_threads()
     torch.set_num_threads(1)

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 from tress import formats
-from tress.align import MIN_COVERAGE, ROOT_Y_MIN, _basis, _yaw, align, guess_axes
-from tress.hairstyle import Hairstyle
-from tress.head import canonical_scalp
-from tress.shape import shape_report
+from tress.core.hairstyle import Hairstyle
+from tress.head.scalp import canonical_scalp
+from tress.placement.align import MIN_COVERAGE, ROOT_Y_MIN, _basis, _yaw, align, guess_axes
+from tress.placement.shape import shape_report
 
 HAIRUTIL = Path(__file__).resolve().parents[1] / "fixtures" / "hairutil"
 

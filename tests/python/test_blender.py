@@ -12,9 +12,9 @@ import pytest
 
 from tress import formats
 from tress.cli import main
+from tress.core.spectral import decompose
 from tress.formats.alembic import blender_python
-from tress.generate import dense_and_guides
-from tress.spectral import decompose
+from tress.runtime.generate import dense_and_guides
 from tress.synth import groom
 
 CHECKS = Path(__file__).resolve().parents[1] / "interop" / "blender_checks.py"

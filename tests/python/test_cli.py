@@ -6,7 +6,7 @@ import pytest
 from conftest import FIXTURES
 from tress import formats
 from tress.cli import main
-from tress.samples import sample_hairstyle
+from tress.tools.parametric_hair import sample_hairstyle
 
 BANGS = FIXTURES / "hairutil" / "Bangs_100.data"
 
@@ -76,7 +76,7 @@ def test_bad_input_fails_with_a_message_and_no_output(tmp_path, capsys):
 
 
 def test_align_puts_the_millimetre_fixture_on_the_scalp(tmp_path, capsys):
-    from tress.head import CANONICAL_HEAD
+    from tress.head.sdf import CANONICAL_HEAD
 
     out = tmp_path / "bangs.npz"
     report = _json(capsys, ["align", str(BANGS), str(out), "--yaw"])

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from tress.closest_guides import EPS, K, closest_guides
-from tress.hairstyle import Hairstyle
+from tress.core.closest_guides import EPS, K, closest_guides
+from tress.core.hairstyle import Hairstyle
 
 
 def _naive(key: np.ndarray, guide: np.ndarray):

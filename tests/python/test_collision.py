@@ -3,10 +3,11 @@ import pytest
 
 from conftest import FIXTURES
 from tress import formats
-from tress.align import align
-from tress.collision import resolve_collisions
-from tress.hairstyle import Hairstyle
-from tress.head import CANONICAL_HEAD, canonical_scalp
+from tress.core.hairstyle import Hairstyle
+from tress.head.scalp import canonical_scalp
+from tress.head.sdf import CANONICAL_HEAD
+from tress.placement.align import align
+from tress.placement.collision import resolve_collisions
 
 
 @pytest.fixture(scope="module")

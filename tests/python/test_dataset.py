@@ -9,12 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tress.core.spectral import compose
 from tress.data.augment import Strands, mirror, random_augment, scale
 from tress.data.build import BuildConfig, build
 from tress.data.loader import HairDataset
 from tress.data.shard import Shard
-from tress.head import CANONICAL_HEAD, canonical_scalp
-from tress.spectral import compose
+from tress.head.scalp import canonical_scalp
+from tress.head.sdf import CANONICAL_HEAD
 
 TINY = BuildConfig(count=6, strands=300, guides=32)
 TINY_ARGS = ["--count", "6", "--strands", "300", "--guides", "32"]

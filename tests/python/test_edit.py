@@ -1,13 +1,13 @@
-"""Hair someone brings (tress.edit): densify guides, re-curl, vary, on the tiny model package."""
+"""Hair someone brings (tress.runtime.edit): densify guides, re-curl, vary, on the tiny model package."""
 import numpy as np
 import pytest
 
-from tress import edit
 from tress.cli import main
-from tress.generate import Recipe, generate, package_keep_out
-from tress.package import ModelPackage
-from tress.samples import sample_hairstyle
-from tress.spectral import compose, decompose
+from tress.core.spectral import compose, decompose
+from tress.runtime import edit
+from tress.runtime.generate import Recipe, generate, package_keep_out
+from tress.runtime.package import ModelPackage
+from tress.tools.parametric_hair import sample_hairstyle
 
 
 @pytest.fixture(scope="module")

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from tress.cli import main
-from tress.evaluate import TABLE_ROWS, EvalConfig, clump_similarity, evaluate, generation_scores, markdown
-from tress.train import TrainConfig, Trainer
+from tress.learn.evaluate import TABLE_ROWS, EvalConfig, clump_similarity, evaluate, generation_scores, markdown
+from tress.learn.train import TrainConfig, Trainer
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
@@ -31,7 +31,7 @@ def test_generation_scores_of_perfect_and_disjoint_samples():
 
 
 def test_evaluate_reports_every_table(trained, tiny_dataset):
-    from tress.train import load_model
+    from tress.learn.train import load_model
 
     model, _ = load_model(trained / "checkpoint.pt")
     report = evaluate(model, tiny_dataset, EvalConfig(guides=16, dense=64, sample_strands=32))
@@ -101,7 +101,7 @@ def test_sample_command_writes_dense_strands_and_flagged_guides(trained, tmp_pat
 
 
 def test_face_crossing_counts_strands_that_hang_in_front_of_the_face():
-    from tress.evaluate import face_crossing
+    from tress.learn.evaluate import face_crossing
 
     behind = np.stack([np.zeros(10), np.linspace(1.85, 1.6, 10), np.full(10, -0.1)], 1)  # down the back
     front = np.stack([np.zeros(10), np.linspace(1.85, 1.6, 10), np.full(10, 0.13)], 1)  # over the eyes
@@ -110,8 +110,8 @@ def test_face_crossing_counts_strands_that_hang_in_front_of_the_face():
 
 
 def test_evaluate_with_a_style_prior_reports_recognition_and_the_any_prior(trained, tiny_dataset):
-    from tress.style_prior import StylePrior
-    from tress.train import load_model
+    from tress.learn.train import load_model
+    from tress.runtime.style_prior import StylePrior
 
     model, _ = load_model(trained / "checkpoint.pt")
     z = model.cfg.latent

@@ -1,15 +1,15 @@
-"""tress.exact_blend: the exact-guide blend's sharpness fitted as `tress densify` uses it."""
+"""tress.learn.exact_blend: the exact-guide blend's sharpness fitted as `tress densify` uses it."""
 import shutil
 
 import pytest
 import torch
 
 from tress.cli import main
+from tress.core.metrics import chamfer
 from tress.data.loader import HairDataset
-from tress.exact_blend import GRID, exact_from_guides, fit_sharpness
-from tress.evaluate import world
-from tress.metrics import chamfer
-from tress.train import load_model
+from tress.learn.evaluate import world
+from tress.learn.exact_blend import GRID, exact_from_guides, fit_sharpness
+from tress.learn.train import load_model
 
 
 def _loss(model, data) -> float:

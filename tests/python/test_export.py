@@ -6,10 +6,10 @@ import pytest
 import torch
 
 from tress.cli import main
-from tress.generate import Recipe, RecipeError, generate
+from tress.learn.train import load_model
 from tress.models.curl_vae import CURL_CODE
-from tress.package import MANIFEST, ModelPackage, PackageError, sha256
-from tress.train import load_model
+from tress.runtime.generate import Recipe, RecipeError, generate
+from tress.runtime.package import MANIFEST, ModelPackage, PackageError, sha256
 from tress_export.export import example_inputs
 from tress_export.graphs import graphs
 
@@ -52,10 +52,10 @@ def test_every_graph_matches_pytorch(tiny_checkpoint, tiny_package, guides, stra
 
 def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
     """The ONNX generator against HairModel's own pieces on the same latents and roots."""
-    from tress import sampler
-    from tress.generate import package_keep_out
-    from tress.models.sample import root_weights
-    from tress.spectral import compose
+    from tress.core.spectral import compose
+    from tress.runtime import sampler
+    from tress.runtime.generate import package_keep_out
+    from tress.runtime.torch_generate import root_weights
 
     model, _ = load_model(tiny_checkpoint)
     package = ModelPackage(tiny_package)
@@ -211,7 +211,7 @@ def test_recipe_files_are_checked(tmp_path):
 
 
 def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_package, tmp_path):
-    from tress.spectral import compose
+    from tress.core.spectral import compose
     from tress_export.export import export_package
 
     export_package(tiny_checkpoint, tmp_path, weights="float16", progress=False)

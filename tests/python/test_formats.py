@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from tress import formats
+from tress.core.hairstyle import DEFAULT_WIDTH, Hairstyle, HairstyleError
 from tress.formats import FormatError
-from tress.hairstyle import DEFAULT_WIDTH, Hairstyle, HairstyleError
 
 FIXTURES = Path(__file__).parents[1] / "fixtures" / "hairutil"
 BANGS = ["Bangs_100.data", "Bangs_100.hair", "Bangs_100.bin", "Bangs_100_ascii.ply",

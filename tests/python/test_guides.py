@@ -3,10 +3,10 @@ from itertools import combinations
 import numpy as np
 import pytest
 
-from tress.guides import METHODS, select_guides
-from tress.metrics import chamfer, pairwise_distance
-from tress.samples import sample_hairstyle
-from tress.spectral import decompose
+from tress.core.guides import METHODS, select_guides
+from tress.core.metrics import chamfer, pairwise_distance
+from tress.core.spectral import decompose
+from tress.tools.parametric_hair import sample_hairstyle
 
 
 def _features(n, seed):

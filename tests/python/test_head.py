@@ -5,8 +5,8 @@ import pytest
 from scipy.spatial import cKDTree
 from skimage.measure import marching_cubes
 
-from tress.head import (CANONICAL_HEAD, EAR_CLEARANCE, Head, HeadMesh, ScalpMap,
-                        canonical_scalp)
+from tress.head.scalp import EAR_CLEARANCE, ScalpMap, canonical_scalp
+from tress.head.sdf import CANONICAL_HEAD, Head, HeadMesh
 
 # USC-HairSalon head extents (metres), min and max per axis.
 EXTENTS = np.array([[-0.116, 1.548, -0.120], [0.114, 1.887, 0.137]])
@@ -201,7 +201,7 @@ def test_point_uv_point_round_trip(scalp):
 
 
 def test_scalp_fills_the_unit_square(scalp):
-    from tress.head import UV_MARGIN
+    from tress.head.scalp import UV_MARGIN
 
     axis = (np.arange(400) + 0.5) / 400
     uv = np.stack(np.meshgrid(axis, axis, indexing="ij"), axis=-1).reshape(-1, 2)
@@ -277,8 +277,8 @@ def test_scalp_region(scalp):
 def test_root_weights_draw_no_root_outside_the_hairline():
     import torch
 
-    from tress.head import canonical_scalp
-    from tress.models.sample import root_weights, sample_roots
+    from tress.head.scalp import canonical_scalp
+    from tress.runtime.torch_generate import root_weights, sample_roots
 
     scalp = canonical_scalp()
     coverage = scalp.coverage(32)

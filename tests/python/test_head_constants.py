@@ -52,7 +52,7 @@ def test_align_vectors_are_current():
 
 def test_align_vectors_conform_as_align_does():
     from tress import formats
-    from tress.align import align
+    from tress.placement.align import align
 
     case = json.loads((VECTORS / "align.json").read_text())["cases"][0]
     hair = formats.read(Path(__file__).resolve().parents[1] / "fixtures" / "hairutil" / case["name"])

@@ -1,9 +1,9 @@
 """The keep-out stage: generated strands pushed out of the head, roots and lengths kept."""
 import numpy as np
 
-from tress.head import CANONICAL_HEAD
-from tress.keepout import keep_out
-from tress.synth.headgrid import head_grid
+from tress.head.grid import head_grid
+from tress.head.sdf import CANONICAL_HEAD
+from tress.runtime.keepout import keep_out
 
 
 def strands_through_the_head(n: int = 40, points: int = 100) -> np.ndarray:

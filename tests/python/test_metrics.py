@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from tress.metrics import chamfer, chamfer_one_way, nearest, pairwise_distance, strand_distance
+from tress.core.metrics import chamfer, chamfer_one_way, nearest, pairwise_distance, strand_distance
 
 
 def _naive_chamfer_one_way(a, b):
@@ -51,7 +51,7 @@ def test_bad_sets_are_refused():
 def test_chamfer_memory_stays_within_the_block_budget(monkeypatch):
     import tracemalloc
 
-    import tress.metrics as metrics
+    import tress.core.metrics as metrics
 
     monkeypatch.setattr(metrics, "BLOCK_ELEMENTS", 2**18)  # 2 MB of distances per block
     rng = np.random.default_rng(1)

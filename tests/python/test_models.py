@@ -10,9 +10,9 @@ from tress.models.guide_vae import GuideVAE
 from tress.models.helix import Helix, canonical, cos_sin_turns, unit
 from tress.models.layers import DepthToSpace, cell_index, sample_grid, scatter_mean
 from tress.models.losses import density_loss, kl_divergence, root_histogram
-from tress.models.sample import generate, sample_roots
 from tress.models.strand import StrandDecoder, StrandEncoder
-from tress.samples import sample_batch
+from tress.runtime.torch_generate import generate, sample_roots
+from tress.tools.parametric_hair import sample_batch
 
 SMALL = CONFIGS["small"]
 G, D = 64, 64

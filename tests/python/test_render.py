@@ -2,10 +2,10 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
-from tress.hairstyle import Hairstyle
-from tress.render import (BACKGROUND, GUIDE, contact_sheet, render_hairstyle, render_view,
+from tress.core.hairstyle import Hairstyle
+from tress.tools.render import (BACKGROUND, GUIDE, contact_sheet, render_hairstyle, render_view,
                           root_colours)
-from tress.samples import sample_hairstyle
+from tress.tools.parametric_hair import sample_hairstyle
 
 
 def _line(a, b, n=20):

@@ -1,4 +1,4 @@
-"""Vectorised resampling (tress.resample) against the per-strand scipy CubicSpline results it
+"""Vectorised resampling (tress.core.resample) against the per-strand scipy CubicSpline results it
 replaced, stored in tests/fixtures/resample/expected.json (also read by tests/web/resample.test.ts)."""
 import json
 import sys
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from tress import formats
-from tress.hairstyle import Hairstyle
+from tress.core.hairstyle import Hairstyle
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures"
 sys.path.insert(0, str(FIXTURES.parents[1] / "export"))

@@ -4,8 +4,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tress.generate import Recipe, generate
-from tress.package import ModelPackage, default_models_dir
+from tress.runtime.generate import Recipe, generate
+from tress.runtime.package import ModelPackage, default_models_dir
 from tress_export.vectors import decode
 
 VECTORS = Path(__file__).resolve().parents[1] / "vectors"

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from tress import spectral
-from tress.spectral import SpectralConfig, compose, compose_spectrum, decompose, lowpass, lowpass_error
+from tress.core import spectral
+from tress.core.spectral import SpectralConfig, compose, compose_spectrum, decompose, lowpass, lowpass_error
 
 
 def _uv(strands):

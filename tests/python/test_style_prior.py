@@ -4,10 +4,11 @@ import json
 import numpy as np
 import pytest
 
-from tress import sampler
-from tress.generate import Recipe, RecipeError, generate
-from tress.package import ModelPackage, default_models_dir
-from tress.style_prior import StyleError, StylePrior, fit, latents
+from tress.learn.style_fit import fit
+from tress.runtime import sampler
+from tress.runtime.generate import Recipe, RecipeError, generate
+from tress.runtime.package import ModelPackage, default_models_dir
+from tress.runtime.style_prior import StyleError, StylePrior, latents
 from tress_export.vectors import example_styles
 
 
@@ -91,7 +92,7 @@ def test_recipes_carry_a_style_and_read_version_1_as_the_paper_prior():
 
 def test_shipped_styles_are_what_they_say():
     """A curly style curls and a short one does not: the style's curl reaches the strands."""
-    from tress.evaluate import CURLY_SHARE, curl_share
+    from tress.learn.evaluate import CURLY_SHARE, curl_share
 
     package = ModelPackage(default_models_dir())
     assert package.style_prior is not None and "curly" in package.style_prior.names

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from tress.head import CANONICAL_HEAD, canonical_scalp
+from tress.head.scalp import canonical_scalp
+from tress.head.sdf import CANONICAL_HEAD
 from tress.synth import STYLES, curl_energy, groom
 from tress.synth.measure import segment_deviation
 from tress.synth.ponytail import tie_point

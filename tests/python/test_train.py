@@ -9,7 +9,7 @@ import pytest
 import torch
 
 from tress.cli import main
-from tress.train import CHECKPOINT, LOG, MODEL, PLOT, TrainConfig, Trainer, TrainingError, load_checkpoint, load_model
+from tress.learn.train import CHECKPOINT, LOG, MODEL, PLOT, TrainConfig, Trainer, TrainingError, load_checkpoint, load_model
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")
 

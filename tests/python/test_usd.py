@@ -8,9 +8,9 @@ from pxr import Gf, Sdf, Usd, UsdGeom, UsdUtils, UsdValidation
 
 from tress import formats
 from tress.cli import main
-from tress.closest_guides import closest_guides
+from tress.core.closest_guides import closest_guides
+from tress.core.hairstyle import DEFAULT_WIDTH, Hairstyle
 from tress.formats.usda import TIP_WIDTH
-from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
 
 
 def _groom(n: int = 40, guides: int = 6, seed: int = 0) -> Hairstyle:

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 import torch
 
-from tress import sampler
-from tress.models.sample import sample_roots as torch_sample_roots
+from tress.runtime import sampler
+from tress.runtime.torch_generate import sample_roots as torch_sample_roots
 from tress_export.vectors import compose_vectors, decode, example_density, sampler_vectors
 
 VECTORS = Path(__file__).resolve().parents[1] / "vectors"

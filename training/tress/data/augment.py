@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from tress.head import CANONICAL_HEAD
+from tress.head.sdf import CANONICAL_HEAD
 
 SCALE_RANGE = (0.95, 1.1)  # the paper's range
 

@@ -25,9 +25,9 @@ import numpy as np
 from tqdm import tqdm
 
 from tress.atomic import write_text
+from tress.core.hairstyle import Hairstyle
+from tress.core.spectral import DEFAULT, decompose
 from tress.data.shard import FORMAT_VERSION, Shard
-from tress.hairstyle import Hairstyle
-from tress.spectral import DEFAULT, decompose
 
 SPLITS = ("train", "val", "test")
 FILE_STYLE = "file"  # style label of hairstyles read with --include
@@ -118,7 +118,7 @@ def build(out: Path, config: BuildConfig, workers: int = 2, progress: bool = Tru
 
 def make_shard(item: Item, config: BuildConfig, shards: Path) -> Path:
     """Groom or read one hairstyle, decompose it, choose its guides, save its shard."""
-    from tress.guides import select_guides
+    from tress.core.guides import select_guides
 
     hair = _hairstyle(item, config)
     spectrum = decompose(hair)
@@ -146,11 +146,11 @@ def _hairstyle(item: Item, config: BuildConfig) -> Hairstyle:
 
         return groom(item.style, item.seed, n_strands=config.strands)
     from tress import formats
-    from tress.head import CANONICAL_HEAD
+    from tress.head.sdf import CANONICAL_HEAD
 
     hair = formats.read(item.source)
     if np.median(np.abs(CANONICAL_HEAD.sdf(hair.roots.astype(np.float64)))) > OFF_SCALP_M:
-        from tress.align import align
+        from tress.placement.align import align
 
         hair = align(hair, up="auto", front="auto", yaw=True, conform=True).hairstyle
     return hair.resample(DEFAULT.n_points)

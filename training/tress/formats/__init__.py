@@ -19,9 +19,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from tress.atomic import atomic_path
+from tress.core.hairstyle import Hairstyle
 from tress.formats import alembic, ct2hair, cyhair, npz, obj, ply, tressfx, usc, usd, usda
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle
 
 _READERS = {
     ".data": usc.read,

@@ -21,8 +21,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from tress.core.hairstyle import DEFAULT_WIDTH, Hairstyle
 from tress.formats import usda
-from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
 
 ENV = "TRESS_BLENDER_PYTHON"
 SCRIPT = Path(__file__).with_name("alembic_bpy.py")  # run as a script by the Python with bpy

@@ -6,8 +6,8 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from tress.core.hairstyle import Hairstyle, HairstyleError
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle, HairstyleError
 
 
 def first_nonfinite(values: np.ndarray) -> tuple[int, ...] | None:

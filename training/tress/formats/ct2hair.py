@@ -5,9 +5,9 @@ x, y, z, label). Only positions are kept; CT2Hair scans are in millimetres.
 """
 from __future__ import annotations
 
+from tress.core.hairstyle import Hairstyle
 from tress.formats.assemble import assemble
 from tress.formats.binary import read_counted_strands
-from tress.hairstyle import Hairstyle
 
 
 def read(data: bytes, path) -> Hairstyle:

@@ -22,10 +22,10 @@ from typing import BinaryIO
 
 import numpy as np
 
+from tress.core.hairstyle import DEFAULT_WIDTH, Hairstyle
 from tress.formats.assemble import assemble, first_nonfinite
 from tress.formats.binary import Reader
 from tress.formats.errors import FormatError
-from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
 
 SEGMENTS, POINTS, THICKNESS, TRANSPARENCY, COLORS = 1, 2, 4, 8, 16
 _HEADER = struct.Struct("<4sIIIIff3f88s")

@@ -16,9 +16,9 @@ from typing import BinaryIO
 
 import numpy as np
 
+from tress.core.hairstyle import Hairstyle
 from tress.formats.assemble import format_errors
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle
 
 _KINDS = {"points": "f", "offsets": "iu", "root_uv": "f", "guide": "b", "width": "f",
           "dropped": "iu"}

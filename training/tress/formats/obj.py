@@ -14,10 +14,10 @@ from typing import BinaryIO
 
 import numpy as np
 
+from tress.core.hairstyle import Hairstyle
 from tress.formats.assemble import assemble, first_nonfinite
 from tress.formats.edges import chain_edges
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle
 
 _CHUNK = 65536  # lines per write, to bound the text held in memory
 

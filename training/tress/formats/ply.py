@@ -25,10 +25,10 @@ from typing import BinaryIO
 
 import numpy as np
 
+from tress.core.hairstyle import Hairstyle
 from tress.formats.assemble import assemble, first_nonfinite
 from tress.formats.edges import chain_edges
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle
 
 _TYPES = {
     "char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1",

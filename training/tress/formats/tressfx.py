@@ -18,9 +18,9 @@ import struct
 
 import numpy as np
 
+from tress.core.hairstyle import Hairstyle
 from tress.formats.assemble import assemble, first_nonfinite
 from tress.formats.binary import Reader
-from tress.hairstyle import Hairstyle
 
 _HEADER = struct.Struct("<f7I32I")
 

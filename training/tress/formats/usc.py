@@ -10,9 +10,9 @@ from typing import BinaryIO
 
 import numpy as np
 
+from tress.core.hairstyle import Hairstyle
 from tress.formats.assemble import assemble
 from tress.formats.binary import read_counted_strands
-from tress.hairstyle import Hairstyle
 
 
 def read(data: bytes, path) -> Hairstyle:

@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from tress.core.hairstyle import Hairstyle, HairstyleError
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle, HairstyleError
 
 
 def read_path(path) -> Hairstyle:

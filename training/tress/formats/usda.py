@@ -11,7 +11,7 @@ strands, a BasisCurves "Guides" with those, each in hairstyle order:
     primvars:groom_guide          int per curve, 1 in "Guides", 0 in "Strands" (with guides);
     primvars:groom_root_uv        float2 per curve, the scalp uv (when the hairstyle has it);
     primvars:groom_closest_guides float3 per dense curve, the groom_id of its closest guides,
-    primvars:groom_guide_weights  float3 per dense curve, their weights (tress.closest_guides).
+    primvars:groom_guide_weights  float3 per dense curve, their weights (tress.core.closest_guides).
 Per curve is interpolation "uniform". Unreal's UsdToUnreal::ConvertGroomHierarchy
 (USDGroomConversion.cpp) walks the groom prim's children, reads the curves' widths attribute and
 takes every primvar named groom_* as the groom attribute of that name, in the types int, float,
@@ -26,8 +26,8 @@ from typing import BinaryIO
 
 import numpy as np
 
-from tress.closest_guides import closest_guides
-from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
+from tress.core.closest_guides import closest_guides
+from tress.core.hairstyle import DEFAULT_WIDTH, Hairstyle
 
 TIP_WIDTH = 0.25  # tip width over root width: hair thins towards its tip
 

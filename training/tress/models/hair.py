@@ -2,7 +2,7 @@
 
 forward(batch) takes the loader's batch (tress.data.loader; metres and uv) and returns the loss
 terms and the reconstructions; the pieces forward chains (encode, decode, guide_features,
-curves, densify, ...) are the ones generation (tress.models.sample) and evaluation reuse.
+curves, densify, ...) are the ones generation (tress.runtime.torch_generate) and evaluation reuse.
 
 Units: the networks work in model units, numbers of order one: low curves x low_scale, curl
 coefficients x high_scale, roots as R = (u, v, (xyz - root_centre) x root_scale). Inputs and

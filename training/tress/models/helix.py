@@ -9,7 +9,7 @@ complex form c_N = p0 - i p1, c_B = p2 - i p3 and a phase shift phi multiplies b
 The part w = (c_N + i c_B) / 2 winds one way (a round helix of radius |w|), m = (c_N - i c_B) / 2
 the other; a planar wave has |w| = |m|. So a curl is its turns, its phase arg w and a shape that
 no phase changes: |w| and m e^(-i arg w). The curl coefficients are linear in (p0..p3), taken
-with the representation's own operator (tress.spectral.operators: strand -> l~^H), so a helix of
+with the representation's own operator (tress.core.spectral.operators: strand -> l~^H), so a helix of
 given turns nearest any coefficients is a 4 x 4 least-squares solve, and the phase nearest them
 for a given shape a 2 x 2 one. Why this form: predicting the 96 coefficients directly, networks
 here never got clearly below predicting zero (docs/model-card.md); with the helix the networks'
@@ -33,8 +33,8 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from tress.head import CANONICAL_HEAD
-from tress.spectral import DEFAULT, operators
+from tress.core.spectral import DEFAULT, operators
+from tress.head.sdf import CANONICAL_HEAD
 
 RAMP_POINTS = 4.0  # the radius grows from 0 over the first points (a curl starts at the root)
 FALLBACK = 0.05  # weight of the chord-based reference beside T(0) x n (|T(0) x n| <= 1)
@@ -64,7 +64,7 @@ _TAYLOR = 7  # terms of each series: on |a| <= pi / 4 the first left out is belo
 
 
 def cos_sin_turns(u: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    """cos(2 pi u), sin(2 pi u) of turns u, as tress.sampler.cos_sin_turns: quadrant, fold, Taylor."""
+    """cos(2 pi u), sin(2 pi u) of turns u, as tress.runtime.sampler.cos_sin_turns: quadrant, fold, Taylor."""
     x = (u - torch.floor(u)) * 4.0
     q = torch.floor(x)
     f = x - q

@@ -7,7 +7,7 @@ strands, then clumped, waved, curled and frizzed (docs/synth.md).
 """
 from __future__ import annotations
 
-from tress.hairstyle import Hairstyle
+from tress.core.hairstyle import Hairstyle
 from tress.synth import pipeline
 from tress.synth.bench import bench_styles
 from tress.synth.measure import curl_energy

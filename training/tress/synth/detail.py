@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tress.synth.curves import transport_frames
+from tress.core.curves import transport_frames
 
 
 def ramp(s: np.ndarray, start: np.ndarray) -> np.ndarray:

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tress.head import CANONICAL_HEAD, SKIN_CLEARANCE
-from tress.synth.curves import unit
-from tress.synth.headgrid import HeadGrid
-from tress.synth.relax import place
+from tress.core.curves import unit
+from tress.head.grid import HeadGrid
+from tress.head.sdf import CANONICAL_HEAD, SKIN_CLEARANCE
+from tress.placement.relax import place
 
 DOWN = np.array([0.0, -1.0, 0.0])
 # The face: where hair other than a fringe must not hang. Half width from the symmetry plane

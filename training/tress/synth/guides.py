@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from tress.head import CANONICAL_HEAD
+from tress.core.curves import arc_lengths, cut, unit
+from tress.head.grid import HeadGrid
+from tress.head.sdf import CANONICAL_HEAD
 from tress.synth import ponytail
-from tress.synth.curves import arc_lengths, cut, unit
 from tress.synth.growth import Flow, Growth, grow
-from tress.synth.headgrid import HeadGrid
 from tress.synth.look import Look
 from tress.synth.roots import Roots
 

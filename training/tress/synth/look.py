@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from tress.head import CANONICAL_HEAD
+from tress.core.curves import unit
+from tress.head.sdf import CANONICAL_HEAD
 from tress.synth import detail
-from tress.synth.curves import unit
 from tress.synth.styles import CURL_TURNS
 
 FRONT_Z = 0.105  # z of the front hairline in the middle of the head (the scalp's front)

@@ -3,14 +3,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from tress.hairstyle import Hairstyle
-from tress.spectral import DEFAULT, derivative_spectrum
+from tress.core.hairstyle import Hairstyle
+from tress.core.spectral import DEFAULT, derivative_spectrum
 
 
 def curl_energy(hair: Hairstyle | np.ndarray, lo: int = DEFAULT.low_cut,
                 hi: int = DEFAULT.high_cut) -> np.ndarray:
     """(N,) share of each strand's spectral energy in DCT coefficients [lo, hi) of its
-    derivative: the curl band of the representation (tress.spectral keeps [8, 40) as l~^H).
+    derivative: the curl band of the representation (tress.core.spectral keeps [8, 40) as l~^H).
 
     hair: a Hairstyle of equal-length strands or an (N, P, 3) array. 0 for a straight strand,
     near 1 for a tight coil.

@@ -22,16 +22,16 @@ import zlib
 import numpy as np
 from scipy.spatial import cKDTree
 
-from tress.collision import follow_the_leader
-from tress.hairstyle import Hairstyle
-from tress.head import canonical_scalp
+from tress.core.curves import arc_lengths, cut
+from tress.core.hairstyle import Hairstyle
+from tress.head.grid import head_grid
+from tress.head.scalp import canonical_scalp
+from tress.placement.collision import follow_the_leader
+from tress.placement.relax import settle
 from tress.synth import detail
-from tress.synth.curves import arc_lengths, cut
 from tress.synth.guides import cut_below, grow_guides
-from tress.synth.headgrid import head_grid
 from tress.synth.interpolate import GROUP_GAP, guide_weights, interpolate
 from tress.synth.look import Look
-from tress.synth.relax import settle
 from tress.synth.roots import Roots, jittered_uv, sample_roots
 from tress.synth.styles import StyleSpec
 

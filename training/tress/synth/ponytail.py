@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from tress.collision import follow_the_leader
-from tress.head import canonical_scalp
-from tress.synth.curves import arc_lengths, cut, sample_arc, unit
+from tress.core.curves import arc_lengths, cut, sample_arc, unit
+from tress.head.grid import HeadGrid
+from tress.head.scalp import canonical_scalp
+from tress.placement.collision import follow_the_leader
 from tress.synth.growth import Flow, Growth, grow
-from tress.synth.headgrid import HeadGrid
 
 CAPTURE = 1.2  # a guide joins the tail within this many bundle radii of the tie
 PASS_BY = 0.05  # metres: a guide this near the tie that starts to move away from it joins it

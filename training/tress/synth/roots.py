@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tress.head import ScalpMap, canonical_scalp
+from tress.head.scalp import ScalpMap, canonical_scalp
 
 
 @dataclass(frozen=True)
