@@ -22,7 +22,8 @@ def curly():
 @pytest.fixture(scope="session")
 def tiny_dataset(tmp_path_factory):
     """A 6-hairstyle dataset of 300-strand hairstyles: 4 train, 1 val, 1 test."""
-    from tress.data.build import BuildConfig, build
+    from tress.data.build import build
+    from tress.data.config import BuildConfig
 
     out = tmp_path_factory.mktemp("tiny_dataset")
     build(out, BuildConfig(count=6, strands=300, guides=32, val_fraction=0.2, test_fraction=0.2),
@@ -48,7 +49,8 @@ def tiny_checkpoint(tiny_dataset, tmp_path_factory):
     for the export tests; these have gone through the training code)."""
     import torch
 
-    from tress.learn.train import TrainConfig, Trainer
+    from tress.learn.config import TrainConfig
+    from tress.learn.train import Trainer
 
     threads = torch.get_num_threads()
     torch.set_num_threads(1)

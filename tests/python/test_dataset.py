@@ -11,7 +11,8 @@ import pytest
 
 from tress.core.spectral import compose
 from tress.data.augment import Strands, mirror, random_augment, scale
-from tress.data.build import BuildConfig, build
+from tress.data.build import build
+from tress.data.config import BuildConfig
 from tress.data.loader import HairDataset
 from tress.data.shard import Shard
 from tress.head.scalp import canonical_scalp

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from tress.cli import main
-from tress.learn.evaluate import TABLE_ROWS, EvalConfig, clump_similarity, evaluate, generation_scores, markdown
-from tress.learn.train import TrainConfig, Trainer
+from tress.learn.config import EvalConfig, TrainConfig
+from tress.learn.evaluate import TABLE_ROWS, clump_similarity, evaluate, generation_scores, markdown
+from tress.learn.train import Trainer
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")
 

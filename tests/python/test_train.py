@@ -9,7 +9,8 @@ import pytest
 import torch
 
 from tress.cli import main
-from tress.learn.train import CHECKPOINT, LOG, MODEL, PLOT, TrainConfig, Trainer, TrainingError, load_checkpoint, load_model
+from tress.learn.config import TrainConfig
+from tress.learn.train import CHECKPOINT, LOG, MODEL, PLOT, Trainer, TrainingError, load_checkpoint, load_model
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")
 

@@ -33,7 +33,7 @@ reported x 1e-4 m^2 as in the paper.
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -43,22 +43,12 @@ from tress.atomic import write_text
 from tress.core.metrics import chamfer, pairwise_distance
 from tress.data.loader import HairDataset
 from tress.learn.exact_blend import exact_from_guides
+from tress.learn.config import EvalConfig
 from tress.models.densify import nearest_guide_copy
 from tress.models.hair import HairModel
 from tress.runtime.torch_generate import generate
 
 UNIT = 1e-4  # chamfer figures are reported x 1e-4 m^2, as in the paper
-
-
-@dataclass(frozen=True)
-class EvalConfig:
-    guides: int = 512  # guides per test hairstyle, drawn from the stored 1024 as in training
-    dense: int = 4096  # held-out dense strands per test hairstyle (oracle roots for Table 3)
-    sample_strands: int = 1024  # strands per hairstyle for the between-hairstyle chamfers
-    samples: int = 0  # prior samples; 0: as many as test hairstyles
-    temperature: float = 1.0  # z ~ N(0, T^2 I)
-    seed: int = 0
-    style_samples: int = 10  # draws of each style for the recognition figures
 
 
 def world(root: torch.Tensor, low: torch.Tensor) -> np.ndarray:

@@ -32,7 +32,8 @@ import torch
 
 from tress.atomic import atomic_path, write_text
 from tress.data.loader import HairDataset
-from tress.models.config import ModelConfig, get_config
+from tress.learn.config import TrainConfig
+from tress.models.config import ModelConfig
 from tress.models.hair import HairModel
 from tress.models.losses import Losses
 
@@ -45,46 +46,6 @@ FORMAT_VERSION = 1
 
 class TrainingError(RuntimeError):
     """Training cannot go on (bad data, a non-finite loss, a run folder in the way)."""
-
-
-@dataclass(frozen=True)
-class TrainConfig:
-    config: str = "small"  # model configuration (tress.models.CONFIGS)
-    steps: int = 10_000  # optimiser steps; the learning rate reaches final_lr at the last one
-    batch: int = 4  # hairstyles per step, summed over all ranks
-    lr: float = 3e-4  # appendix D
-    final_lr: float = 3e-6  # appendix D: exponential decay to this
-    weight_decay: float = 0.01  # torch's AdamW default; the paper gives none
-    clip: float = 1.0  # gradient-norm clip: a safety net for long unattended runs, rarely reached
-    guides: int = 512  # guides drawn per hairstyle (of the 1024 stored)
-    dense: int = 512  # dense strands drawn per hairstyle
-    seed: int = 0  # model initialisation, data order, draws, reparameterisation
-    checkpoint_every: int = 500  # steps between checkpoints (and validation, plot)
-    log_every: int = 10  # steps between log lines
-    init: str = ""  # a checkpoint to start from (fine-tuning): its weights of the same name and
-    #   shape are copied in, parts it lacks (a changed module) keep their seeded initialisation;
-    #   the optimiser and the schedule start fresh. "" starts from scratch.
-    init_fresh: str = ""  # with init: comma-separated modules (e.g. "curls") that keep their seeded
-    #   initialisation all the same, to retrain a part from scratch while the rest fine-tunes
-    train_only: str = ""  # comma-separated modules (e.g. "curls") the optimiser moves; the rest is
-    #   frozen and runs without autograd, so a stage trains on its own on the frozen stages'
-    #   outputs (the paper trains the curl model apart). "" trains everything. Without "curls" the
-    #   curl model is skipped altogether (its logged terms read 0)
-    mirror: bool = True  # mirror augmentation; False for the curl model, whose helices wind one
-    #   way as the data's do (a mirrored curl winds the other way, and its phase-free shape with it)
-
-    def __post_init__(self) -> None:
-        get_config(self.config)
-        for name in ("steps", "batch", "guides", "dense", "checkpoint_every", "log_every"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name} must be at least 1, got {getattr(self, name)}")
-        if not 0 < self.final_lr <= self.lr:
-            raise ValueError(f"Need 0 < final_lr <= lr, got lr={self.lr}, final_lr={self.final_lr}")
-
-    def lr_at(self, step: int) -> float:
-        """Learning rate of optimiser step `step` (0-based): lr at 0, final_lr at steps - 1."""
-        progress = min(step / max(self.steps - 1, 1), 1.0)
-        return self.lr * (self.final_lr / self.lr) ** progress
 
 
 @dataclass

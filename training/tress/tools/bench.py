@@ -155,7 +155,8 @@ def stage_dataset_item():
     import tempfile
     from pathlib import Path
 
-    from tress.data.build import BuildConfig, Item, make_shard
+    from tress.data.build import Item, make_shard
+    from tress.data.config import BuildConfig
 
     item, result = Item(0, "medium_straight", 1, "synth"), {}
     with tempfile.TemporaryDirectory() as tmp, _measured(result):
