@@ -15,7 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
-from tress.head import CANONICAL_HEAD, canonical_scalp  # noqa: E402
+from tress.head.scalp import canonical_scalp  # noqa: E402
+from tress.head.sdf import CANONICAL_HEAD  # noqa: E402
 
 OUT = Path(__file__).resolve().parent
 SKIN, HAIR = np.array([0.93, 0.80, 0.70]), np.array([0.45, 0.30, 0.18])

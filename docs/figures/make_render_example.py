@@ -1,4 +1,4 @@
-"""Draw docs/figures/render_example.png with tress.render (docs/render.md).
+"""Draw docs/figures/render_example.png with tress.tools.render (docs/render.md).
 
     .venv/bin/python docs/figures/make_render_example.py
 
@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from tress.render import render_hairstyle
-from tress.samples import sample_hairstyle
+from tress.tools.parametric_hair import sample_hairstyle
+from tress.tools.render import render_hairstyle
 
 OUT = Path(__file__).resolve().parent / "render_example.png"
 

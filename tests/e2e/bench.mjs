@@ -218,7 +218,7 @@ function median(runs) {
 }
 
 /**
- * Native onnxruntime on the same recipes: `tress generate`'s generator (tress.generate, one
+ * Native onnxruntime on the same recipes: `tress generate`'s generator (tress.runtime.generate, one
  * session a graph, a chunk a core) in .venv's Python, warm (a 1,000-strand hairstyle first), each
  * size's seeds as the page ran them; and the process from its start to its first hairstyle.
  *
@@ -228,8 +228,8 @@ function native(sizes) {
   const script = `
 import json, sys, time
 start = time.perf_counter()
-from tress.generate import Recipe, generate
-from tress.package import ModelPackage
+from tress.runtime.generate import Recipe, generate
+from tress.runtime.package import ModelPackage
 package = ModelPackage()
 first = generate(package, Recipe(seed=0, strands=10000))
 cold = time.perf_counter() - start

@@ -1,7 +1,7 @@
 // Bringing your own hair to the page (issue 16, items 1-2, docs/edit.md): opened guide curves are
 // densified and saved with the guides flagged, an opened hairstyle is re-curled with its roots kept,
 // both with progress and the page's timers running; an edit that cannot run says why and keeps
-// the hairstyle. Results are held to tress.edit's on the same fixtures (tests/vectors/edit.json,
+// the hairstyle. Results are held to tress.runtime.edit's on the same fixtures (tests/vectors/edit.json,
 // fitted in Python: the page's fit is Python's within 2e-7 m, tests/web/align.test.ts). One page,
 // tests in order.
 import { execFileSync } from 'node:child_process';

@@ -278,7 +278,7 @@ def test_root_weights_draw_no_root_outside_the_hairline():
     import torch
 
     from tress.head.scalp import canonical_scalp
-    from tress.runtime.torch_generate import root_weights, sample_roots
+    from tress.runtime.torch_generate import density_roots_torch, root_weights
 
     scalp = canonical_scalp()
     coverage = scalp.coverage(32)
@@ -286,6 +286,6 @@ def test_root_weights_draw_no_root_outside_the_hairline():
     assert (coverage == 0).any() and (coverage == 1).any()
     weights = root_weights(torch.zeros(1, 2, 32, 32))  # uniform logits
     np.testing.assert_allclose(weights[0, 0].numpy() * 1024, coverage, rtol=1e-5)
-    uv = sample_roots(weights[:, 1], 4000, generator=torch.Generator().manual_seed(0))[0].double().numpy()
+    uv = density_roots_torch(weights[:, 1], 4000, generator=torch.Generator().manual_seed(0))[0].double().numpy()
     # Off the scalp only in the part of a boundary cell outside the hairline: a few percent.
     assert (~scalp.is_scalp(uv)).mean() < 0.05

@@ -25,7 +25,7 @@ def test_strands_come_out_of_the_head_keeping_roots_and_lengths():
     sdf = lambda x: CANONICAL_HEAD.sdf(x[:, 1:].reshape(-1, 3).astype(np.float64))  # noqa: E731
     assert (sdf(strands) < 0).mean() > 0.3
     # Strands that slid along the skin lie on it: within the margin, which covers the grid's
-    # error (headgrid.py), of it.
+    # error (tress/head/grid.py), of it.
     assert sdf(kept).min() > -1e-3
     np.testing.assert_array_equal(kept[:, 0], strands[:, 0])
     lengths = lambda x: np.linalg.norm(np.diff(np.asarray(x, np.float64), axis=1), axis=2)  # noqa: E731

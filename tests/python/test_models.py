@@ -11,7 +11,7 @@ from tress.models.helix import Helix, canonical, cos_sin_turns, unit
 from tress.models.layers import DepthToSpace, cell_index, sample_grid, scatter_mean
 from tress.models.losses import density_loss, kl_divergence, root_histogram
 from tress.models.strand import StrandDecoder, StrandEncoder
-from tress.runtime.torch_generate import generate, sample_roots
+from tress.runtime.torch_generate import density_roots_torch, generate
 from tress.tools.parametric_hair import sample_batch
 
 SMALL = CONFIGS["small"]
@@ -318,7 +318,7 @@ def test_thirty_adam_steps_halve_the_loss(batch):
 def test_root_sampling_only_uses_cells_with_probability():
     probs = torch.zeros(1, 8, 8)
     probs[0, 2, 5], probs[0, 6, 1], probs[0, 7, 7] = 0.7, 0.2, 0.1  # (row v, column u)
-    uv = sample_roots(probs, 20_000, generator=torch.Generator().manual_seed(0))
+    uv = density_roots_torch(probs, 20_000, generator=torch.Generator().manual_seed(0))
     assert uv.shape == (1, 20_000, 2) and uv.dtype == torch.float32
     cells = cell_index(uv, 8)[0]
     counts = torch.bincount(cells, minlength=64).double() / cells.numel()
@@ -329,7 +329,7 @@ def test_root_sampling_only_uses_cells_with_probability():
 def test_root_sampling_from_a_peaked_map_and_explicit_uniforms():
     logits = torch.full((2, 16, 16), -30.0)
     logits[0, 3, 4] = logits[1, 10, 12] = 10.0
-    uv = sample_roots(torch.softmax(logits.flatten(1), -1).view(2, 16, 16), 500,
+    uv = density_roots_torch(torch.softmax(logits.flatten(1), -1).view(2, 16, 16), 500,
                       generator=torch.Generator().manual_seed(1))
     assert (cell_index(uv, 16)[0] == 3 * 16 + 4).all() and (cell_index(uv, 16)[1] == 10 * 16 + 12).all()
     # uniform within the cell: u, v cover the cell's width
@@ -340,7 +340,7 @@ def test_root_sampling_from_a_peaked_map_and_explicit_uniforms():
     probs = torch.tensor([[[0.0, 1.0], [0.0, 1.0]]])  # cells 1 and 3 each 1/2
     uniform = torch.tensor([[[0.0, 0.5, 0.5], [0.49, 0.0, 0.0], [0.5, 0.25, 0.75], [1.0, 0.5, 0.5]]],
                            dtype=torch.float64)
-    uv = sample_roots(probs, uniform=uniform)
+    uv = density_roots_torch(probs, uniform=uniform)
     expected = torch.tensor([[[0.75, 0.25], [0.5, 0.0], [0.625, 0.875], [0.75, 0.75]]])
     torch.testing.assert_close(uv, expected)
 

@@ -3,9 +3,9 @@ import pytest
 from matplotlib.image import imread
 
 from tress.core.hairstyle import Hairstyle
-from tress.tools.render import (BACKGROUND, GUIDE, contact_sheet, render_hairstyle, render_view,
-                          root_colours)
 from tress.tools.parametric_hair import sample_hairstyle
+from tress.tools.render import BACKGROUND, GUIDE, contact_sheet, render_hairstyle, render_view
+from tress.tools.shading import root_colours
 
 
 def _line(a, b, n=20):

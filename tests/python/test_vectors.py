@@ -6,7 +6,7 @@ import pytest
 import torch
 
 from tress.runtime import sampler
-from tress.runtime.torch_generate import sample_roots as torch_sample_roots
+from tress.runtime.torch_generate import density_roots_torch
 from tress_export.vectors import compose_vectors, decode, example_density, sampler_vectors
 
 VECTORS = Path(__file__).resolve().parents[1] / "vectors"
@@ -61,8 +61,8 @@ def test_normals_and_uniforms_have_the_right_distribution():
 def test_roots_follow_the_torch_rule_and_skip_empty_cells():
     density = example_density()
     uniforms = sampler.PCG32(5, 2).uniforms(3 * 4000).reshape(-1, 3)
-    uv = sampler.sample_roots(density, uniforms)
-    expected = torch_sample_roots(torch.from_numpy(density)[None], uniform=torch.from_numpy(uniforms)[None])[0]
+    uv = sampler.density_roots(density, uniforms)
+    expected = density_roots_torch(torch.from_numpy(density)[None], uniform=torch.from_numpy(uniforms)[None])[0]
     np.testing.assert_allclose(uv, expected.numpy(), atol=1e-7)
     cells = (np.floor(uv[:, 1] * 8) * 16 + np.floor(uv[:, 0] * 16)).astype(int)
     assert (density.reshape(-1)[cells] > 0).all()
@@ -75,7 +75,7 @@ def test_streams_are_independent_and_seeds_checked():
         with pytest.raises(ValueError, match="must be an integer in 0..4294967295"):
             sampler.PCG32(bad, 1)
     with pytest.raises(ValueError, match="positive total"):
-        sampler.sample_roots(np.zeros((4, 4)), np.zeros((1, 3)))
+        sampler.density_roots(np.zeros((4, 4)), np.zeros((1, 3)))
 
 
 def test_closest_guide_vectors_are_current():

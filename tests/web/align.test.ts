@@ -1,5 +1,5 @@
 // The page's alignment (web/src/hair/align.ts, conform.ts, head.ts, scalp.ts) against
-// training/tress/align.py and tress.conform on the hairutil fixtures (CT2Hair scans: millimetres,
+// training/tress/placement/align.py and tress.placement.conform on the hairutil fixtures (CT2Hair scans: millimetres,
 // +X up) and a 20-strand swatch of one (tests/vectors/align.json, tress_export.align_vectors).
 import { describe, expect, it } from 'vitest';
 import { alignToScalp, FIT_THRESHOLD, fitSimilarity, guessAxes, rootDistance } from '../../web/src/hair/align';
@@ -30,7 +30,7 @@ const { cases } = readVectors<{ cases: Case[] }>('align.json');
 const opened = (c: Case) => ({ points: decode(c.points) as Float32Array, offsets: Uint32Array.from(c.offsets), dropped: 0 });
 
 describe.each(cases)('$name', (c) => {
-  it('conforms the similarity-moved strands as tress.conform does, within 1e-9 m', () => {
+  it('conforms the similarity-moved strands as tress.placement.conform does, within 1e-9 m', () => {
     // Measured 2e-13 m: the same float64 operations in the same order, on the same analytic head.
     expect(maxAbsDiff(conform(decode(c.moved), c.offsets), decode(c.conformed))).toBeLessThan(1e-9);
   });

@@ -1,5 +1,5 @@
 // Each dense strand's closest guides and weights (the .usda's groom_closest_guides and
-// groom_guide_weights) against Python's tress.closest_guides, bit for bit, ties included.
+// groom_guide_weights) against Python's tress.core.closest_guides, bit for bit, ties included.
 import { describe, expect, it } from 'vitest';
 import { closestGuides } from '../../web/src/io/closestGuides';
 import { type Hairstyle } from '../../web/src/io/hairstyle';

@@ -1,5 +1,5 @@
 // The page's edits (web/src/worker/edit.ts on onnxruntime-web, WASM, in Node) against what
-// tress.edit wrote in tests/vectors/edit.json for the shipped package, held to generation's
+// tress.runtime.edit wrote in tests/vectors/edit.json for the shipped package, held to generation's
 // promises (docs/generation.md "What a recipe reproduces"): roots bit for bit, curves within
 // 1e-5 m for the strands keep-out leaves alone and 3 mm for those it re-places; and the
 // decomposition (web/src/hair/decompose.ts) against Python's spectrum in compose.json.
@@ -91,7 +91,7 @@ function movedBy(composed: Float32Array, strands: Float32Array): (s: number) => 
   return (s) => maxAbsDiff(composed.subarray(s * size, (s + 1) * size), strands.subarray(s * size, (s + 1) * size)) > 0;
 }
 
-describe('edits (shipped models, onnxruntime-web wasm) against tress.edit', () => {
+describe('edits (shipped models, onnxruntime-web wasm) against tress.runtime.edit', () => {
   const guides = hairstyle(vectors.inputs.guides);
   const hair = hairstyle(vectors.inputs.hair);
   const of = (name: Case['name']): Case => {
@@ -152,7 +152,7 @@ describe('edits (shipped models, onnxruntime-web wasm) against tress.edit', () =
     expect(gen.recipe.style).toBe('prior');
   });
 
-  it('refuses too few or too many guides, strands and settings out of range, in tress.edit\'s words', async () => {
+  it('refuses too few or too many guides, strands and settings out of range, in tress.runtime.edit\'s words', async () => {
     const few = fromCounts(guides.points.subarray(0, 3 * guides.offsets[5]), Array.from(guides.offsets.subarray(1, 6), (o, i) => o - guides.offsets[i]), {}, false);
     await expect(densify(pkg, few, 100, { seed: 0, curlSeed: 0, curliness: 1 })).rejects.toThrow(new EditError('Densifying takes 8..4096 guide curves, got 5'));
     await expect(densify(pkg, guides, 0, { seed: 0, curlSeed: 0, curliness: 1 })).rejects.toThrow(/strands must be an integer in 1\.\./);

@@ -1,5 +1,5 @@
 // The keep-out stage (web/src/hair/keepOut.ts) and the head grid it reads, against what Python's
-// tress.keepout wrote in tests/vectors/keep_out.json with the shipped package's head_grid.bin.
+// tress.runtime.keepout wrote in tests/vectors/keep_out.json with the shipped package's head_grid.bin.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { N_POINTS } from '../../web/src/hair/compose';

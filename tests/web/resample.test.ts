@@ -1,6 +1,6 @@
 // The page's arc-length resampling (web/src/io/resample.ts) against Python's per-strand scipy
 // splines, stored in tests/fixtures/resample/expected.json (tests/python/test_resample.py holds
-// tress.resample to the same file).
+// tress.core.resample to the same file).
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { readHairstyle } from '../../web/src/io/formats';

@@ -2,7 +2,8 @@
 
 HairModel joins the guide VAE (guide_vae), densification (densify) and the curl VAE (curl_vae),
 built from the strand codec (strand), the dual-branch encoder/decoder (dual) and shared blocks
-(layers); losses in losses, generation in sample, sizes in config.
+(layers); losses in losses, sizes in config. Generation with the model is
+tress.runtime.torch_generate.
 """
 from tress.models.config import CONFIGS, ModelConfig, get_config
 from tress.models.hair import HairModel, Output, Reconstruction, count_parameters

@@ -136,12 +136,12 @@ def cos_sin_turns(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return cos, sin
 
 
-def sample_roots(weights: np.ndarray, uniforms: np.ndarray) -> np.ndarray:
+def density_roots(weights: np.ndarray, uniforms: np.ndarray) -> np.ndarray:
     """Roots from one (H, W) map of non-negative cell weights and (n, 3) uniforms: (n, 2) uv.
 
     Per root: target = u0 * total; the cell is the first (row-major, v * W + u) whose running
     float64 sum exceeds the target, never one of weight 0; then uv = ((col + u1) / W,
-    (row + u2) / H). Same rule as tress.runtime.torch_generate.sample_roots.
+    (row + u2) / H). Same rule as tress.runtime.torch_generate.density_roots_torch.
     """
     weights = np.asarray(weights, np.float64)
     if weights.ndim != 2:
@@ -175,7 +175,7 @@ def latent(seed: int, size: int, stream: int = STREAM_Z) -> np.ndarray:
 
 def roots(weights: np.ndarray, seed: int, n: int, stream: int) -> np.ndarray:
     """(n, 2) float32 uv: the first n roots of `stream` (3 uniforms each)."""
-    return sample_roots(weights, PCG32(seed, stream).uniforms(3 * n).reshape(n, 3)).astype(np.float32)
+    return density_roots(weights, PCG32(seed, stream).uniforms(3 * n).reshape(n, 3)).astype(np.float32)
 
 
 def guide_codes(seed: int, guides: int, size: int) -> np.ndarray:

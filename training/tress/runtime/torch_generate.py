@@ -1,4 +1,6 @@
-"""Inference: roots from density maps, and the whole generation path (docs/generation.md).
+"""Generation with the PyTorch model (evaluation, `tress sample`): roots from density maps and
+the whole generation path (docs/generation.md); tress.runtime.generate runs it from the exported
+package with onnxruntime.
 
     z -> decode -> density maps + feature field
       -> n_guides roots from the guide map -> guide curves
@@ -22,9 +24,9 @@ from tress.models.curl_vae import CURL_CODE
 from tress.models.hair import HairModel
 
 
-def sample_roots(probs: torch.Tensor, n: int | None = None, *,
-                 generator: torch.Generator | None = None,
-                 uniform: torch.Tensor | None = None) -> torch.Tensor:
+def density_roots_torch(probs: torch.Tensor, n: int | None = None, *,
+                        generator: torch.Generator | None = None,
+                        uniform: torch.Tensor | None = None) -> torch.Tensor:
     """Roots from (B, H, W) cell weights (non-negative, any total): (B, n, 2) float32 uv.
 
     Each root takes three uniforms in [0, 1): the first picks a cell by the inverse of the
@@ -99,8 +101,8 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
     """
     field, density = model.decode(z)
     probs = root_weights(density)  # (B, 2, H, W)
-    guide_uv = sample_roots(probs[:, 0], n_guides, generator=generator, uniform=guide_uniform)
-    dense_uv = sample_roots(probs[:, 1], n_dense, generator=generator, uniform=dense_uniform)
+    guide_uv = density_roots_torch(probs[:, 0], n_guides, generator=generator, uniform=guide_uniform)
+    dense_uv = density_roots_torch(probs[:, 1], n_dense, generator=generator, uniform=dense_uniform)
     guide_root, dense_root = scalp_points(guide_uv, scalp), scalp_points(dense_uv, scalp)
 
     guide_roots, dense_roots = model.roots(guide_uv, guide_root), model.roots(dense_uv, dense_root)

@@ -32,7 +32,7 @@ from tress.synth import detail
 from tress.synth.guides import cut_below, grow_guides
 from tress.synth.interpolate import GROUP_GAP, guide_weights, interpolate
 from tress.synth.look import Look
-from tress.synth.roots import Roots, jittered_uv, sample_roots
+from tress.synth.roots import Roots, jittered_roots, jittered_uv
 from tress.synth.styles import StyleSpec
 
 N_GUIDES = 300  # guides grown in full: ~1.8 cm apart on the scalp, enough for a fringe's edge
@@ -56,8 +56,8 @@ def groom(spec: StyleSpec, style: str, seed: int, n_strands: int, n_points: int)
     look = Look(p, side * p.part_x)
     grid = head_grid()
 
-    roots = sample_roots(n_strands, root_rng)
-    guide_roots = sample_roots(N_GUIDES, guide_rng)
+    roots = jittered_roots(n_strands, root_rng)
+    guide_roots = jittered_roots(N_GUIDES, guide_rng)
     guides, tie_index = grow_guides(look, guide_roots, guide_rng, grid, n_points)
 
     weights = guide_weights(roots.uv, look.group(roots.points), guide_roots.uv,

@@ -39,7 +39,7 @@ def jittered_uv(n: int, rng: np.random.Generator, scalp: ScalpMap | None = None)
         side += 1
 
 
-def sample_roots(n: int, rng: np.random.Generator) -> Roots:
+def jittered_roots(n: int, rng: np.random.Generator) -> Roots:
     """n jittered roots on the canonical scalp (points exactly on the skin)."""
     scalp = canonical_scalp()
     uv = jittered_uv(n, rng, scalp)

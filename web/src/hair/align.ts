@@ -1,4 +1,4 @@
-// Fitting an opened hairstyle onto the canonical scalp: training/tress/align.py (align(...,
+// Fitting an opened hairstyle onto the canonical scalp: training/tress/placement/align.py (align(...,
 // conform=True), up and front guessed, no yaw) in the page. Hairstyles from other frames and
 // units (CT2Hair scans in millimetres with +X up, TressFX grooms) are moved by a uniform scale, a
 // rotation of the guessed axes and a translation fitted so the roots lie on the head, then

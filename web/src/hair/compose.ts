@@ -1,4 +1,4 @@
-// Strands from (root, l^L, l~^H, curliness): training/tress/spectral.py `compose`, step for step
+// Strands from (root, l^L, l~^H, curliness): training/tress/core/spectral.py `compose`, step for step
 // as docs/representation.md "Compose" states it. Every step is linear in the strand, so as in
 // Python the recipe runs once on identity inputs to give two operator matrices, and composing is
 // then one small matrix product per strand.

@@ -1,5 +1,5 @@
 // Hair placed by the similarity fit, conformed to the canonical head without reshaping it:
-// training/tress/conform.py in the page, on the same analytic head (head.ts) and constants
+// training/tress/placement/conform.py in the page, on the same analytic head (head.ts) and constants
 // (head.json), in float64 and in Python's order of operations, so the strands are Python's to
 // rounding (tests/web/conform.test.ts against tests/vectors/align.json). The three steps:
 //
@@ -20,7 +20,7 @@ const [WARP_ROWS, WARP_COLS] = C.warp_grid;
 /**
  * Metres of field past which push-out skips a point's sdf (ten field evaluations): there the sdf
  * is past the clearance too, so the point needs no push, as in Python. The closest call on 4M
- * points around the head is in the eye sockets (field 12 mm, sdf negative: head.py's line
+ * points around the head is in the eye sockets (field 12 mm, sdf negative: head/sdf.py's line
  * distance misses the carved sockets); tests/web/align.test.ts checks the bound.
  */
 export const FIELD_CULL = 0.02;

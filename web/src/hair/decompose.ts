@@ -1,4 +1,4 @@
-// Strands into (root, l^L, l~^H): training/tress/spectral.py `decompose`, the inverse of
+// Strands into (root, l^L, l~^H): training/tress/core/spectral.py `decompose`, the inverse of
 // compose.ts, for the edits of a hairstyle someone opens (worker/edit.ts). As in Python the recipe
 // (derivative, DCT, low band integrated and spline-sampled to LOW_POINTS, nudged so compose
 // gives the band back exactly; the curl band as it is) runs once on unit strands to give two

@@ -1,4 +1,4 @@
-// The canonical head's signed distance (training/tress/head.py Head): a few ellipsoids, ear plates
+// The canonical head's signed distance (training/tress/head/sdf.py Head): a few ellipsoids, ear plates
 // and a neck cylinder joined by polynomial smooth-min, with the parameters Python writes into
 // head.json. The operations follow Python's in float64 and in its order, so field, sdf, normal and
 // project are Python's to rounding: what conform.ts and the fit in align.ts evaluate, so the page
@@ -7,7 +7,7 @@ import constants from './head.json';
 
 export type Vec3 = [number, number, number];
 
-/** tress.head.Head's fields (dataclasses.asdict), metres and degrees. */
+/** tress.head.sdf.Head's fields (dataclasses.asdict), metres and degrees. */
 export type HeadParameters = typeof constants.head;
 
 const EPS = 1e-6; // Head.field_and_gradient's central-difference step
@@ -20,7 +20,7 @@ export class Head {
   private readonly noseSin: number;
   private readonly earCos: number;
   private readonly earSin: number;
-  /** 1 / radii of the cranium, face, brow and nose ellipsoids (head.py _ellipsoid's ia, ib, ic). */
+  /** 1 / radii of the cranium, face, brow and nose ellipsoids (head/sdf.py _ellipsoid's ia, ib, ic). */
   private readonly inverse: Float64Array;
   private readonly neckMiddle: number;
   private readonly neckHalf: number;
@@ -149,7 +149,7 @@ function radians(degrees: number): number {
   return (degrees * Math.PI) / 180;
 }
 
-/** Inigo Quilez's near-exact ellipsoid distance k0 (k0 - 1) / k1 (head.py _ellipsoid), 1 / radii at inverse[at..at + 2]. */
+/** Inigo Quilez's near-exact ellipsoid distance k0 (k0 - 1) / k1 (head/sdf.py _ellipsoid), 1 / radii at inverse[at..at + 2]. */
 function ellipsoid(x: number, y: number, z: number, inverse: Float64Array, at: number): number {
   const ia = inverse[at];
   const ib = inverse[at + 1];
@@ -165,7 +165,7 @@ function ellipsoid(x: number, y: number, z: number, inverse: Float64Array, at: n
   return (k0 * (k0 - 1)) / Math.max(k1, 1e-12);
 }
 
-/** Exact distance to a rounded plate normal to x (head.py _plate). */
+/** Exact distance to a rounded plate normal to x (head/sdf.py _plate). */
 function plate(x: number, y: number, z: number, halfSize: number[], corner: number, thickness: number): number {
   const ey = Math.abs(y) - (halfSize[0] - corner);
   const ez = Math.abs(z) - (halfSize[1] - corner);
@@ -173,7 +173,7 @@ function plate(x: number, y: number, z: number, halfSize: number[], corner: numb
   return hypot(Math.max(inPlane, 0), x) - thickness;
 }
 
-/** Exact distance to a cylinder along y with flat ends (head.py _capped_cylinder). */
+/** Exact distance to a cylinder along y with flat ends (head/sdf.py _capped_cylinder). */
 function cappedCylinder(x: number, y: number, z: number, radius: number, halfHeight: number): number {
   const dr = hypot(x, z) - radius;
   const dy = Math.abs(y) - halfHeight;

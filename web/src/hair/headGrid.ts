@@ -1,4 +1,4 @@
-// The head's signed distance on a regular grid (training/tress/synth/headgrid.py, the package's
+// The head's signed distance on a regular grid (training/tress/head/grid.py, the package's
 // head_grid.bin, docs/export.md): what the keep-out stage pushes strands out of (opened files are
 // fitted to the analytic head, head.ts). Python's SmoothHeadGrid, operation for operation and in
 // the same precisions: the distance is trilinear, the normal the trilinear interpolation of the
@@ -89,7 +89,7 @@ export class HeadGrid {
    * plus the distance to it. With `normal`, also writes the unit outward normal (the
    * interpolant's gradient) into normal[0..2].
    *
-   * The operations and their precision are numpy's in headgrid.py: the grid coordinates and the
+   * The operations and their precision are numpy's in head/grid.py: the grid coordinates and the
    * distance past the grid in float32 (Math.fround of a float64 +, -, *, / or sqrt is the
    * float32 result), the corner differences in float32, the rest in float64. Cell, distance and
    * normal are then Python's bit for bit, which matters because the normal jumps across cell

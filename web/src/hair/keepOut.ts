@@ -1,4 +1,4 @@
-// The keep-out stage (training/tress/keepout.py, tress.synth.relax.settle with a ramp): strands
+// The keep-out stage (training/tress/runtime/keepout.py, tress.placement.relax.settle with a ramp): strands
 // with a point inside the head are re-placed point after point from the root, each point pushed
 // out along the head's normal and put back at its segment's length from its predecessor, so the
 // strand slides along the skin. Roots never move; segment lengths are kept. A point d inside

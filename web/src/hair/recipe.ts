@@ -1,5 +1,5 @@
 // A recipe: everything that decides a generated hairstyle (docs/generation.md "Recipes"), the
-// same fields, ranges and messages as training/tress/generate.py `Recipe`, so a recipe file
+// same fields, ranges and messages as training/tress/runtime/generate.py `Recipe`, so a recipe file
 // moves between `tress generate` and the browser either way. Also its share-link form, the URL
 // hash, which must carry the numbers exactly so a link regenerates the same strands.
 import { MAX_SEED } from './sampler';

@@ -1,5 +1,5 @@
 // The seeded sampler the browser shares with Python (docs/sampler.md is the specification,
-// training/tress/sampler.py the other implementation; tests/vectors/sampler.json checks both).
+// training/tress/runtime/sampler.py the other implementation; tests/vectors/sampler.json checks both).
 //
 // The 64-bit LCG state is kept as two uint32 halves: BigInt would be exact too, but allocates on
 // every step and is tens of times slower, and a hairstyle draws hundreds of thousands of words.

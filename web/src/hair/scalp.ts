@@ -1,5 +1,5 @@
 // Where a point's root lies on the canonical scalp, and how much of the scalp a hairstyle's roots
-// cover: training/tress/head.py ScalpMap.to_uv and align.py _coverage. The scalp map's rho^2
+// cover: training/tress/head/scalp.py ScalpMap.to_uv and align.py _coverage. The scalp map's rho^2
 // table comes from head.json at every eighth polar knot (uv within 2.4e-3 of Python's full table
 // on the scalp; the coverage cells are 0.125 wide).
 import constants from './head.json';

@@ -1,5 +1,5 @@
 // Style priors: the distribution a recipe's `style` draws the guide latent z from, and the curl
-// input it gives curl_field (docs/sampler.md "Style priors"; training/tress/style_prior.py is the
+// input it gives curl_field (docs/sampler.md "Style priors"; training/tress/runtime/style_prior.py is the
 // other implementation, tests/vectors/sampler.json checks both).
 import { PCG32, picker, STREAM_STYLE } from './sampler';
 

@@ -1,4 +1,4 @@
-// The scalp UV map as a table (training/tress/uvtable.py, docs/export.md "manifest.json"): puts a
+// The scalp UV map as a table (training/tress/head/uvtable.py, docs/export.md "manifest.json"): puts a
 // root's uv on the head. The arithmetic follows Python's lookup operation for operation, in
 // float64, so both round to the same float32 root and the models see the same inputs.
 

@@ -1,5 +1,5 @@
 // Each dense strand's closest guides and their weights, as Unreal's groom keeps them
-// (groom_closest_guides / groom_guide_weights); training/tress/closest_guides.py, where the rule
+// (groom_closest_guides / groom_guide_weights); training/tress/core/closest_guides.py, where the rule
 // is explained, computes the same numbers (tests/vectors/closest_guides.json):
 //
 // the K = 3 guides nearest in root uv (squared float64 distances, ties to the lower strand

@@ -1,9 +1,9 @@
 // A hairstyle in memory: ragged strands as one flat point array plus offsets, mirroring Python's
-// tress.hairstyle.Hairstyle (N strands, P points in all). Readers keep a file's own units and
+// tress.core.hairstyle.Hairstyle (N strands, P points in all). Readers keep a file's own units and
 // frame.
 
 /** Metres, a strand's width where a hairstyle has none: a typical human hair is 0.05-0.1 mm across
- * (the .usda widths and the .hair header's default thickness; tress.hairstyle.DEFAULT_WIDTH). */
+ * (the .usda widths and the .hair header's default thickness; tress.core.hairstyle.DEFAULT_WIDTH). */
 export const DEFAULT_WIDTH = 1e-4;
 
 /** N ragged strands, root first.
@@ -163,7 +163,7 @@ export function validate(h: Hairstyle): Hairstyle {
 }
 
 /** h's strands, then G guides of p points each (guides: G * p * 3, guideUv: G * 2) flagged in
- * `guide`: a generation as Python's tress.generate.dense_and_guides lays it out (`tress generate
+ * `guide`: a generation as Python's tress.runtime.generate.dense_and_guides lays it out (`tress generate
  * --with-guides`). h must have root uv. */
 export function withGuides(h: Hairstyle, guides: Float32Array, guideUv: Float32Array, p: number): Hairstyle {
   const n = strandCount(h);

@@ -1,4 +1,4 @@
-// Equal-arc-length resampling of ragged strands: training/tress/resample.py (Hairstyle.resample)
+// Equal-arc-length resampling of ragged strands: training/tress/core/resample.py (Hairstyle.resample)
 // in the page, a strand at a time. Each strand, its repeated points dropped, is a not-a-knot
 // cubic spline against chord length (scipy's CubicSpline); the spline is evaluated at FINE x n
 // even chord steps, and the n output points are placed at even arc length along that polyline.

@@ -1,5 +1,5 @@
 // Hair someone brings, through the model package: densify an artist's guides, re-curl a
-// hairstyle, vary one. training/tress/edit.py (docs/edit.md) stage for stage, with its seeded
+// hairstyle, vary one. training/tress/runtime/edit.py (docs/edit.md) stage for stage, with its seeded
 // streams, on the pipeline's shared pieces (strandStages, generateFrom), so the page gives what
 // `tress densify / recurl / vary` give for the same fitted input (tests/web/edit.test.ts).
 //
@@ -21,7 +21,7 @@ import {
 /** Guides and other strands the encoder reads of a whole hairstyle, as in training. */
 export const ENCODED = 512;
 
-/** Hair or settings an edit cannot take (tress.edit's EditError, with its messages). */
+/** Hair or settings an edit cannot take (tress.runtime.edit's EditError, with its messages). */
 export class EditError extends Error {
   constructor(message: string) {
     super(message);

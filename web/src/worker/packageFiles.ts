@@ -1,5 +1,5 @@
 // Downloading the model package's files and checking them against manifest.json, as
-// tress.package does in Python: for the generation worker (worker.ts) and for the page, which
+// tress.runtime.package does in Python: for the generation worker (worker.ts) and for the page, which
 // fetches the head mesh itself so that the head is drawn while the worker loads the models.
 import type { Manifest } from './pipeline';
 

@@ -1,4 +1,4 @@
-// The generation path of docs/generation.md, stage by stage as training/tress/generate.py
+// The generation path of docs/generation.md, stage by stage as training/tress/runtime/generate.py
 // `generate` runs it, so a recipe gives the same hairstyle here as in `tress generate`. The graphs
 // run behind GraphRunner, so the same code drives onnxruntime-web in a Worker and in Node tests.
 import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../hair/compose';
