@@ -28,7 +28,8 @@ from tress.head.sdf import CANONICAL_HEAD
 from tress.head.uvtable import DEFAULT_SIZE, UVTable
 from tress.learn.train import load_model
 from tress.models.hair import HairModel
-from tress.runtime.package import MANIFEST, write_manifest
+from tress.runtime.manifest import MANIFEST, Manifest
+from tress.runtime.package import write_manifest
 from tress.runtime.style_prior import StylePrior
 from tress_export.graphs import Graph, graphs
 
@@ -101,7 +102,7 @@ def float16_weights(proto: onnx.ModelProto) -> None:
     graph.node.extend(casts + nodes)
 
 
-def export_package(checkpoint, out, *, weights: str = "float32", progress: bool = True) -> dict:
+def export_package(checkpoint, out, *, weights: str = "float32", progress: bool = True) -> Manifest:
     """Export every graph, the UV table and the head of `checkpoint` into `out`; returns the
     manifest."""
     from tqdm import tqdm

@@ -122,9 +122,9 @@ def onnx_vectors(package: ModelPackage) -> dict:
                     curliness=1.3, temperature=0.85, style="prior",  # every graph runs for N(0, I)
                     model_id=package.model_id)
     gen = generate(package, recipe)
-    spec = package.manifest["model"]
-    z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)
-    z = sampler.latent(recipe.seed, spec["latent"])[None] * np.float32(recipe.temperature)
+    spec = package.manifest.model
+    z_curl = sampler.latent(recipe.curl_seed, spec.curl_latent, sampler.STREAM_CURL)
+    z = sampler.latent(recipe.seed, spec.latent)[None] * np.float32(recipe.temperature)
     z_curl = z_curl[None]
     field = package.run("guide_field", z=z)
     guides = package.run("guide_curves", grid=field["grid"], context=field["context"],
@@ -134,7 +134,7 @@ def onnx_vectors(package: ModelPackage) -> dict:
                         dense_uv=gen.dense_uv[None],
                         dense_root=gen.dense_root[None])
     curl = package.run("curl_field", z_curl=z_curl, z=z)["curl"]
-    codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, package.manifest["model"]["curl_code"])[None]
+    codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, package.manifest.model.curl_code)[None]
     feeds = {
         "guide_field": {"z": z},
         "guide_curves": {"grid": field["grid"], "context": field["context"],

@@ -28,7 +28,7 @@ def test_densify_keeps_the_guides_and_grows_strands_only_where_they_are(package,
     left = guides.subset(np.flatnonzero(decompose(guides).root_uv[:, 0] < 0.5))
     swatch = edit.densify(package, left, 300, seed=1)
     grown = swatch.root_uv[~swatch.guide, 0]
-    assert grown.max() < 0.5 + 2 / package.manifest["model"]["grid"]
+    assert grown.max() < 0.5 + 2 / package.manifest.model.grid
     again = edit.densify(package, guides, 600, seed=1, curl_seed=2)
     assert np.array_equal(again.points, hair.points)  # seeded
 

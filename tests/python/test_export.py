@@ -9,7 +9,8 @@ from tress.cli import main
 from tress.learn.train import load_model
 from tress.models.curl_vae import CURL_CODE
 from tress.runtime.generate import Recipe, RecipeError, generate
-from tress.runtime.package import MANIFEST, ModelPackage, PackageError, sha256
+from tress.runtime.manifest import MANIFEST, PackageError
+from tress.runtime.package import ModelPackage, sha256
 from tress_export.export import example_inputs
 from tress_export.graphs import graphs
 
@@ -106,7 +107,7 @@ def test_encoders_match_on_a_test_split_hairstyle(tiny_checkpoint, tiny_package,
     curves = package.run("guide_curves", grid=field["grid"], context=field["context"],
                          guide_uv=item["guide_uv"].numpy(), guide_root=item["guide_root"].numpy())
     assert np.abs(curves["guide_low"] - out.guide_low.numpy()).max() <= TOLERANCE
-    assert "curl_encoder" not in package.manifest["graphs"]  # curls are encoded by a fit, in Python
+    assert "curl_encoder" not in package.manifest.graphs  # curls are encoded by a fit, in Python
 
 
 def test_manifest_lists_every_file_with_its_hash(tiny_package):
@@ -216,7 +217,7 @@ def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_pa
 
     export_package(tiny_checkpoint, tmp_path, weights="float16", progress=False)
     half, full = ModelPackage(tmp_path), ModelPackage(tiny_package)
-    size = lambda p: sum(f["bytes"] for n, f in p.manifest["files"].items() if n.endswith(".onnx"))  # noqa: E731
+    size = lambda p: sum(f.bytes for n, f in p.manifest.files.items() if n.endswith(".onnx"))  # noqa: E731
     assert size(half) < 0.6 * size(full)
     recipe = Recipe(seed=3, strands=200, guides=32)
     # Before keep-out, which can reroute a strand through the head the other way round, and on

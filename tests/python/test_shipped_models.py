@@ -23,9 +23,9 @@ STRANDS_ATOL = 2e-3
 
 def test_the_shipped_package_verifies_and_fits_the_budget():
     package = ModelPackage(default_models_dir())  # checks every sha256
-    assert sum(f["bytes"] for f in package.manifest["files"].values()) <= 30 * 2**20
-    assert package.manifest["model_card"] == "docs/model-card.md"
-    assert (Path(__file__).resolve().parents[2] / package.manifest["model_card"]).is_file()
+    assert sum(f.bytes for f in package.manifest.files.values()) <= 30 * 2**20
+    assert package.manifest.model_card == "docs/model-card.md"
+    assert (Path(__file__).resolve().parents[2] / package.manifest.model_card).is_file()
 
 
 def test_golden_vectors_belong_to_the_shipped_models_and_reproduce():

@@ -24,10 +24,10 @@ def _export(args):
     from tress_export.export import export_package
 
     manifest = export_package(args.checkpoint, args.out, weights=args.weights)
-    total = sum(f["bytes"] for f in manifest["files"].values())
-    data = {"out": str(args.out), "model_id": manifest["model_id"], "bytes": total,
-            "files": {k: v["bytes"] for k, v in manifest["files"].items()}}
-    return data, f"wrote {len(manifest['files'])} files ({total / 2**20:.1f} MB) and manifest.json to {args.out}"
+    total = sum(f.bytes for f in manifest.files.values())
+    data = {"out": str(args.out), "model_id": manifest.model_id, "bytes": total,
+            "files": {k: v.bytes for k, v in manifest.files.items()}}
+    return data, f"wrote {len(manifest.files)} files ({total / 2**20:.1f} MB) and manifest.json to {args.out}"
 
 def _vectors(args):
     from tress.runtime.package import ModelPackage

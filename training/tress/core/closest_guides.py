@@ -10,7 +10,7 @@ the densifier's attention weights, so the weights are the rule the densifier sta
     index), w_j = 1 / (d_j + EPS) normalised to sum 1 (float64, stored float32).
 
 Without root uv the roots' positions take its place. With fewer than three guides the last
-slots repeat the nearest guide with weight 0. web/src/hair/closestGuides.ts is the same rule
+slots repeat the nearest guide with weight 0. web/src/io/closestGuides.ts is the same rule
 (tests/vectors/closest_guides.json).
 """
 from __future__ import annotations

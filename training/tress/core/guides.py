@@ -120,7 +120,7 @@ def _kmedoids(features, k, rng, max_iter, max_exact, restarts):
 
 def _fasterpam(dist: np.ndarray, k: int, rng, max_iter: int, restarts: int) -> np.ndarray:
     np.fill_diagonal(dist, 0.0)
-    # n_cpu=1: the parallel variant was slower on 2 cores (11.4 s against 8.3 s, 10,000 strands)
+    # n_cpu=1: the parallel variant was slower on 2 cores (docs/representation.md)
     runs = [kmedoids.fasterpam(dist, _kmeanspp_seeds(dist, k, rng), max_iter=max_iter, n_cpu=1)
             for _ in range(restarts)]
     return min(runs, key=lambda run: run.loss).medoids
@@ -130,7 +130,7 @@ def _kmeanspp_seeds(dist: np.ndarray, k: int, rng) -> np.ndarray:
     """k-means++ (D^2) seeding on a distance matrix of squared distances.
 
     FasterPAM from these seeds needs about half the swap passes of a random start for the same
-    loss (measured on 10,000 strands, k = 512: 3.9 s against 8.3 s).
+    loss (10,000 strands, k = 512; docs/representation.md).
     """
     n = len(dist)
     seeds = [int(rng.integers(n))]
@@ -209,7 +209,7 @@ def _farthest_point(features: np.ndarray, k: int, rng) -> np.ndarray:
 
 def _kmeans_projection(features: np.ndarray, k: int, rng) -> np.ndarray:
     """k-means centroids, each projected to its nearest strand not already taken."""
-    from scipy.cluster.vq import kmeans2  # ~0.15 s of import (scipy.spatial): this baseline only
+    from scipy.cluster.vq import kmeans2  # a slow import (scipy.spatial): this baseline only
 
     flat = features.reshape(len(features), -1)
     with warnings.catch_warnings():

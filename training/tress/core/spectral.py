@@ -141,8 +141,8 @@ def compose_spectrum(spectrum: StrandSpectrum, curliness: float = 1.0) -> np.nda
 # ---------------------------------------------------------------------- the recipe
 # Each step is written once, on (B, T, C) arrays along T, exactly as docs/representation.md
 # states it. The whole split is linear in the strand, so `operators` runs the recipe on identity
-# matrices once per configuration and decompose/compose become one matrix product each: 10,000
-# strands take milliseconds instead of the ~1 s that per-call spline fitting costs.
+# matrices once per configuration and decompose/compose become one matrix product each instead
+# of a spline fitted per call.
 def derivative_spectrum(curves: np.ndarray) -> np.ndarray:
     """(B, T, C) curves -> (B, T-1, C) orthonormal DCT-II of their derivative along T."""
     return dct(np.diff(curves, axis=1), type=2, norm="ortho", axis=1)
@@ -173,7 +173,7 @@ def _exact_band(low: np.ndarray, band: np.ndarray, config: SpectralConfig) -> np
 
     A cubic spline through 2 * low_cut points is not band-limited, so plain samples would come
     back with their low band off by up to ~3e-5 m at the tip. The minimum-norm correction of the
-    non-root points removes that, and compose(decompose(x)) is exact (tests/python/test_spectral).
+    non-root points removes that, and compose(decompose(x)) is exact (tests/python/test_spectral.py).
     """
     band_of = _band_operator(config)  # (low_cut, low_points - 1): low[1:] -> low band
     residual = band - np.einsum("kp,bpc->bkc", band_of, low[:, 1:])

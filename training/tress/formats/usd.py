@@ -24,7 +24,7 @@ from tress.formats.errors import FormatError
 def read_path(path) -> Hairstyle:
     """The hairstyle in the USD file at `path`; FormatError for one usd-core cannot open or
     one without curves."""
-    from pxr import Tf, Usd, UsdGeom  # ~0.2 s of import: only for USD files
+    from pxr import Tf, Usd, UsdGeom  # a slow import: only for USD files
 
     path = Path(path)
     if not path.is_file():

@@ -1,7 +1,7 @@
 """A voxel signed-distance grid of the canonical head: the collision queries of grooming.
 
-`Head.sdf` costs ~2 us a point and even `Head.field` ~0.6 us, so a 10,000 x 100 hairstyle would
-spend seconds on collision alone. The grid samples the head once per process (field at every
+`Head.sdf` and even `Head.field` evaluate several primitives per point, too slow for every point
+of every relaxation round of a 10,000 x 100 hairstyle (docs/synth.md has the costs). The grid samples the head once per process (field at every
 node, the exact sdf on nodes near the skin) and answers by trilinear interpolation: eight
 gathers a point, with the interpolant's analytic gradient as the push-out direction.
 
@@ -19,7 +19,7 @@ import numpy as np
 
 from tress.head.sdf import CANONICAL_HEAD, Head
 
-STEP = 0.004  # metres between nodes: a 0.25 s build; 3 mm nodes halve the error for a 0.75 s one
+STEP = 0.004  # metres between nodes; 3 mm nodes halve the error for three times the build
 BAND = 3 * STEP  # nodes with |field| under this get the exact sdf: every node of every cell
 # that a point within one step of the skin interpolates from (|field| <= |sdf| near the head)
 

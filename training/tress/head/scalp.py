@@ -167,7 +167,6 @@ class ScalpMap:
 
         The surface point on the ray at (theta, phi) is found by a bracketed root search on the
         field along the ray (|field| < 1e-12). uv outside the cap's disk maps onto its rim.
-        About 0.5 s per 100k uv.
         """
         phi, q = self._polar(_check_uv(uv))
         j0, j1, t = self._phi_weights(phi)

@@ -292,7 +292,7 @@ class Head:
     def mesh(self, resolution: int = 128) -> HeadMesh:
         """Marching-cubes mesh of the zero level set, `resolution` voxels along the longest side.
 
-        About 0.3 s and 36k vertices at 128; faces wind counter-clockwise seen from outside.
+        About 36k vertices at 128; faces wind counter-clockwise seen from outside.
         """
         if resolution < 8:
             raise ValueError(f"Expected a resolution of at least 8 voxels, got {resolution}")

@@ -1,8 +1,8 @@
 """Model configurations: every size the networks use, and why.
 
 `paper` has the sizes of the paper's appendix D. `small` keeps the architecture and shrinks the
-grids and the conv widths so a training step (batch 4, 512 guides + 512 dense strands) runs well
-under a second on a 2-core CPU (docs/model.md has the measured figures). `grid-baseline` is the
+grids and the conv widths so a training step (batch 4, 512 guides + 512 dense strands) runs on a
+2-core CPU (docs/model.md has the measured figures). `grid-baseline` is the
 paper's grid-based comparison at `small`'s budget.
 """
 from __future__ import annotations

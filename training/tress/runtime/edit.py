@@ -108,10 +108,10 @@ def vary(package: ModelPackage, hair: Hairstyle, *, temperature: float = 0.3, se
 def _strands(package: ModelPackage, enc: Encoded, dense_uv: np.ndarray, dense_root: np.ndarray,
              curl_seed: int, curliness: float, low: np.ndarray | None = None):
     """strand_stages from the encoded guides' own curves, with curls from p(g | z)."""
-    spec = package.manifest["model"]
-    z_curl = sampler.latent(curl_seed, spec["curl_latent"], sampler.STREAM_CURL)
+    spec = package.manifest.model
+    z_curl = sampler.latent(curl_seed, spec.curl_latent, sampler.STREAM_CURL)
     curl = package.run("curl_field", z_curl=z_curl[None], z=enc.z)["curl"]
-    codes = sampler.guide_codes(curl_seed, len(enc.guides), spec["curl_code"])[None]
+    codes = sampler.guide_codes(curl_seed, len(enc.guides), spec.curl_code)[None]
     guides = {"guide_features": enc.guide_features, "guide_low": enc.guides.low[None]}
     return strand_stages(package, enc.field["grid"], enc.guides.root_uv, guides, dense_uv.astype(np.float32),
                          dense_root.astype(np.float32), curl, codes, curliness, low=low, exact=True)

@@ -166,9 +166,8 @@ def dense_and_guides(strands: np.ndarray, dense_uv: np.ndarray, guides=None) -> 
 
 def package_keep_out(package: ModelPackage, strands: np.ndarray) -> np.ndarray:
     """tress.runtime.keepout with the package's head grid and settings."""
-    spec = package.manifest["head_grid"]
-    return keep_out(strands, package.head_grid, margin=spec["margin"], ramp=spec["ramp"],
-                    rounds=spec["rounds"])
+    spec = package.manifest.head_grid
+    return keep_out(strands, package.head_grid, margin=spec.margin, ramp=spec.ramp, rounds=spec.rounds)
 
 
 def model_notice(recipe: Recipe, package: ModelPackage) -> str:
@@ -183,11 +182,11 @@ def model_notice(recipe: Recipe, package: ModelPackage) -> str:
 
 def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     """Run `recipe` on `package` (docs/generation.md)."""
-    spec = package.manifest["model"]
-    z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)
+    spec = package.manifest.model
+    z_curl = sampler.latent(recipe.curl_seed, spec.curl_latent, sampler.STREAM_CURL)
     try:
         z, curl = latents(package.style_prior, recipe.style, recipe.seed,
-                          sampler.latent(recipe.seed, spec["latent"]) * np.float32(recipe.temperature), z_curl)
+                          sampler.latent(recipe.seed, spec.latent) * np.float32(recipe.temperature), z_curl)
     except ValueError as exc:
         raise RecipeError(str(exc)) from None
     return generate_from(package, recipe, z[None], curl)
@@ -197,7 +196,7 @@ def generate_from(package: ModelPackage, recipe: Recipe, z: np.ndarray,
                   curl: np.ndarray | None = None) -> Generation:
     """The recipe's hairstyle from a given (1, Z) guide latent: roots, curls and curliness as the
     recipe says; curl (3,), the hairstyle's curl g (a style's), replaces curl_field's."""
-    spec = package.manifest["model"]
+    spec = package.manifest.model
     timings: dict[str, float] = {}
     clock = time.perf_counter()
 
@@ -207,7 +206,7 @@ def generate_from(package: ModelPackage, recipe: Recipe, z: np.ndarray,
         timings[stage] = timings.get(stage, 0.0) + now - clock
         clock = now
 
-    z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)
+    z_curl = sampler.latent(recipe.curl_seed, spec.curl_latent, sampler.STREAM_CURL)
     field = package.run("guide_field", z=z)
     lap("guide_field")
     guide_uv = sampler.roots(field["density"][0, 0], recipe.seed, recipe.guides,
@@ -222,7 +221,7 @@ def generate_from(package: ModelPackage, recipe: Recipe, z: np.ndarray,
     lap("guide_curves")
 
     curl = package.run("curl_field", z_curl=z_curl[None], z=z)["curl"] if curl is None else curl[None]
-    codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, spec["curl_code"])[None]
+    codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, spec.curl_code)[None]
     lap("curl_field")
     dense = strand_stages(package, field["grid"], guide_uv, guides, dense_uv, dense_root, curl, codes,
                           recipe.curliness)
@@ -283,7 +282,7 @@ def strand_stages(package: ModelPackage, grid: np.ndarray, guide_uv: np.ndarray,
     middle = time.perf_counter()
     dense_low, dense_high, composed = (np.concatenate([r[k] for r in results]) for k in range(3))
     # Once over all strands: its numpy calls are many and small, so chunks in threads would
-    # queue on the GIL (0.47 s busy against 0.17 s for 10,000 strands).
+    # queue on the GIL and take longer than one pass.
     strands = package_keep_out(package, composed).astype(np.float32)
     timings = {"strands": middle - clock, "keep_out": time.perf_counter() - middle}
     # Summed over the parallel chunks: busy time, not wall time.

@@ -15,17 +15,9 @@ from pathlib import Path
 from tress.atomic import write_text
 from tress.head.sdf import SKIN_CLEARANCE
 from tress.runtime import keepout
+from tress.runtime.manifest import FORMAT, MANIFEST, VERSION, Manifest, PackageError
 
-MANIFEST = "manifest.json"
-FORMAT = "tress-models"
-VERSION = 4  # 2: head_grid.bin, the head the keep-out stage pushes strands out of; 3: curls as
-#   helices (curl_field gives the curl g, curl_curves takes the guides' curl codes), no curl_encoder;
-#   4: style priors (styles, style_prior.bin)
 MODEL_CARD = "docs/model-card.md"
-
-
-class PackageError(ValueError):
-    """The model package is missing, incomplete, corrupted or of another version."""
 
 
 def sha256(path: Path) -> str:
@@ -49,7 +41,7 @@ def default_models_dir() -> Path:
 
 
 def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_size: int,
-                   head_grid: dict, opset: int, styles: dict | None = None) -> dict:
+                   head_grid: dict, opset: int, styles: dict | None = None) -> Manifest:
     """manifest.json for the files already in `out` (written whole: temp file, then rename)."""
     from tress.core.spectral import DEFAULT
     from tress.models.curl_vae import CURL_CODE
@@ -60,7 +52,7 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
     files = {name: {"sha256": sha256(out / name), "bytes": (out / name).stat().st_size}
              for name in names}
     tensor = lambda t: {"name": t.name, "shape": list(t.shape), "dtype": "float32"}  # noqa: E731
-    manifest = {
+    document = {
         "format": FORMAT, "version": VERSION, "model_id": model_id(files),
         "model_card": MODEL_CARD,
         "source": {"config": ckpt["train"]["config"], "step": ckpt["step"], "git": ckpt.get("git"),
@@ -88,7 +80,8 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
                             "outputs": [tensor(t) for t in g.outputs]} for g in graphs},
         "files": files,
     }
-    write_text(out / MANIFEST, json.dumps(manifest, indent=2) + "\n")
+    manifest = Manifest.from_json(document, str(out / MANIFEST))
+    write_text(out / MANIFEST, manifest.to_text())
     return manifest
 
 
@@ -98,9 +91,8 @@ class ModelPackage:
     def __init__(self, root=None, *, workers: int = 0) -> None:
         self.root = Path(root) if root is not None else default_models_dir()
         self.manifest = read_manifest(self.root)
-        # Sessions run on one thread each; `workers` chunks of strands run side by side
-        # (measured on 2 cores: 1.4 s for 10,000 strands with two intra-op threads, 0.74 s with
-        # one, less again with two chunks in parallel; docs/generation.md).
+        # Sessions run on one thread each and `workers` chunks of strands run side by side:
+        # faster than onnxruntime's own intra-op threads (docs/generation.md has the measurements).
         self.workers = workers or os.cpu_count() or 1
         self._sessions: dict = {}
         self._uv_table = None
@@ -109,10 +101,10 @@ class ModelPackage:
 
     @property
     def model_id(self) -> str:
-        return self.manifest["model_id"]
+        return self.manifest.model_id
 
     def session(self, name: str):
-        if name not in self.manifest["graphs"]:
+        if name not in self.manifest.graphs:
             raise PackageError(f"{self.root / MANIFEST} has no graph {name!r}")
         if name not in self._sessions:
             import onnxruntime as ort
@@ -120,7 +112,7 @@ class ModelPackage:
             options = ort.SessionOptions()
             options.intra_op_num_threads = 1
             options.inter_op_num_threads = 1
-            path = self.root / self.manifest["graphs"][name]["file"]
+            path = self.root / self.manifest.graphs[name].file
             self._sessions[name] = ort.InferenceSession(str(path), options,
                                                         providers=["CPUExecutionProvider"])
         return self._sessions[name]
@@ -129,18 +121,17 @@ class ModelPackage:
         """Run graph `name` on float32 arrays; returns its outputs by name."""
         import numpy as np
 
-        spec = self.manifest["graphs"][name]
-        feed = {t["name"]: np.ascontiguousarray(inputs[t["name"]], np.float32) for t in spec["inputs"]}
+        spec = self.manifest.graphs[name]
+        feed = {t.name: np.ascontiguousarray(inputs[t.name], np.float32) for t in spec.inputs}
         outputs = self.session(name).run(None, feed)
-        return {t["name"]: value for t, value in zip(spec["outputs"], outputs)}
+        return {t.name: value for t, value in zip(spec.outputs, outputs)}
 
     @property
     def uv_table(self):
         if self._uv_table is None:
             from tress.head.uvtable import UVTable
 
-            spec = self.manifest["uv_map"]
-            self._uv_table = UVTable.read(self.root / spec["file"], spec["size"])
+            self._uv_table = UVTable.read(self.root / self.manifest.uv_map_file, self.manifest.uv_map_size)
         return self._uv_table
 
     @property
@@ -149,45 +140,41 @@ class ModelPackage:
         if self._head_grid is None:
             from tress.head.grid import SmoothHeadGrid
 
-            spec = self.manifest["head_grid"]
+            spec = self.manifest.document["head_grid"]  # the grid's own fields: HeadGrid.read types them
             self._head_grid = SmoothHeadGrid.read(self.root / spec["file"], spec)
         return self._head_grid
 
     @property
     def style_prior(self):
         """The package's tress.runtime.style_prior.StylePrior, or None for a package without styles."""
-        spec = self.manifest.get("styles")
+        spec = self.manifest.styles
         if spec is not None and self._styles is None:
             from tress.runtime.style_prior import StylePrior
 
-            model = self.manifest["model"]
-            self._styles = StylePrior.read(self.root / spec["file"], spec, model["latent"], model["curl_latent"])
+            model = self.manifest.model
+            self._styles = StylePrior.read(self.root / spec["file"], spec, model.latent, model.curl_latent)
         return self._styles
 
 
-def read_manifest(root: Path) -> dict:
+def read_manifest(root: Path) -> Manifest:
     """The manifest of `root`, after checking every listed file exists with its sha256."""
     path = root / MANIFEST
     if not path.is_file():
         raise PackageError(f"No model package at {root}: {MANIFEST} is missing (run `tress export "
                            f"--checkpoint C --out {root}`)")
     try:
-        manifest = json.loads(path.read_text())
+        document = json.loads(path.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise PackageError(f"{path} is not valid JSON: {exc}") from exc
-    if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
-        raise PackageError(f"{path} is not a Tress model manifest")
-    if manifest.get("version") != VERSION:
-        raise PackageError(f"{path} has manifest version {manifest.get('version')}; this Tress "
-                           f"reads version {VERSION}")
-    for name, entry in manifest["files"].items():
+    manifest = Manifest.from_json(document, str(path))
+    for name, entry in manifest.files.items():
         file = root / name
         if not file.is_file():
             raise PackageError(f"Model file {file} is missing (listed in {path})")
         actual = sha256(file)
-        if actual != entry["sha256"]:
+        if actual != entry.sha256:
             raise PackageError(f"Model file {file} is corrupted: sha256 {actual}, the manifest "
-                               f"says {entry['sha256']}")
-    if model_id(manifest["files"]) != manifest["model_id"]:
+                               f"says {entry.sha256}")
+    if model_id(document["files"]) != manifest.model_id:
         raise PackageError(f"{path}: model_id does not match the listed files")
     return manifest

@@ -16,7 +16,7 @@ asking for more strands leaves the latent, the guides and the first strands as t
     stream 6  the style prior's component (seed)
 
 Words are generated in bulk with the LCG's jump-ahead (state_k = a^k s_0 + c (1 + a + ... +
-a^(k-1)) mod 2^64, uint64 arithmetic wraps), so a million words take milliseconds.
+a^(k-1)) mod 2^64, uint64 arithmetic wraps), so words come as whole arrays, not one at a time.
 """
 from __future__ import annotations
 

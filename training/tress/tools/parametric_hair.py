@@ -3,7 +3,7 @@
 Not a groomer (tress.synth is): strands grow from uniform roots on the canonical scalp, fall
 under a gravity-like bend (they may cross the head: no collision handling) and optionally wind around their own path in a helix. Enough structure
 for the representation to be measured on (smooth bends, curls of a chosen radius, clusters of
-similar strands), deterministic per seed, and cheap: 10,000 strands in well under a second.
+similar strands), deterministic per seed, and cheap (vectorised over strands).
 """
 from __future__ import annotations
 

@@ -74,7 +74,7 @@ def frame_camera(view: str, points: np.ndarray, cells: int) -> Camera:
 # ---------------------------------------------------------------------------------- geometry
 @functools.lru_cache(maxsize=1)
 def head_mesh() -> HeadMesh:
-    """The canonical head mesh, built once per process (marching cubes takes ~0.2 s)."""
+    """The canonical head mesh, built once per process (marching cubes costs more than a view)."""
     return CANONICAL_HEAD.mesh(HEAD_RESOLUTION)
 
 
