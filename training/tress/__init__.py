@@ -1,8 +1,10 @@
 """Tress: strand-based human hair with a doubly hierarchical representation.
 
-The representation half (Chen et al., NeurIPS 2024, sections 2.1-2.3):
-`Hairstyle` (ragged strands), `formats` (files), `head` (canonical head and scalp UV),
-`spectral` (DCT low/high split), `guides` (k-medoids optimal guides), `metrics` (chamfer).
+The folders are layers, lowest first (docs/architecture.md): head (canonical head and scalp UV),
+core (the representation of sections 2.1-2.3: Hairstyle, the DCT low/high split, k-medoids
+guides, chamfer), formats (files), placement (hair against the head), synth (the groomer),
+data, models, runtime (generation from the model package), learn (training, evaluation), tools
+(render, bench) and cli (the `tress` command).
 """
 from tress.core.hairstyle import Hairstyle, HairstyleError
 
