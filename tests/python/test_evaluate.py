@@ -6,7 +6,8 @@ import pytest
 
 from tress.cli import main
 from tress.learn.config import EvalConfig, TrainConfig
-from tress.learn.evaluate import TABLE_ROWS, clump_similarity, evaluate, generation_scores, markdown
+from tress.learn.evaluate import clump_similarity, evaluate, generation_scores
+from tress.learn.report import TABLE_ROWS, markdown
 from tress.learn.train import Trainer
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")

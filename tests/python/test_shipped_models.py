@@ -59,3 +59,15 @@ def test_edit_vectors_belong_to_the_shipped_models_and_reproduce():
         assert again["output"]["offsets"] == case["output"]["offsets"], case["name"]
         np.testing.assert_array_equal(decode(again["output"]["root_uv"]), decode(case["output"]["root_uv"]))
         np.testing.assert_allclose(mine, theirs, rtol=0, atol=STRANDS_ATOL, err_msg=case["name"])
+
+
+def test_shipped_checkpoints_load_with_weights_only():
+    # Checkpoints hold tensors and plain containers only (load_checkpoint refuses any pickled
+    # class), so moving a module never breaks them: the shipped model and the resume point.
+    from tress.learn.config import TrainConfig
+    from tress.learn.train import load_model
+
+    root = Path(__file__).resolve().parents[2]
+    for name in ("checkpoints/small.pt", "checkpoints/resume/lowfreq.pt"):
+        _, ckpt = load_model(root / name)
+        assert TrainConfig(**ckpt["train"]).config == "small" and ckpt["step"] > 0, name

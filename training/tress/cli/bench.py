@@ -47,6 +47,7 @@ def _bench_guides(args):
     lines += [f"{r['method']:<10} {r['chamfer'] * 1e4:>14.4f} {r['seconds']:>9.2f}" for r in rows]
     return {"input": str(args.input), "k": args.k, "strands": len(features), "methods": rows}, "\n".join(lines)
 
+
 def _bench_spectrum(args):
     from tress.core.spectral import DEFAULT, lowpass_error
 
@@ -64,6 +65,7 @@ def _bench_spectrum(args):
             "unit": unit, "mean_point_error": errors}
     return data, "\n".join(lines)
 
+
 def _pyplot():
     import matplotlib
 
@@ -72,6 +74,7 @@ def _pyplot():
 
     return plt
 
+
 def _save(fig, path) -> None:
     """Save a figure atomically: a temp file beside the target, then rename."""
     path = Path(path)
@@ -79,6 +82,7 @@ def _save(fig, path) -> None:
     fig.savefig(tmp)
     _pyplot().close(fig)
     tmp.replace(path)
+
 
 def _plot_guides(path, features, chosen) -> None:
     """One side view per method: the dense low-pass strands in grey, the guides in colour."""
@@ -96,6 +100,7 @@ def _plot_guides(path, features, chosen) -> None:
         ax.axis("off")
     fig.tight_layout()
     _save(fig, path)
+
 
 def _plot_spectrum(path, cuts, errors, unit: str) -> None:
     plt = _pyplot()

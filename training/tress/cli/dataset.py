@@ -53,6 +53,7 @@ def _synth(args):
              "points": hair.n_points, "mean_length": float(hair.lengths().mean())},
             f"wrote {args.out}: {args.style} seed {args.seed}, {hair.n_strands} strands")
 
+
 def _dataset_build(args):
     from tress.data.build import build
 
@@ -65,6 +66,7 @@ def _dataset_build(args):
             f"({', '.join(f'{s} {n}' for s, n in summary['splits'].items())}), "
             f"{card['size_bytes'] / 2**20:.0f} MB")
     return summary, text
+
 
 def _dataset_gallery(args):
     from tress.core.spectral import compose

@@ -70,6 +70,7 @@ def _inspect(args):
     ])
     return {"file": str(args.file), **stats.as_dict()}, text
 
+
 def _convert(args):
     hair = formats.read(args.input)
     if args.resample:
@@ -77,6 +78,7 @@ def _convert(args):
     formats.write(args.output, hair)
     return {"input": str(args.input), "output": str(args.output), "strands": hair.n_strands,
             "points": hair.n_points}, f"wrote {args.output}: {hair.n_strands} strands"
+
 
 def _align(args):
     from tress.placement.align import align
@@ -97,6 +99,7 @@ def _align(args):
     text = "\n".join(f"{k:<22} {v}" for k, v in data.items())
     return data, text
 
+
 def _guides(args):
     from tress.core.guides import select_guides
 
@@ -110,6 +113,7 @@ def _guides(args):
     data = {"input": str(args.input), "output": str(args.output), **guides_row(guides)}
     return data, f"wrote {args.output}: {guides}"
 
+
 def _head(args):
     from tress.head.sdf import CANONICAL_HEAD
 
@@ -117,6 +121,7 @@ def _head(args):
     mesh.write_obj(args.output)
     return ({"output": str(args.output), "vertices": len(mesh.vertices), "faces": len(mesh.faces)},
             f"wrote {args.output}: {len(mesh.vertices)} vertices, {len(mesh.faces)} faces")
+
 
 def _render(args):
     from tress.tools.render import render_hairstyle

@@ -82,6 +82,7 @@ def _generate(args):
     return data, (f"wrote {args.out} ({recipe.strands} strands) and {recipe_path}; "
                   f"{timings['total']:.2f} s")
 
+
 def _edit_input(args) -> Hairstyle:
     """The file to edit, fitted to Tress's head unless --no-align (warnings printed)."""
     from tress.placement.align import align
@@ -93,6 +94,7 @@ def _edit_input(args) -> Hairstyle:
     for doubt in result.warnings:
         print(f"warning: {args.input} may not be a whole hairstyle: {doubt}", file=sys.stderr)
     return result.hairstyle
+
 
 def _edit(args):
     from tress.runtime import edit

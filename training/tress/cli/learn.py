@@ -115,6 +115,7 @@ def _train(args):
     return data, (f"{args.out}: step {trainer.step} of {cfg.steps}, {trainer.seconds / 60:.1f} min, "
                   f"loss {last.get('total', float('nan')):.4f}")
 
+
 def _sample(args):
     import torch
 
@@ -135,6 +136,7 @@ def _sample(args):
             "output": str(args.out)}
     return data, f"wrote {args.out}: {args.strands} strands + {data['guides']} guides"
 
+
 def _fit_styles(args):
     from tress.learn.style_fit import fit_model
     from tress.learn.train import load_model
@@ -146,6 +148,7 @@ def _fit_styles(args):
     counts = {name: int((prior.style == i).sum()) for i, name in enumerate(prior.names)}
     return ({"checkpoint": str(args.checkpoint), "styles": list(prior.names), "components": counts},
             f"{args.checkpoint}: style prior of {len(prior.names)} styles, {len(prior.style)} components")
+
 
 def _fit_exact(args):
     from tress.learn.exact_blend import fit_sharpness
@@ -159,6 +162,7 @@ def _fit_exact(args):
     return ({"checkpoint": str(args.checkpoint), "sharpness_before": before, "sharpness": after},
             f"{args.checkpoint}: exact-guide blend sharpness {before:.3g} -> {after:.3g}")
 
+
 def _save_checkpoint(ckpt: dict, path) -> None:
     import torch
 
@@ -167,8 +171,10 @@ def _save_checkpoint(ckpt: dict, path) -> None:
     with atomic_path(path) as tmp:
         torch.save(ckpt, tmp)
 
+
 def _eval(args):
-    from tress.learn.evaluate import EvalConfig, evaluate, markdown, write_reports
+    from tress.learn.evaluate import evaluate
+    from tress.learn.report import markdown, write_reports
     from tress.learn.train import load_model
     from tress.runtime.style_prior import StylePrior
 

@@ -29,6 +29,7 @@ def _export(args):
             "files": {k: v.bytes for k, v in manifest.files.items()}}
     return data, f"wrote {len(manifest.files)} files ({total / 2**20:.1f} MB) and manifest.json to {args.out}"
 
+
 def _vectors(args):
     from tress.runtime.package import ModelPackage
     from tress_export.vectors import write_vectors
