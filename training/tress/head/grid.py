@@ -6,7 +6,7 @@ node, the exact sdf on nodes near the skin) and answers by trilinear interpolati
 gathers a point, with the interpolant's analytic gradient as the push-out direction.
 
 Accuracy (within 3 mm of the skin, against Head.sdf): p99 0.36 mm, max ~1 mm at the neck's
-flat bottom rim, far from any hair root. Grooming keeps hair SKIN_CLEARANCE (tress.head) above
+flat bottom rim, far from any hair root. Grooming keeps hair SKIN_CLEARANCE (tress.head.sdf) above
 the skin in the grid's distance, which covers that error (docs/synth.md has the measured penetration).
 """
 from __future__ import annotations

@@ -17,7 +17,7 @@ outputs are the few quantities that vary and the rest is geometry.
 
 The frame: T the path's tangent; N the projection onto the plane normal to T of a reference R
 along the scalp and across the strand where it leaves it: R = T(0) x n, n the scalp's outward
-direction at the root (from the cranium centre, tress.head); B = T x N. So hair waves in its
+direction at the root (from the cranium centre, tress.head.sdf); B = T x N. So hair waves in its
 sheet, side to side along the scalp, at a shape the same for every strand (measured on the
 groomer's wavy hair: the circular concentration of the wave's direction in the frame is 0.84-0.93
 here, 0.03-0.3 with a reference from the chord alone), which a network can learn. Where T(0)

@@ -1,7 +1,7 @@
 """Similarity alignment of a hairstyle onto the canonical scalp.
 
 Hairstyles from other frames and units (CT2Hair in millimetres, Hair20k, TressFX grooms) are
-brought into the canonical frame (metres, +Y up, face toward +Z; see tress.head) by a uniform
+brought into the canonical frame (metres, +Y up, face toward +Z; see tress.head.sdf) by a uniform
 scale, a rotation and a translation fitted so the roots lie on the canonical head's surface.
 
 The input's up and front axes are given (`up`, `front`, default +Y and +Z, the canonical frame);
