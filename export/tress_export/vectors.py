@@ -9,11 +9,11 @@
                    composed strands that reach into the head
     files/         one small hairstyle in every format Python writes (sample.hair, .data, .obj,
                    .ply, .usda) and its strands (sample.json), for the web writers and readers
-    closest_guides.json  hairstyles' closest guides and weights (tress.closest_guides), with ties,
+    closest_guides.json  hairstyles' closest guides and weights (tress.core.closest_guides), with ties,
                    and a groom's from its blend weights (from_blend) with the .usda it gives
-    align.json     tress align and tress.conform on the hairutil fixtures and a partial swatch
+    align.json     tress align and tress.placement.conform on the hairutil fixtures and a partial swatch
                    (tress_export.align_vectors)
-    edit.json      tress.edit's densify, recurl and vary on the fitted fixtures
+    edit.json      tress.runtime.edit's densify, recurl and vary on the fitted fixtures
                    (tress_export.edit_vectors)
 
 Arrays travel as {"dtype", "shape", "base64"} of little-endian bytes: exact and compact.
@@ -27,11 +27,11 @@ from pathlib import Path
 
 import numpy as np
 
-from tress import sampler
 from tress.atomic import write_text
-from tress.generate import Recipe, generate
-from tress.package import ModelPackage
-from tress.style_prior import StylePrior, latents
+from tress.runtime import sampler
+from tress.runtime.generate import Recipe, generate
+from tress.runtime.package import ModelPackage
+from tress.runtime.style_prior import StylePrior, latents
 
 SEEDS = (0, 1, 42, sampler.MAX_SEED)
 COUNT = 1000
@@ -106,8 +106,8 @@ def style_vectors() -> dict:
 
 
 def compose_vectors() -> dict:
-    from tress.samples import sample_hairstyle
-    from tress.spectral import compose, decompose
+    from tress.core.spectral import compose, decompose
+    from tress.tools.parametric_hair import sample_hairstyle
 
     spectrum = decompose(sample_hairstyle(6, seed=3, curl_radius=0.006))
     cases = [{"curliness": c, "strands": encode(compose(spectrum.root, spectrum.low, spectrum.high,
@@ -125,9 +125,9 @@ def onnx_vectors(package: ModelPackage) -> dict:
                     curliness=1.3, temperature=0.85, style="prior",  # every graph runs for N(0, I)
                     model_id=package.model_id)
     gen = generate(package, recipe)
-    spec = package.manifest["model"]
-    z_curl = sampler.latent(recipe.curl_seed, spec["curl_latent"], sampler.STREAM_CURL)
-    z = sampler.latent(recipe.seed, spec["latent"])[None] * np.float32(recipe.temperature)
+    spec = package.manifest.model
+    z_curl = sampler.latent(recipe.curl_seed, spec.curl_latent, sampler.STREAM_CURL)
+    z = sampler.latent(recipe.seed, spec.latent)[None] * np.float32(recipe.temperature)
     z_curl = z_curl[None]
     field = package.run("guide_field", z=z)
     guides = package.run("guide_curves", grid=field["grid"], context=field["context"],
@@ -137,7 +137,7 @@ def onnx_vectors(package: ModelPackage) -> dict:
                         dense_uv=gen.dense_uv[None],
                         dense_root=gen.dense_root[None])
     curl = package.run("curl_field", z_curl=z_curl, z=z)["curl"]
-    codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, package.manifest["model"]["curl_code"])[None]
+    codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, package.manifest.model.curl_code)[None]
     feeds = {
         "guide_field": {"z": z},
         "guide_curves": {"grid": field["grid"], "context": field["context"],
@@ -169,8 +169,8 @@ def keep_out_vectors(package: ModelPackage) -> dict:
     """The package's head grid read at points around the head, and the keep-out stage run on
     strands of a generated hairstyle as composed (the ones reaching into the head, and a few
     that do not)."""
-    from tress.generate import package_keep_out
-    from tress.spectral import compose
+    from tress.core.spectral import compose
+    from tress.runtime.generate import package_keep_out
 
     gen = generate(package, Recipe(seed=2, strands=2000, model_id=package.model_id))
     composed = compose(gen.dense_root, gen.dense_low, gen.dense_high, curliness=1.0)
@@ -183,7 +183,7 @@ def keep_out_vectors(package: ModelPackage) -> dict:
     hi = grid.lo + grid.step * (np.array(grid.values.shape) - 1)
     points = np.random.default_rng(0).uniform(grid.lo - 0.02, hi + 0.02, (256, 3))
     distance, normal = grid.distance_and_normal(points.astype(np.float32))
-    return {"spec": "tress.keepout, docs/generation.md", "tolerance": 1e-6,
+    return {"spec": "tress.runtime.keepout, docs/generation.md", "tolerance": 1e-6,
             "points": encode(points.astype(np.float32)), "distance": encode(distance),
             "normal": encode(normal), "strands": encode(strands),
             "kept_out": encode(package_keep_out(package, strands).astype(np.float32))}
@@ -196,8 +196,8 @@ def format_files(out: Path) -> list[Path]:
     """A 5-strand hairstyle of varying point counts, with guides, widths and root uv, written in
     every format; sample.json holds what each file should read back as."""
     from tress import formats
-    from tress.hairstyle import Hairstyle
-    from tress.samples import sample_hairstyle
+    from tress.core.hairstyle import Hairstyle
+    from tress.tools.parametric_hair import sample_hairstyle
 
     dense = sample_hairstyle(5, seed=8, n_points=12, curl_radius=0.005).dense()
     strands = [dense[i, : 12 - 2 * i] for i in range(5)]  # 12, 10, 8, 6, 4 points
@@ -220,8 +220,8 @@ def closest_guide_vectors() -> dict:
     """Three hairstyles' closest guides: 40 guides among 300 strands on a coarse uv grid (so
     many distances tie, and some strands sit on a guide), the same without root uv (roots in
     3D), and 2 guides (the padded slots)."""
-    from tress.closest_guides import closest_guides
-    from tress.hairstyle import Hairstyle
+    from tress.core.closest_guides import closest_guides
+    from tress.core.hairstyle import Hairstyle
 
     rng = np.random.default_rng(17)
     cases = []
@@ -239,7 +239,7 @@ def closest_guide_vectors() -> dict:
         if with_uv:
             case["root_uv"] = encode(uv)
         cases.append(case)
-    return {"spec": "tress.closest_guides", "cases": cases, "blend": blend_vector(rng)}
+    return {"spec": "tress.core.closest_guides", "cases": cases, "blend": blend_vector(rng)}
 
 
 def blend_vector(rng: np.random.Generator) -> dict:
@@ -247,8 +247,8 @@ def blend_vector(rng: np.random.Generator) -> dict:
     written with them: 10 guides after 20 strands, each strand's 8 neighbours a random order of
     the guides and weights in sixteenths (ties)."""
     from tress import formats
-    from tress.closest_guides import from_blend
-    from tress.hairstyle import Hairstyle
+    from tress.core.closest_guides import from_blend
+    from tress.core.hairstyle import Hairstyle
 
     n, g, b = 20, 10, 8
     strands = np.cumsum(rng.normal(0, 0.01, (n + g, 5, 3)), axis=1).astype(np.float32)

@@ -238,7 +238,7 @@ describe('the app on WASM', () => {
     const theirs = keep('usda-python.usda', new Uint8Array());
     execFileSync('.venv/bin/tress', ['generate', '--recipe', recipe, '--out', theirs], { encoding: 'utf8' });
     const compare = 'import json, sys; import numpy as np; from pxr import Usd; from tress import formats; '
-      + 'from tress.closest_guides import closest_guides; '
+      + 'from tress.core.closest_guides import closest_guides; '
       + 'strands = lambda s: s.GetPrimAtPath("/Groom/Strands"); '
       + 'get = lambda f, n: (lambda s: np.array(strands(s).GetAttribute("primvars:" + n).Get()))(Usd.Stage.Open(f)); '
       + 'mine, theirs = (get(f, "groom_closest_guides") for f in sys.argv[1:]); '

@@ -1,13 +1,13 @@
-"""Hair someone brings (tress.edit): densify guides, re-curl, vary, on the tiny model package."""
+"""Hair someone brings (tress.runtime.edit): densify guides, re-curl, vary, on the tiny model package."""
 import numpy as np
 import pytest
 
-from tress import edit
 from tress.cli import main
-from tress.generate import Recipe, generate, package_keep_out
-from tress.package import ModelPackage
-from tress.samples import sample_hairstyle
-from tress.spectral import compose, decompose
+from tress.core.spectral import compose, decompose
+from tress.runtime import edit
+from tress.runtime.generate import Recipe, generate, package_keep_out
+from tress.runtime.package import ModelPackage
+from tress.tools.parametric_hair import sample_hairstyle
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +28,7 @@ def test_densify_keeps_the_guides_and_grows_strands_only_where_they_are(package,
     left = guides.subset(np.flatnonzero(decompose(guides).root_uv[:, 0] < 0.5))
     swatch = edit.densify(package, left, 300, seed=1)
     grown = swatch.root_uv[~swatch.guide, 0]
-    assert grown.max() < 0.5 + 2 / package.manifest["model"]["grid"]
+    assert grown.max() < 0.5 + 2 / package.manifest.model.grid
     again = edit.densify(package, guides, 600, seed=1, curl_seed=2)
     assert np.array_equal(again.points, hair.points)  # seeded
 

@@ -6,10 +6,11 @@ import pytest
 import torch
 
 from tress.cli import main
-from tress.generate import Recipe, RecipeError, generate
+from tress.learn.train import load_model
 from tress.models.curl_vae import CURL_CODE
-from tress.package import MANIFEST, ModelPackage, PackageError, sha256
-from tress.train import load_model
+from tress.runtime.generate import Recipe, RecipeError, generate
+from tress.runtime.manifest import MANIFEST, PackageError
+from tress.runtime.package import ModelPackage, sha256
 from tress_export.export import example_inputs
 from tress_export.graphs import graphs
 
@@ -52,10 +53,10 @@ def test_every_graph_matches_pytorch(tiny_checkpoint, tiny_package, guides, stra
 
 def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
     """The ONNX generator against HairModel's own pieces on the same latents and roots."""
-    from tress import sampler
-    from tress.generate import package_keep_out
-    from tress.models.sample import root_weights
-    from tress.spectral import compose
+    from tress.core.spectral import compose
+    from tress.runtime import sampler
+    from tress.runtime.generate import package_keep_out
+    from tress.runtime.torch_generate import root_weights
 
     model, _ = load_model(tiny_checkpoint)
     package = ModelPackage(tiny_package)
@@ -107,7 +108,7 @@ def test_encoders_match_on_a_test_split_hairstyle(tiny_checkpoint, tiny_package,
     curves = package.run("guide_curves", grid=field["grid"], context=field["context"],
                          guide_uv=item["guide_uv"].numpy(), guide_root=item["guide_root"].numpy())
     assert np.abs(curves["guide_low"] - out.guide_low.numpy()).max() <= TOLERANCE
-    assert "curl_encoder" not in package.manifest["graphs"]  # curls are encoded by a fit, in Python
+    assert "curl_encoder" not in package.manifest.graphs  # curls are encoded by a fit, in Python
 
 
 def test_manifest_lists_every_file_with_its_hash(tiny_package):
@@ -212,12 +213,12 @@ def test_recipe_files_are_checked(tmp_path):
 
 
 def test_float16_weights_halve_the_files_and_stay_close(tiny_checkpoint, tiny_package, tmp_path):
-    from tress.spectral import compose
+    from tress.core.spectral import compose
     from tress_export.export import export_package
 
     export_package(tiny_checkpoint, tmp_path, weights="float16", progress=False)
     half, full = ModelPackage(tmp_path), ModelPackage(tiny_package)
-    size = lambda p: sum(f["bytes"] for n, f in p.manifest["files"].items() if n.endswith(".onnx"))  # noqa: E731
+    size = lambda p: sum(f.bytes for n, f in p.manifest.files.items() if n.endswith(".onnx"))  # noqa: E731
     assert size(half) < 0.6 * size(full)
     recipe = Recipe(seed=3, strands=200, guides=32)
     # Before keep-out, which can reroute a strand through the head the other way round, and on

@@ -5,8 +5,8 @@ import pytest
 from scipy.spatial import cKDTree
 from skimage.measure import marching_cubes
 
-from tress.head import (CANONICAL_HEAD, EAR_CLEARANCE, Head, HeadMesh, ScalpMap,
-                        canonical_scalp)
+from tress.head.scalp import EAR_CLEARANCE, ScalpMap, canonical_scalp
+from tress.head.sdf import CANONICAL_HEAD, Head, HeadMesh
 
 # USC-HairSalon head extents (metres), min and max per axis.
 EXTENTS = np.array([[-0.116, 1.548, -0.120], [0.114, 1.887, 0.137]])
@@ -201,7 +201,7 @@ def test_point_uv_point_round_trip(scalp):
 
 
 def test_scalp_fills_the_unit_square(scalp):
-    from tress.head import UV_MARGIN
+    from tress.head.scalp import UV_MARGIN
 
     axis = (np.arange(400) + 0.5) / 400
     uv = np.stack(np.meshgrid(axis, axis, indexing="ij"), axis=-1).reshape(-1, 2)
@@ -277,8 +277,8 @@ def test_scalp_region(scalp):
 def test_root_weights_draw_no_root_outside_the_hairline():
     import torch
 
-    from tress.head import canonical_scalp
-    from tress.models.sample import root_weights, sample_roots
+    from tress.head.scalp import canonical_scalp
+    from tress.runtime.torch_generate import density_roots_torch, root_weights
 
     scalp = canonical_scalp()
     coverage = scalp.coverage(32)
@@ -286,6 +286,6 @@ def test_root_weights_draw_no_root_outside_the_hairline():
     assert (coverage == 0).any() and (coverage == 1).any()
     weights = root_weights(torch.zeros(1, 2, 32, 32))  # uniform logits
     np.testing.assert_allclose(weights[0, 0].numpy() * 1024, coverage, rtol=1e-5)
-    uv = sample_roots(weights[:, 1], 4000, generator=torch.Generator().manual_seed(0))[0].double().numpy()
+    uv = density_roots_torch(weights[:, 1], 4000, generator=torch.Generator().manual_seed(0))[0].double().numpy()
     # Off the scalp only in the part of a boundary cell outside the hairline: a few percent.
     assert (~scalp.is_scalp(uv)).mean() < 0.05

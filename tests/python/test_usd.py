@@ -8,9 +8,9 @@ from pxr import Gf, Sdf, Usd, UsdGeom, UsdUtils, UsdValidation
 
 from tress import formats
 from tress.cli import main
-from tress.closest_guides import closest_guides
+from tress.core.closest_guides import closest_guides
+from tress.core.hairstyle import DEFAULT_WIDTH, Hairstyle
 from tress.formats.usda import TIP_WIDTH
-from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
 
 
 def _groom(n: int = 40, guides: int = 6, seed: int = 0) -> Hairstyle:
@@ -191,8 +191,8 @@ def test_cli_inspect_convert_and_guides_take_usd(tmp_path, capsys):
 def test_generate_writes_a_usda_with_its_guides_and_the_blends_closest_guides(tiny_package, tmp_path):
     """`tress generate --out x.usda` carries its guides, as the page's save does, and each strand's
     closest guides are the three the densifier's blend weighted most (not the uv rule)."""
-    from tress.generate import Recipe, generate
-    from tress.package import ModelPackage
+    from tress.runtime.generate import Recipe, generate
+    from tress.runtime.package import ModelPackage
 
     out = tmp_path / "gen.usda"
     assert main(["generate", "--models", str(tiny_package), "--seed", "5", "--strands", "300",

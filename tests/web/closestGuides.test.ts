@@ -1,5 +1,5 @@
 // Each dense strand's closest guides and weights (the .usda's groom_closest_guides and
-// groom_guide_weights) against Python's tress.closest_guides, bit for bit, ties included: the
+// groom_guide_weights) against Python's tress.core.closest_guides, bit for bit, ties included: the
 // rule for hair from a file, and a generated groom's from its blend weights with the .usda
 // Python writes with them.
 import { describe, expect, it } from 'vitest';

@@ -19,9 +19,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from tress.atomic import atomic_path
+from tress.core.hairstyle import Hairstyle
 from tress.formats import alembic, ct2hair, cyhair, npz, obj, ply, tressfx, usc, usd, usda
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle
 
 _READERS = {
     ".data": usc.read,
@@ -72,7 +72,7 @@ def write(path, hairstyle: Hairstyle, **options) -> None:
     """Write a valid hairstyle to `path`, the writer chosen by extension.
 
     options go to the writer (.ply: ascii; .usda, .abc: default_width; .usda: closest, the
-    dense strands' closest guides, tress.closest_guides). Raises HairstyleError for
+    dense strands' closest guides, tress.core.closest_guides). Raises HairstyleError for
     an invalid hairstyle, FormatError for one the format cannot hold.
     """
     path = Path(path)

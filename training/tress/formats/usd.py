@@ -17,14 +17,14 @@ from pathlib import Path
 
 import numpy as np
 
+from tress.core.hairstyle import Hairstyle, HairstyleError
 from tress.formats.errors import FormatError
-from tress.hairstyle import Hairstyle, HairstyleError
 
 
 def read_path(path) -> Hairstyle:
     """The hairstyle in the USD file at `path`; FormatError for one usd-core cannot open or
     one without curves."""
-    from pxr import Tf, Usd, UsdGeom  # ~0.2 s of import: only for USD files
+    from pxr import Tf, Usd, UsdGeom  # a slow import: only for USD files
 
     path = Path(path)
     if not path.is_file():

@@ -11,7 +11,7 @@ strands, a BasisCurves "Guides" with those, each in hairstyle order:
     primvars:groom_guide          int per curve, 1 in "Guides", 0 in "Strands" (with guides);
     primvars:groom_root_uv        float2 per curve, the scalp uv (when the hairstyle has it);
     primvars:groom_closest_guides float3 per dense curve, the groom_id of its closest guides,
-    primvars:groom_guide_weights  float3 per dense curve, their weights (tress.closest_guides:
+    primvars:groom_guide_weights  float3 per dense curve, their weights (tress.core.closest_guides:
                                   `closest` where given, a generated hairstyle's blend weights;
                                   else the rule from the roots).
 Per curve is interpolation "uniform". Unreal's UsdToUnreal::ConvertGroomHierarchy
@@ -28,9 +28,9 @@ from typing import BinaryIO
 
 import numpy as np
 
-from tress.closest_guides import ClosestGuides, closest_guides
+from tress.core.closest_guides import ClosestGuides, closest_guides
 from tress.formats.errors import FormatError
-from tress.hairstyle import DEFAULT_WIDTH, Hairstyle
+from tress.core.hairstyle import DEFAULT_WIDTH, Hairstyle
 
 TIP_WIDTH = 0.25  # tip width over root width: hair thins towards its tip
 
@@ -38,7 +38,7 @@ TIP_WIDTH = 0.25  # tip width over root width: hair thins towards its tip
 def write(f: BinaryIO, hairstyle: Hairstyle, path, default_width: float = DEFAULT_WIDTH,
           closest: ClosestGuides | None = None) -> None:
     """closest: the dense strands' closest guides (a generated hairstyle's, from its blend
-    weights); None: tress.closest_guides' rule."""
+    weights); None: tress.core.closest_guides' rule."""
     width = np.full(hairstyle.n_strands, default_width, np.float32) if hairstyle.width is None \
         else hairstyle.width
     near = closest_guides(hairstyle) if closest is None else _checked(closest, hairstyle, path)

@@ -2,7 +2,7 @@
 
 forward(batch) takes the loader's batch (tress.data.loader; metres and uv) and returns the loss
 terms and the reconstructions; the pieces forward chains (encode, decode, guide_features,
-curves, densify, ...) are the ones generation (tress.models.sample) and evaluation reuse.
+curves, densify, ...) are the ones generation (tress.runtime.torch_generate) and evaluation reuse.
 
 Units: the networks work in model units, numbers of order one: low curves x low_scale, curl
 coefficients x high_scale, roots as R = (u, v, (xyz - root_centre) x root_scale). Inputs and
@@ -48,7 +48,7 @@ class Reconstruction:
 class Dense(NamedTuple):
     """Densified strands: (B, Q, F) local features and (B, Q, 16, 3) curves in metres, and which
     guides made them: each query's K nearest guides (B, Q, K) and their (B, Q, K) weights,
-    summing to 1 over K (what a groom's closest guides are taken from: tress.closest_guides)."""
+    summing to 1 over K (what a groom's closest guides are taken from: tress.core.closest_guides)."""
 
     features: torch.Tensor
     low: torch.Tensor  # the model's curves: blended from the guides' and corrected

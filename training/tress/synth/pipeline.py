@@ -22,17 +22,17 @@ import zlib
 import numpy as np
 from scipy.spatial import cKDTree
 
-from tress.collision import follow_the_leader
-from tress.hairstyle import Hairstyle
-from tress.head import canonical_scalp
+from tress.core.curves import arc_lengths, cut
+from tress.core.hairstyle import Hairstyle
+from tress.head.grid import head_grid
+from tress.head.scalp import canonical_scalp
+from tress.placement.collision import follow_the_leader
+from tress.placement.relax import settle
 from tress.synth import detail
-from tress.synth.curves import arc_lengths, cut
 from tress.synth.guides import cut_below, grow_guides
-from tress.synth.headgrid import head_grid
 from tress.synth.interpolate import GROUP_GAP, guide_weights, interpolate
 from tress.synth.look import Look
-from tress.synth.relax import settle
-from tress.synth.roots import Roots, jittered_uv, sample_roots
+from tress.synth.roots import Roots, jittered_roots, jittered_uv
 from tress.synth.styles import StyleSpec
 
 N_GUIDES = 300  # guides grown in full: ~1.8 cm apart on the scalp, enough for a fringe's edge
@@ -56,8 +56,8 @@ def groom(spec: StyleSpec, style: str, seed: int, n_strands: int, n_points: int)
     look = Look(p, side * p.part_x)
     grid = head_grid()
 
-    roots = sample_roots(n_strands, root_rng)
-    guide_roots = sample_roots(N_GUIDES, guide_rng)
+    roots = jittered_roots(n_strands, root_rng)
+    guide_roots = jittered_roots(N_GUIDES, guide_rng)
     guides, tie_index = grow_guides(look, guide_roots, guide_rng, grid, n_points)
 
     weights = guide_weights(roots.uv, look.group(roots.points), guide_roots.uv,

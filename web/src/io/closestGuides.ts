@@ -1,5 +1,5 @@
 // Each dense strand's closest guides and their weights, as Unreal's groom keeps them
-// (groom_closest_guides / groom_guide_weights); training/tress/closest_guides.py, where both
+// (groom_closest_guides / groom_guide_weights); training/tress/core/closest_guides.py, where both
 // sources are explained, computes the same numbers (tests/vectors/closest_guides.json).
 //
 // fromBlend, for generated hair: of the densifier's blend weights over a strand's 8 nearest
