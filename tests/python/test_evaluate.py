@@ -47,6 +47,10 @@ def test_evaluate_reports_every_table(trained, tiny_dataset):
     for key in ("inside_head", "inside_head_1mm", "inside_head_raw", "roots_off_scalp", "cov", "one_nna"):
         assert 0 <= gen[key] <= 1, key
     assert gen["inside_head"] <= gen["inside_head_raw"]
+    # Real training hairstyles in place of samples: the yardstick, drawn several times.
+    data = report["generation_data"]
+    assert data["cov"]["n"] > 1 and 0 <= data["cov"]["min"] <= data["cov"]["mean"] <= data["cov"]["max"] <= 1
+    assert data["mmd"]["mean"] > 0 and 0 <= data["one_nna"]["mean"] <= 1
     for key in ("clump_similarity", "clump_similarity_data"):
         assert -1 <= gen[key] <= 1, key
     for key in ("curly_share", "curly_share_data"):

@@ -22,7 +22,8 @@ reported x 1e-4 m^2 as in the paper.
   100-point strands, roots excluded) and of roots off the scalp (outside the hairline); and the
   curls of the samples against the test hairstyles': how alike neighbouring strands curl (a clump
   shares its phase) and how many hairstyles are curly (the median strand's share of energy in the
-  curl band above 0.3).
+  curl band above 0.3). The same three figures for training hairstyles in place of samples
+  (data_scores) say what real hair scores against a test split this small.
 - Styles (with a style prior, tress.runtime.style_prior): `style_samples` draws of every style, each
   recognised as the style of its nearest training hairstyle (RECOGNISER: log chamfer of low-pass
   curves plus the curl-band share, which tells wavy from straight hair of the same shape; it
@@ -311,9 +312,34 @@ def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig(), styles=None
     report["generation"] = {"samples": count,
                             **generation_scores(set_distances(samples + references), count),
                             **plausibility(gen, strands), **curl_statistics(gen, strands, test, cfg, rng)}
+    report["generation_data"] = data_scores(data, cfg, references)
     if styles is not None:
         report["styles"] = style_report(model, styles, data, cfg, references)
     return report
+
+
+REFERENCE_DRAWS = 5  # draws of training hairstyles in data_scores
+
+
+def data_scores(data, cfg: EvalConfig, references: list[np.ndarray]) -> dict:
+    """What a generator whose samples are the data itself scores: MMD, COV and 1-NNA of as many
+    training hairstyles as there are `references` (drawn REFERENCE_DRAWS times, seeded) against
+    the test split, the mean and range of each. With a test split of tens of hairstyles the
+    figures are noisy and COV stays well under 1 even for real hair: the yardstick for the
+    samples' figures."""
+    train = HairDataset(data, "train", n_guides=cfg.guides, n_dense=cfg.dense, augment=False,
+                        seed=cfg.seed)
+    rng = np.random.default_rng([cfg.seed, 4])
+    scores = []
+    for _ in range(REFERENCE_DRAWS):
+        sets = []
+        for i in rng.choice(len(train), len(references), replace=False):
+            strands = _dense_low(train, int(i))
+            sets.append(strands[rng.choice(len(strands), cfg.sample_strands, replace=False)])
+        scores.append(generation_scores(set_distances(sets + references), len(sets)))
+    return {key: {"mean": float(np.mean([s[key] for s in scores])),
+                  "min": float(min(s[key] for s in scores)), "max": float(max(s[key] for s in scores)),
+                  "n": len(scores)} for key in scores[0]}
 
 
 def curl_statistics(gen, strands: np.ndarray, test: HairDataset, cfg: EvalConfig,

@@ -41,6 +41,9 @@ TABLE_ROWS = (  # (section, key, label); a section "a.b" is report["a"]["b"]
     ("styles.any", "mmd", "Styles, any: MMD-CD (x1e-4)"),
     ("styles.any", "cov", "Styles, any: COV"),
     ("styles.any", "one_nna", "Styles, any: 1-NNA (0.5 ideal)"),
+    ("generation_data", "mmd", "Training hairstyles as samples: MMD-CD (x1e-4)"),
+    ("generation_data", "cov", "Training hairstyles as samples: COV"),
+    ("generation_data", "one_nna", "Training hairstyles as samples: 1-NNA"),
 )
 
 
