@@ -189,7 +189,8 @@ def test_hair_model_forward_shapes_and_losses(batch, model):
     assert recon.mu.shape == (2, SMALL.latent) and recon.curl.shape == (2, SMALL.curl_latent_size)
     terms = losses.floats()
     assert set(terms) == {"guide_curve", "guide_derivative", "guide_density", "guide_kl",
-                          "dense_curve", "dense_derivative", "dense_exact", "dense_density", "curl_shape",
+                          "dense_curve", "dense_derivative", "dense_exact", "dense_density", "guide_face",
+                          "dense_face", "curl_shape",
                           "curl_prior",
                           "total"}
     assert all(math.isfinite(v) for v in terms.values())
@@ -391,3 +392,24 @@ def test_seeded_models_are_identical():
     torch.manual_seed(5)
     b = HairModel("small")
     assert all(torch.equal(p, q) for p, q in zip(a.parameters(), b.parameters()))
+
+
+def test_face_loss_pushes_hair_off_the_face_only_where_the_data_has_none():
+    from tress.head.sdf import FACE_BOX
+    from tress.models.losses import face_loss
+
+    lo, hi = (torch.tensor(c) for c in FACE_BOX)
+    root = torch.tensor([[[0.02, 1.80, 0.10]]])  # the front hairline, a little right of centre
+    down = torch.zeros(1, 1, 16, 3)
+    down[..., 1] = -torch.linspace(0, 0.15, 16)  # hangs straight down over the eyes
+    back = torch.zeros(1, 1, 16, 3)
+    back[..., 2] = -torch.linspace(0, 0.15, 16)  # combed back over the crown
+    assert not ((root[..., None, :] + back > lo) & (root[..., None, :] + back < hi)).all(-1).any()
+
+    pred = down.clone().requires_grad_()
+    loss = face_loss(root, pred, back, 10.0)
+    loss.backward()
+    assert loss > 0
+    assert (pred.grad[..., 0] <= 0).all() and (pred.grad[..., 0] < 0).any()  # descent moves it to +x, the nearer side
+    assert face_loss(root, down, down, 10.0) == 0  # a fringe in the data keeps its place
+    assert face_loss(root, back, back, 10.0) == 0

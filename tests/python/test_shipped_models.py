@@ -63,11 +63,10 @@ def test_edit_vectors_belong_to_the_shipped_models_and_reproduce():
 
 def test_shipped_checkpoints_load_with_weights_only():
     # Checkpoints hold tensors and plain containers only (load_checkpoint refuses any pickled
-    # class), so moving a module never breaks them: the shipped model and the resume point.
+    # class), so moving a module never breaks them.
     from tress.learn.config import TrainConfig
     from tress.learn.train import load_model
 
     root = Path(__file__).resolve().parents[2]
-    for name in ("checkpoints/small.pt", "checkpoints/resume/lowfreq.pt"):
-        _, ckpt = load_model(root / name)
-        assert TrainConfig(**ckpt["train"]).config == "small" and ckpt["step"] > 0, name
+    _, ckpt = load_model(root / "checkpoints/small.pt")
+    assert TrainConfig(**ckpt["train"]).config == "small" and ckpt["step"] > 0

@@ -314,5 +314,9 @@ class Head:
 
 
 CANONICAL_HEAD = Head()
+# In front of the face, below the hairline: the canonical head's face between the temples, from
+# above the brows to the chin (docs/head.md: hairline y 1.80, brows 1.74, chin 1.62; the brow
+# ridge's front z 0.112, the cheeks' about 0.07), the place hair hangs over the eyes.
+FACE_BOX = ((-0.061, 1.62, 0.07), (0.059, 1.78, 0.25))  # (x, y, z) low and high corners, metres
 SKIN_CLEARANCE = 0.001  # metres hair keeps above the skin: it lies on the scalp, not in it
 #   (grooming, collision, conforming and keep-out all keep it; it covers the head grid's error)

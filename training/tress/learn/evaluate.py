@@ -40,6 +40,7 @@ import torch
 
 from tress.core.metrics import chamfer, pairwise_distance
 from tress.data.loader import HairDataset
+from tress.head.sdf import FACE_BOX
 from tress.learn.config import EvalConfig
 from tress.learn.exact_blend import exact_from_guides
 from tress.models.densify import nearest_guide_copy
@@ -237,12 +238,6 @@ class Recogniser:
             score = np.log(d) + RECOGNISER_CURL * np.abs(np.sqrt(curl_share(strands[i])) - self.share)
             out.append(self.styles[self.style[score.argmin()]])
         return out
-
-
-# In front of the face, below the hairline: the canonical head's face between the temples, from
-# above the brows to the chin (docs/head.md: hairline y 1.80, brows 1.74, chin 1.62; the brow
-# ridge's front z 0.112, the cheeks' about 0.07), the place hair hangs over the eyes.
-FACE_BOX = ((-0.061, 1.62, 0.07), (0.059, 1.78, 0.25))  # (x, y, z) low and high corners, metres
 
 
 def face_crossing(strands: np.ndarray) -> float:

@@ -58,6 +58,8 @@ class ModelConfig:
     curl_prior_weight: float = 0.1  # on the curl prior's negative log-likelihood (nats)
     dense_weight: float = 0.1  # "a discounting weight of 0.1" on the densification terms
     density_weight: float = 1.0  # on both root-density terms (the dense one also x dense_weight)
+    face_weight: float = 10.0  # on hair over the face where the data has none (losses.face_loss):
+    #   the few points it touches are also held by the curve MSE, which pulls them back to the middle
 
     def __post_init__(self) -> None:
         if self.grid != 2 * 2 ** len(self.conv_widths):

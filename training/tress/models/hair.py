@@ -28,8 +28,8 @@ from tress.models.densify import Densifier, GuideBlend, nearest_guides
 from tress.models.dual import Field
 from tress.models.guide_vae import GuideVAE
 from tress.models.layers import sample_grid
-from tress.models.losses import (Losses, curve_losses, density_loss, gaussian_nll, kl_divergence,
-                                 weighted_total)
+from tress.models.losses import (Losses, curve_losses, density_loss, face_loss, gaussian_nll,
+                                 kl_divergence, weighted_total)
 
 
 @dataclass
@@ -193,10 +193,13 @@ class HairModel(nn.Module):
             guide_kl=kl_divergence(mu, logvar),
             dense_curve=dense_curve, dense_derivative=dense_derivative, dense_exact=exact_curve,
             dense_density=density_loss(density[:, 1], batch["dense_uv"]),
+            guide_face=face_loss(batch["guide_root"], guide_low, batch["guide_low"], s),
+            dense_face=face_loss(batch["dense_root"], dense_low, batch["dense_low"], s),
             **curl_terms,
         )
         losses = weighted_total(terms, kl_weight=cfg.kl_weight, curl_prior_weight=cfg.curl_prior_weight,
-                                dense_weight=cfg.dense_weight, density_weight=cfg.density_weight)
+                                dense_weight=cfg.dense_weight, density_weight=cfg.density_weight,
+                                face_weight=cfg.face_weight)
         recon = Reconstruction(guide_low, dense_low, dense_high, density, mu, logvar, g)
         return Output(losses, recon)
 

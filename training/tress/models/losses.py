@@ -2,7 +2,8 @@
 
 Guides: MSE on the low-pass curve and on its derivative along the P points, the root-density term
 and the KL of the guide latent. Densification, weighted 0.1: the same curve, derivative and density
-terms for the dense strands. Curls (tress.models.curl_vae): L1 of each strand's helix shape
+terms for the dense strands. Beyond the paper, for both: points hung in front of the face where
+the data's strand has none (face_loss). Curls (tress.models.curl_vae): L1 of each strand's helix shape
 against the one its true curl asks for (millimetres), and the negative log-likelihood of the
 hairstyle's fitted curl under the prior the guide latent gives it.
 
@@ -19,6 +20,7 @@ from dataclasses import dataclass, fields
 import torch
 import torch.nn.functional as F
 
+from tress.head.sdf import FACE_BOX
 from tress.models.layers import cell_index
 
 
@@ -26,6 +28,25 @@ def curve_losses(pred: torch.Tensor, true: torch.Tensor) -> tuple[torch.Tensor, 
     """(..., P, 3) curves -> (MSE, MSE of the derivative l(t + 1) - l(t)), means over elements."""
     derivative = lambda c: c[..., 1:, :] - c[..., :-1, :]  # noqa: E731
     return F.mse_loss(pred, true), F.mse_loss(derivative(pred), derivative(true))
+
+
+def face_loss(root: torch.Tensor, pred: torch.Tensor, true: torch.Tensor, scale: float) -> torch.Tensor:
+    """Hair over the face where the data has none: (B, N, 3) roots and (B, N, P, 3) root-centred
+    predicted and true curves (metres) -> the mean over points of the squared sideways depth
+    (model units) of predicted points inside FACE_BOX, counted only for strands whose true curve
+    has no point there (a fringe's do, and keep theirs).
+
+    Why: the curve MSE averages a parting's strands that go left and right into one that hangs
+    straight down over the eyes; this pushes such a point out of the box through its nearer side,
+    as the data's strands go, and is 0 for hair the data puts there."""
+    lo, hi = (torch.tensor(c, dtype=pred.dtype) for c in FACE_BOX)
+    inside = lambda p: ((p > lo) & (p < hi)).all(-1)  # noqa: E731
+    world, target = root[..., None, :] + pred, root[..., None, :] + true
+    clear = ~inside(target).any(-1, keepdim=True)  # (B, N, 1): the true strand stays off the face
+    x = world[..., 0]
+    depth = torch.minimum(x - lo[0], hi[0] - x).clamp(min=0)  # to the nearer side of the box
+    in_front = ((world[..., 1:] > lo[1:]) & (world[..., 1:] < hi[1:])).all(-1)
+    return ((depth * scale) ** 2 * (in_front & clear)).mean()
 
 
 def root_histogram(uv: torch.Tensor, size: int) -> torch.Tensor:
@@ -72,6 +93,8 @@ class Losses:
     dense_derivative: torch.Tensor
     dense_exact: torch.Tensor  # curve + derivative terms of the exact guides' blend
     dense_density: torch.Tensor
+    guide_face: torch.Tensor  # face_loss of the guides
+    dense_face: torch.Tensor  # ... and of the dense strands
     curl_shape: torch.Tensor
     curl_prior: torch.Tensor
     total: torch.Tensor
@@ -82,11 +105,13 @@ class Losses:
 
 
 def weighted_total(terms: dict[str, torch.Tensor], *, kl_weight: float, curl_prior_weight: float,
-                   dense_weight: float, density_weight: float) -> Losses:
-    """The terms above (all but `total`) -> Losses with the appendix-D weighting."""
+                   dense_weight: float, density_weight: float, face_weight: float) -> Losses:
+    """The terms above (all but `total`) -> Losses with the appendix-D weighting (and the face
+    terms', which the paper has not)."""
     total = (terms["guide_curve"] + terms["guide_derivative"]
              + density_weight * terms["guide_density"] + kl_weight * terms["guide_kl"]
              + dense_weight * (terms["dense_curve"] + terms["dense_derivative"] + terms["dense_exact"]
                                + density_weight * terms["dense_density"])
+             + face_weight * (terms["guide_face"] + dense_weight * terms["dense_face"])
              + terms["curl_shape"] + curl_prior_weight * terms["curl_prior"])
     return Losses(**terms, total=total)
