@@ -70,3 +70,17 @@ def test_shipped_checkpoints_load_with_weights_only():
     root = Path(__file__).resolve().parents[2]
     _, ckpt = load_model(root / "checkpoints/small.pt")
     assert TrainConfig(**ckpt["train"]).config == "small" and ckpt["step"] > 0
+
+
+def test_keep_out_vectors_are_current():
+    # tests/vectors/keep_out.json, which the page's keep-out is held to (tests/web/keepOut.test.ts),
+    # is what Python's keep-out and the shipped head grid give today.
+    from tress.runtime.generate import package_keep_out
+
+    stored = json.loads((VECTORS / "keep_out.json").read_text())
+    package = ModelPackage(default_models_dir())
+    distance, normal = package.head_grid.distance_and_normal(decode(stored["points"]))
+    np.testing.assert_allclose(distance, decode(stored["distance"]), rtol=0, atol=stored["tolerance"])
+    np.testing.assert_allclose(normal, decode(stored["normal"]), rtol=0, atol=stored["tolerance"])
+    kept = package_keep_out(package, decode(stored["strands"])).astype(np.float32)
+    np.testing.assert_allclose(kept, decode(stored["kept_out"]), rtol=0, atol=stored["tolerance"])
