@@ -104,7 +104,9 @@ def test_encoders_match_on_a_test_split_hairstyle(tiny_checkpoint, tiny_package,
     got = package.run("guide_encoder", **{k: item[k].numpy() for k in
                                           ("guide_uv", "guide_root", "guide_low", "dense_uv", "dense_low")})
     assert np.abs(got["mu"] - mu.numpy()).max() <= 1e-3
-    field = package.run("guide_field", z=got["mu"])
+    # The decoder from the same latent: the encoders' float differences above would otherwise
+    # reach the curves through it.
+    field = package.run("guide_field", z=mu.numpy())
     curves = package.run("guide_curves", grid=field["grid"], context=field["context"],
                          guide_uv=item["guide_uv"].numpy(), guide_root=item["guide_root"].numpy())
     assert np.abs(curves["guide_low"] - out.guide_low.numpy()).max() <= TOLERANCE
