@@ -5,6 +5,8 @@
     docs/figures/sample_guides.png    seed 3 with its 512 guides drawn over the dense hair
     docs/figures/densify_vs_copy.png  seed 3's low-pass hair: learned densification vs
                                       nearest-guide copying (the paper's Fig. 7)
+    docs/figures/recurl_styles.png    a long straight sample re-curled (tress recurl) with the
+                                      curls its encoding asks for and with curly's and wavy's
     docs/figures/curls_STYLE.png      one low-frequency hairstyle (a curly or coily test
                                       hairstyle's, as the model reconstructs it) with three curl
                                       draws, and at curliness 0, 1, 2 (the paper's Fig. 8); needs
@@ -20,6 +22,7 @@ import torch
 
 from tress.core.hairstyle import Hairstyle
 from tress.core.spectral import compose
+from tress.runtime.edit import recurl
 from tress.runtime.generate import Recipe, generate, nearest_guide_low
 from tress.runtime.package import ModelPackage
 from tress.tools.render import contact_sheet, render_hairstyle
@@ -46,6 +49,11 @@ def main(out: str = "docs/figures") -> int:
     contact_sheet([("learned densification", Hairstyle.from_dense(learned)),
                    ("nearest-guide copy", Hairstyle.from_dense(copied))],
                   out / "densify_vs_copy.png", columns=2, cell=420)
+
+    straight = generate(package, Recipe(seed=0, strands=6000, style="long_straight")).hairstyle()
+    contact_sheet([("long_straight, seed 0", straight)]
+                  + [(f"recurl --style {style}", recurl(package, straight, curl_seed=1, style=style))
+                     for style in ("prior", "curly", "wavy")], out / "recurl_styles.png", columns=4, cell=300)
 
     for style in CURLY if DATA.exists() else ():
         contact_sheet(curl_draws(style), out / f"curls_{style}.png", columns=3, cell=360)

@@ -57,6 +57,23 @@ def test_recurl_keeps_roots_and_the_low_band(package):
     np.testing.assert_allclose(flat.dense(), expected, atol=1e-6)
 
 
+def test_recurl_takes_a_styles_curls():
+    # The shipped package has a style prior (the tiny one does not): a straight hairstyle's own
+    # encoding asks for almost no curl, a curly style's curl gives millimetres.
+    shipped = ModelPackage(workers=1)
+    hair = generate(shipped, Recipe(seed=0, strands=300, style="long_straight")).hairstyle()
+    flat = edit.recurl(shipped, hair, curl_seed=1, curliness=0.0).dense()
+
+    def move(style: str) -> float:
+        return float(np.linalg.norm(edit.recurl(shipped, hair, curl_seed=1, style=style).dense() - flat, axis=-1).mean())
+
+    assert move("curly") > 2e-3 and move("prior") < 5e-4
+    curled = edit.recurl(shipped, hair, curl_seed=1, style="curly")
+    assert np.array_equal(curled.roots, hair.roots)
+    with pytest.raises(ValueError, match="Unknown style 'mohawk'; these models have: any, bangs"):
+        edit.recurl(shipped, hair, style="mohawk")
+
+
 def test_vary_is_seeded_and_temperature_zero_is_the_encoding(package):
     hair = sample_hairstyle(200, seed=5)
     a = edit.vary(package, hair, temperature=0.5, seed=1, strands=300)

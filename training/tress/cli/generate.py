@@ -45,6 +45,9 @@ def add_commands(sub) -> None:
     p = _edit_command(sub, "recurl", "keep a hairstyle's strands without their curls and curl them anew")
     p.add_argument("--own-curls", action="store_true", help="keep the hairstyle's own curls, "
                    "scaled by --curliness, instead of new ones")
+    p.add_argument("--style", default="prior", help="the new curls of a style of the package "
+                   "(e.g. curly, coily, wavy; any: of a style drawn at --curl-seed), or prior: "
+                   "the curls the hairstyle's own encoding asks for (default)")
     p = _edit_command(sub, "vary", "a new hairstyle near a given one: its encoding + temperature x noise")
     p.add_argument("--temperature", type=float, default=0.3)
     p.add_argument("--seed", type=int, default=0, help="the noise and the roots")
@@ -113,7 +116,7 @@ def _edit(args):
                            curliness=args.curliness)
     elif args.command == "recurl":
         out = edit.recurl(package, hair, curliness=args.curliness,
-                          curl_seed=None if args.own_curls else args.curl_seed)
+                          curl_seed=None if args.own_curls else args.curl_seed, style=args.style)
     else:
         out = edit.vary(package, hair, temperature=args.temperature, seed=args.seed, strands=args.strands,
                         curl_seed=args.curl_seed, curliness=args.curliness).hairstyle()

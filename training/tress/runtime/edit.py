@@ -26,6 +26,7 @@ from tress.core.spectral import DEFAULT, StrandSpectrum, as_dense, compose, deco
 from tress.runtime import sampler
 from tress.runtime.generate import MAX_GUIDES, Recipe, RecipeError, generate_from, strand_stages
 from tress.runtime.package import ModelPackage
+from tress.runtime.style_prior import PRIOR, latents
 
 ENCODED = 512  # guides and dense strands the encoder reads, as in training (tress.learn.train)
 MIN_GUIDES = 8  # densify's K nearest guides
@@ -76,10 +77,13 @@ def densify(package: ModelPackage, guides: Hairstyle, strands: int, *, seed: int
 
 
 def recurl(package: ModelPackage, hair: Hairstyle, *, curliness: float = 1.0,
-           curl_seed: int | None = 0) -> Hairstyle:
+           curl_seed: int | None = 0, style: str = PRIOR) -> Hairstyle:
     """`hair` with every strand's root and low band kept and its curls drawn anew at `curl_seed`
-    (None: its own curls), times `curliness`."""
-    _settings(curl_seed=curl_seed or 0, curliness=curliness)
+    (None: its own curls), times `curliness`. The hairstyle's curl g comes from the curl prior of
+    its encoding (`style` "prior"), or from a style of the package's style prior, drawn at
+    `curl_seed` as generation draws a style's: a straight groom given "curly" gets curly hair's
+    curls, where its own encoding asks for nearly none."""
+    _settings(curl_seed=curl_seed or 0, curliness=curliness, style=style)
     spectrum = decompose(hair)
     if curl_seed is None:  # the curl band scaled, what lies above it (kinks, frizz) kept
         band = compose(spectrum.root, spectrum.low, spectrum.high) - compose(spectrum.root, spectrum.low)
@@ -87,7 +91,7 @@ def recurl(package: ModelPackage, hair: Hairstyle, *, curliness: float = 1.0,
     else:
         enc = encode(package, *_sample(spectrum))
         strands = _strands(package, enc, spectrum.root_uv, spectrum.root, curl_seed, curliness,
-                           low=spectrum.low).strands
+                           low=spectrum.low, style=style).strands
     return Hairstyle.from_dense(strands.astype(np.float32), root_uv=spectrum.root_uv)
 
 
@@ -106,11 +110,13 @@ def vary(package: ModelPackage, hair: Hairstyle, *, temperature: float = 0.3, se
 
 
 def _strands(package: ModelPackage, enc: Encoded, dense_uv: np.ndarray, dense_root: np.ndarray,
-             curl_seed: int, curliness: float, low: np.ndarray | None = None):
-    """strand_stages from the encoded guides' own curves, with curls from p(g | z)."""
+             curl_seed: int, curliness: float, low: np.ndarray | None = None, style: str = PRIOR):
+    """strand_stages from the encoded guides' own curves, with curls from p(g | z) (a style's
+    curl in its place, but for "prior")."""
     spec = package.manifest.model
     z_curl = sampler.latent(curl_seed, spec.curl_latent, sampler.STREAM_CURL)
-    curl = package.run("curl_field", z_curl=z_curl[None], z=enc.z)["curl"]
+    _, styled = latents(package.style_prior, style, curl_seed, enc.z[0], z_curl)
+    curl = package.run("curl_field", z_curl=z_curl[None], z=enc.z)["curl"] if styled is None else styled[None]
     codes = sampler.guide_codes(curl_seed, len(enc.guides), spec.curl_code)[None]
     guides = {"guide_features": enc.guide_features, "guide_low": enc.guides.low[None]}
     return strand_stages(package, enc.field["grid"], enc.guides.root_uv, guides, dense_uv.astype(np.float32),
