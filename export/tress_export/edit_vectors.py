@@ -55,6 +55,7 @@ def edit_vectors(package: ModelPackage) -> dict:
         "densify": {"strands": DENSE, "seed": 3, "curl_seed": 2, "curliness": 1.2},
         "recurl": {"curl_seed": 5, "curliness": 1.5},
         "recurl_own": {"curl_seed": None, "curliness": 0.5},
+        "recurl_style": {"curl_seed": 5, "curliness": 1.0, "style": "curly"},
         "vary": {"temperature": 0.4, "seed": 7, "strands": VARIED, "curl_seed": 1, "curliness": 1.0},
     }
     s = settings
@@ -62,6 +63,7 @@ def edit_vectors(package: ModelPackage) -> dict:
         "densify": edit.densify(package, guides, **s["densify"]),
         "recurl": edit.recurl(package, hair, **s["recurl"]),
         "recurl_own": edit.recurl(package, hair, **s["recurl_own"]),
+        "recurl_style": edit.recurl(package, hair, **s["recurl_style"]),
         "vary": edit.vary(package, hair, **s["vary"]).hairstyle(with_guides=False),
     }
     cases = []

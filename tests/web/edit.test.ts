@@ -9,6 +9,7 @@ import { afterAll, describe, expect, it } from 'vitest';
 import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../../web/src/hair/compose';
 import { decompose } from '../../web/src/hair/decompose';
 import { HeadGrid } from '../../web/src/hair/headGrid';
+import { StylePrior } from '../../web/src/hair/styles';
 import { UVTable } from '../../web/src/hair/uvtable';
 import { fromCounts, fromDense, type Hairstyle, strandCount } from '../../web/src/io/hairstyle';
 import { coveredCells, densify, EditError, type EditPackage, recurl, sample, vary } from '../../web/src/worker/edit';
@@ -24,9 +25,9 @@ interface Hair {
 }
 
 interface Case {
-  name: 'densify' | 'recurl' | 'recurl_own' | 'vary';
+  name: 'densify' | 'recurl' | 'recurl_own' | 'recurl_style' | 'vary';
   input: 'guides' | 'hair';
-  settings: Record<string, number | null>;
+  settings: Record<string, number | string | null>;
   z: Encoded;
   output: Hair;
 }
@@ -52,6 +53,8 @@ const pkg: EditPackage = {
   manifest,
   uv: new UVTable(new Uint8Array(readFileSync(`${MODELS}${manifest.uv_map.file}`)), manifest.uv_map.size),
   head: new HeadGrid(new Uint8Array(readFileSync(`${MODELS}${manifest.head_grid.file}`)), manifest.head_grid),
+  styles: new StylePrior(new Uint8Array(readFileSync(`${MODELS}${manifest.styles!.file}`)), manifest.styles!,
+    manifest.model.latent, manifest.model.curl_latent),
 };
 const f32 = (entry: Encoded): Float32Array => decode(entry) as Float32Array;
 
@@ -125,7 +128,7 @@ describe('edits (shipped models, onnxruntime-web wasm) against tress.runtime.edi
   it('recurl at a curl seed: every root and low band kept, the curls Python drew', async () => {
     const c = of('recurl');
     encoded.length = 0;
-    const made = await recurl(pkg, hair, { curlSeed: c.settings.curl_seed, curliness: c.settings.curliness as number });
+    const made = await recurl(pkg, hair, { curlSeed: c.settings.curl_seed as number, curliness: c.settings.curliness as number });
     const parts = made.parts!;
     const spectrum = decompose(hair);
     expect(maxAbsDiff(parts.low, spectrum.low)).toBe(0);
@@ -133,6 +136,21 @@ describe('edits (shipped models, onnxruntime-web wasm) against tress.runtime.edi
     expectLikePython(made.hairstyle, hairstyle(c.output), moved);
     // 100 strands: all of them as guides and as the other strands.
     expect(encoded).toEqual(['100 + 100']);
+  });
+
+  it('recurl with the curls of a style: the curls Python drew with it', async () => {
+    const c = of('recurl_style');
+    const made = await recurl(pkg, hair, { curlSeed: c.settings.curl_seed as number, curliness: c.settings.curliness as number,
+      style: c.settings.style as string });
+    const parts = made.parts!;
+    const spectrum = decompose(hair);
+    expect(maxAbsDiff(parts.low, spectrum.low)).toBe(0);
+    const moved = movedBy(compose(spectrum.root, spectrum.low, parts.high, c.settings.curliness as number), parts.strands);
+    expectLikePython(made.hairstyle, hairstyle(c.output), moved);
+    // Not the curls of the hairstyle's own encoding at the same seed.
+    const own = await recurl(pkg, hair, { curlSeed: c.settings.curl_seed as number, curliness: c.settings.curliness as number });
+    expect(maxAbsDiff(own.hairstyle.points, made.hairstyle.points)).toBeGreaterThan(1e-4);
+    await expect(recurl(pkg, hair, { curlSeed: 0, curliness: 1, style: 'mohawk' })).rejects.toThrow("Unknown style 'mohawk'");
   });
 
   it('recurl with its own curls: the curl band scaled, as Python', async () => {

@@ -211,6 +211,7 @@ export class App {
       : `WASM, ${ready.threads} thread${ready.threads === 1 ? '' : 's'}${ready.lanes > 1 ? ` + ${ready.lanes} strand lanes` : ''}`;
     publish({ backend: ready.backend });
     this.panel.setStyles(ready.styles);
+    this.edits.setStyles(ready.styles);
     this.modelsReady = true;
     this.progress.show('Generating…', null);
     this.engineNotice = ready.fallback;

@@ -12,7 +12,7 @@ export const CONTROL_HELP = {
   curliness: 'Scales the curls, the high-frequency detail added to every strand: 0 leaves the smooth low-pass hair, 1 the model\'s curls. Roots never move.',
   curl_seed: 'Seeds the curls (their shape and each guide\'s phase): another seed changes only the curls. "re-roll curls" picks one at random.',
   densify: 'For opened guide curves (a groom\'s flagged guides, else every curve; 8 to 4,096): grows "dense strands" strands where the guides are, roots from "edit seed", curves blended from the guides\' own and curls at the edit curl seed; the guides are kept as given, flagged in a saved .usda.',
-  recurl: 'Keeps every strand\'s root and smooth shape and draws new curls at "edit curl seed", times "edit curliness" (0: smooth); "own curls" scales the hairstyle\'s own curls instead.',
+  recurl: 'Keeps every strand\'s root and smooth shape and draws new curls at "edit curl seed", times "edit curliness" (0: smooth); "curls of" takes them from the hairstyle\'s own encoding or from a style (curly, wavy, ...); "own curls" scales the hairstyle\'s own curls instead.',
   vary: 'A hairstyle near the one on screen: the model\'s encoding of it plus "variation temperature" x noise from "edit seed" (0: the model\'s reading of it), as many strands as it has.',
   colour: 'The colour the strands are drawn in; not part of the recipe.',
   camera: 'Move the camera: reset view (R) back to the start, front (F), side (S) or back (B) views of the head at the present distance; double-click the view to fit the hair in it. Drag to orbit, right-drag to pan, wheel to zoom.',

@@ -11,6 +11,7 @@ import { decompose, denseStrands, type Spectrum } from '../hair/decompose';
 import type { HeadGrid } from '../hair/headGrid';
 import { makeRecipe, MAX_GUIDES, MIN_GUIDES, RecipeError, type Recipe } from '../hair/recipe';
 import { guideCurlCodes, latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS } from '../hair/sampler';
+import { PRIOR, styleLatents, type StylePrior } from '../hair/styles';
 import type { UVTable } from '../hair/uvtable';
 import { fromCounts, type Hairstyle, strandCount } from '../io/hairstyle';
 import {
@@ -29,12 +30,13 @@ export class EditError extends Error {
   }
 }
 
-/** What the edits run on: the package's graphs, manifest, UV table and head grid. */
+/** What the edits run on: the package's graphs, manifest, UV table, head grid and style prior. */
 export interface EditPackage {
   runner: GraphRunner;
   manifest: Manifest;
   uv: UVTable;
   head: HeadGrid;
+  styles: StylePrior | null;
 }
 
 /** What an edit made: the hairstyle and, for the page, its parts. */
@@ -124,12 +126,13 @@ export function guideCurves(h: Hairstyle): Hairstyle {
 
 /**
  * `hair` with every strand's root and low band kept and its curls drawn anew at `curlSeed` (null:
- * its own curls), times `curliness` (edit.recurl).
+ * its own curls), times `curliness`; the hairstyle's curl from its encoding's p(g | z), or from
+ * `style` of the style prior (edit.recurl).
  */
-export async function recurl(p: EditPackage, hair: Hairstyle, settings: { curlSeed: number | null; curliness: number },
-  options: GenerateOptions = {}): Promise<Edited> {
-  const { curlSeed, curliness } = settings;
-  checked({ curl_seed: curlSeed ?? 0, curliness });
+export async function recurl(p: EditPackage, hair: Hairstyle,
+  settings: { curlSeed: number | null; curliness: number; style?: string }, options: GenerateOptions = {}): Promise<Edited> {
+  const { curlSeed, curliness, style = PRIOR } = settings;
+  checked({ curl_seed: curlSeed ?? 0, curliness, style });
   const start = performance.now();
   const spectrum = decompose(hair);
   const n = spectrum.root.length / 3;
@@ -149,7 +152,7 @@ export async function recurl(p: EditPackage, hair: Hairstyle, settings: { curlSe
     const enc = await encode(p, ...sample(spectrum));
     timings.encode = performance.now() - start;
     options.onProgress?.('encode', 1);
-    parts = await strandsFrom(p, enc, spectrum.rootUv, spectrum.root, curlSeed, curliness, spectrum.low, options);
+    parts = await strandsFrom(p, enc, spectrum.rootUv, spectrum.root, curlSeed, curliness, spectrum.low, options, style);
     strands = parts.strands;
   }
   const offsets = new Uint32Array(n + 1);
@@ -186,10 +189,13 @@ export async function vary(p: EditPackage, hair: Hairstyle,
 
 /** strandStages from the encoded guides' own curves, with curls from p(g | z) (edit._strands). */
 async function strandsFrom(p: EditPackage, enc: Encoded, denseUv: Float32Array, denseRoot: Float32Array, curlSeed: number,
-  curliness: number, low: Float32Array | null, options: GenerateOptions): Promise<Strands> {
+  curliness: number, low: Float32Array | null, options: GenerateOptions, style = PRIOR): Promise<Strands> {
   const { curl_latent: curlLatent, curl_code: curlCode } = p.manifest.model;
   const zCurl = latent(curlSeed, curlLatent, STREAM_CURL);
-  const curl = output(await p.runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatent]), z: enc.z }), 'curl_field', 'curl');
+  // A style's curl in place of p(g | z)'s: edit._strands.
+  const styled = styleLatents(p.styles, style, curlSeed, enc.z.data, zCurl).curl;
+  const curl = styled !== null ? tensor(styled, [1, styled.length])
+    : output(await p.runner.run('curl_field', { z_curl: tensor(zCurl, [1, curlLatent]), z: enc.z }), 'curl_field', 'curl');
   const G = enc.guides.root.length / 3;
   return strandStages(p.runner, p.head, {
     grid: enc.grid, guideUv: enc.guides.rootUv, guideFeatures: enc.guideFeatures,

@@ -48,7 +48,7 @@ export interface RecomposeRequest {
 /** An edit of a hairstyle someone brought (edit.ts, docs/edit.md), with its settings. */
 export type Edit =
   | { op: 'densify'; strands: number; seed: number; curlSeed: number; curliness: number }
-  | { op: 'recurl'; curlSeed: number | null; curliness: number }
+  | { op: 'recurl'; curlSeed: number | null; curliness: number; style: string }
   | { op: 'vary'; temperature: number; seed: number; strands: number | null; curlSeed: number; curliness: number };
 
 /** Runs `edit` on `hairstyle` (fitted to the head; for densify, its guide curves). */
