@@ -172,7 +172,7 @@ def test_neighbour_attention_starts_as_the_inverse_distance_weights(batch):
     a = paper(batch["dense_uv"], batch["guide_uv"], points, *near)
     b = learned(batch["dense_uv"], batch["guide_uv"], points, *near)
     torch.testing.assert_close(b, a, rtol=1e-5, atol=1e-6)
-    weights = learned.weights(batch["dense_uv"], batch["guide_uv"], points, *near)
+    weights = learned.features_and_weights(batch["dense_uv"], batch["guide_uv"], points, *near)[1]
     inverse = 1 / (near[0] + cfg.distance_eps)
     torch.testing.assert_close(weights, inverse / inverse.sum(-1, keepdim=True))
     # Starting at zero does not stall it: the scores' last layer gets a gradient.

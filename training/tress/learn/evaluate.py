@@ -131,6 +131,13 @@ def _dense_low(data: HairDataset, i: int) -> np.ndarray:
     return (shard.root[:, None, :] + shard.low.astype(np.float32)).astype(np.float64)
 
 
+def _strand_sample(data: HairDataset, i: int, count: int, rng: np.random.Generator) -> np.ndarray:
+    """`count` of hairstyle i's world low-pass curves, drawn without replacement: the strand set
+    it stands for in the between-hairstyle chamfers."""
+    strands = _dense_low(data, i)
+    return strands[rng.choice(len(strands), count, replace=False)]
+
+
 @torch.no_grad()
 def prior_samples(model: HairModel, cfg: EvalConfig, count: int):
     """`count` generated hairstyles (tress.runtime.torch_generate.Generated, batch rows)."""
@@ -298,10 +305,7 @@ def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig(), styles=None
     count = cfg.samples or len(test)
     gen = prior_samples(model, cfg, count)
     rng = np.random.default_rng([cfg.seed, 3])
-    references = []
-    for i in range(len(test)):
-        strands = _dense_low(test, i)
-        references.append(strands[rng.choice(len(strands), cfg.sample_strands, replace=False)])
+    references = [_strand_sample(test, i, cfg.sample_strands, rng) for i in range(len(test))]
     samples = list(world(gen.dense_root, gen.dense_low).reshape(count, -1, 16, 3))
     strands = composed(gen)
     report["generation"] = {"samples": count,
@@ -327,10 +331,8 @@ def data_scores(data, cfg: EvalConfig, references: list[np.ndarray]) -> dict:
     rng = np.random.default_rng([cfg.seed, 4])
     scores = []
     for _ in range(REFERENCE_DRAWS):
-        sets = []
-        for i in rng.choice(len(train), len(references), replace=False):
-            strands = _dense_low(train, int(i))
-            sets.append(strands[rng.choice(len(strands), cfg.sample_strands, replace=False)])
+        sets = [_strand_sample(train, int(i), cfg.sample_strands, rng)
+                for i in rng.choice(len(train), len(references), replace=False)]
         scores.append(generation_scores(set_distances(sets + references), len(sets)))
     return {key: {"mean": float(np.mean([s[key] for s in scores])),
                   "min": float(min(s[key] for s in scores)), "max": float(max(s[key] for s in scores)),

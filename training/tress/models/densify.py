@@ -62,8 +62,8 @@ def gather(values: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
 
 
 class Densifier(nn.Module):
-    """(query uv, guide uv, guide point features) -> query point features (B, Q, C_p); weights()
-    gives the (B, Q, K) weights each neighbour's message gets."""
+    """(query uv, guide uv, guide point features) -> query point features (B, Q, C_p);
+    features_and_weights() gives them with the (B, Q, K) weights each neighbour's message gets."""
 
     def __init__(self, point_features: int, width: int, neighbours: int, eps: float,
                  attention: bool = False) -> None:
@@ -78,26 +78,23 @@ class Densifier(nn.Module):
     def forward(self, query_uv: torch.Tensor, guide_uv: torch.Tensor, guide_points: torch.Tensor,
                 dist: torch.Tensor, near: torch.Tensor) -> torch.Tensor:
         """dist, near: the queries' nearest guides (nearest_guides with `neighbours`)."""
-        inputs, h = self._inputs(query_uv, guide_uv, guide_points, near)
-        messages = self.message(inputs) + h  # (B, Q, K, C_p)
-        return (self._weights(inputs, dist)[..., None] * messages).sum(2) / near.shape[-1]
+        return self.features_and_weights(query_uv, guide_uv, guide_points, dist, near)[0]
 
-    def weights(self, query_uv: torch.Tensor, guide_uv: torch.Tensor, guide_points: torch.Tensor,
-                dist: torch.Tensor, near: torch.Tensor) -> torch.Tensor:
-        """forward's (B, Q, K) neighbour weights, summing to 1 over K."""
-        return self._weights(self._inputs(query_uv, guide_uv, guide_points, near)[0], dist)
-
-    def _inputs(self, query_uv, guide_uv, guide_points, near) -> tuple[torch.Tensor, torch.Tensor]:
+    def features_and_weights(self, query_uv: torch.Tensor, guide_uv: torch.Tensor,
+                             guide_points: torch.Tensor, dist: torch.Tensor, near: torch.Tensor
+                             ) -> tuple[torch.Tensor, torch.Tensor]:
+        """forward's features and the (B, Q, K) neighbour weights, summing to 1 over K."""
         h = gather(guide_points, near)  # (B, Q, K, C_p)
         offset = gather(guide_uv, near) - query_uv[:, :, None]  # (B, Q, K, 2), r_j - r_i
         r_i = query_uv[:, :, None].expand_as(offset)
-        return torch.cat([r_i, offset, h], -1), h  # (B, Q, K, 4 + C_p)
-
-    def _weights(self, inputs: torch.Tensor, dist: torch.Tensor) -> torch.Tensor:
+        inputs = torch.cat([r_i, offset, h], -1)  # (B, Q, K, 4 + C_p)
+        messages = self.message(inputs) + h  # (B, Q, K, C_p)
         if self.score is None:
             inverse = 1.0 / (dist + self.eps)
-            return inverse / inverse.sum(-1, keepdim=True)  # (B, Q, K)
-        return (self.score(inputs)[..., 0] - (dist + self.eps).log()).softmax(-1)  # (B, Q, K)
+            w = inverse / inverse.sum(-1, keepdim=True)  # (B, Q, K)
+        else:
+            w = (self.score(inputs)[..., 0] - (dist + self.eps).log()).softmax(-1)  # (B, Q, K)
+        return (w[..., None] * messages).sum(2) / near.shape[-1], w
 
 
 class Blended(NamedTuple):

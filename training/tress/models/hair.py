@@ -119,12 +119,14 @@ class HairModel(nn.Module):
             return Dense(features, low, low, None, None, None)
         c = self.guides.decoder.grid_features
         dist, near = nearest_guides(roots[..., :2], guide_uv, self.cfg.neighbours)
+        if self.blend is None:  # the curve is decoded from the feature the weights made
+            points, weights = self.densifier.features_and_weights(roots[..., :2], guide_uv,
+                                                                  guide_features[..., c:], dist, near)
+            features = torch.cat([features, points], -1)
+            low = self.curves(features)
+            return Dense(features, low, low, near, weights, weights)
         points = self.densifier(roots[..., :2], guide_uv, guide_features[..., c:], dist, near)
         features = torch.cat([features, points], -1)
-        if self.blend is None:
-            low = self.curves(features)
-            weights = self.densifier.weights(roots[..., :2], guide_uv, guide_features[..., c:], dist, near)
-            return Dense(features, low, low, near, weights, weights)
         s = self.cfg.low_scale
         blended = self.blend(roots[..., :2], features, guide_uv, guide_features[..., c:],
                              guide_low * s, dist, near, None if exact_low is None else exact_low * s)
