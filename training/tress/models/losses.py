@@ -40,9 +40,8 @@ def face_loss(root: torch.Tensor, pred: torch.Tensor, true: torch.Tensor, scale:
     straight down over the eyes; this pushes such a point out of the box through its nearer side,
     as the data's strands go, and is 0 for hair the data puts there."""
     lo, hi = (torch.tensor(c, dtype=pred.dtype) for c in FACE_BOX)
-    inside = lambda p: ((p > lo) & (p < hi)).all(-1)  # noqa: E731
     world, target = root[..., None, :] + pred, root[..., None, :] + true
-    clear = ~inside(target).any(-1, keepdim=True)  # (B, N, 1): the true strand stays off the face
+    clear = ~((target > lo) & (target < hi)).all(-1).any(-1, keepdim=True)  # (B, N, 1): off the face
     x = world[..., 0]
     depth = torch.minimum(x - lo[0], hi[0] - x).clamp(min=0)  # to the nearer side of the box
     in_front = ((world[..., 1:] > lo[1:]) & (world[..., 1:] < hi[1:])).all(-1)

@@ -31,7 +31,7 @@ interface Lane {
 
 export class StrandLanes implements GraphRunner {
   readonly lanes: number;
-  /** Why each closed lane closed, in order (for the page's diagnostics and the tests). */
+  /** Why each closed lane closed, in order. */
   readonly closed: string[] = [];
   private readonly all: Lane[];
   private nextId = 0;

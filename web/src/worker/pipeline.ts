@@ -6,11 +6,11 @@ import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair
 import { guideCurlCodes, latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
 import { StyleError, styleLatents, type StylePrior, type StyleSpec } from '../hair/styles';
 import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
-import { CHUNK } from '../settings';
 import { CurlBands } from '../hair/curlBands';
 import { KeepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
 import { type ClosestGuides, fromBlend } from '../io/closestGuides';
+import { CHUNK } from '../settings';
 
 export const MANIFEST_FORMAT = 'tress-models';
 export const MANIFEST_VERSION = 4;
