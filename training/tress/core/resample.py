@@ -5,12 +5,16 @@ default not-a-knot ends (exactly scipy.interpolate.CubicSpline's, which a strand
 run); the spline is evaluated at FINE x n even chord steps, and the n output points are placed at
 even arc length along that fine polyline. Consecutive duplicate points go first.
 
-The spline's knot derivatives come from one tridiagonal system per strand; the strands of a point
-count are stacked into one block-diagonal banded system, which a single LAPACK banded solve takes
-(the zero couplings between blocks never become pivots, so each block is solved as on its own).
+The spline's knot derivatives come from one tridiagonal system per strand; a chunk of strands of
+one point count is stacked into one block-diagonal banded system, which a single LAPACK banded
+solve takes (the zero couplings between blocks never become pivots, so each block is solved as on
+its own). Chunks run in threads, one a core.
 web/src/io/resample.ts is the same algorithm in the page.
 """
 from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
@@ -18,7 +22,8 @@ from scipy.linalg import solve_banded
 
 FINE = 8  # evaluation points per output point when measuring the spline's arc length
 DUPLICATE = 1e-9  # a segment shorter than this fraction of its strand repeats a point: dropped
-CHUNK = 256  # strands evaluated together: (CHUNK, FINE n, 3) float64 work arrays stay in cache
+CHUNK = 256  # strands fitted and evaluated together: (CHUNK, FINE n, 3) float64 work arrays
+#   stay in cache, and the chunks share the cores
 
 
 def resample_strands(points: np.ndarray, offsets: np.ndarray, n: int) -> np.ndarray:
@@ -62,7 +67,32 @@ def _line(strands: np.ndarray, n: int) -> np.ndarray:
 
 
 def _spline(strands: np.ndarray, n: int) -> np.ndarray:
-    """(B, m, 3), m >= 3 -> (B, n, 3)."""
+    """(B, m, 3), m >= 3 -> (B, n, 3), CHUNK strands at a time on every core.
+
+    Each chunk is fitted, measured and evaluated on its own (the banded solve treats each strand
+    as on its own, so the chunking changes no bit); numpy, scipy's spline evaluation and LAPACK
+    release the GIL for the work inside, so threads run the chunks in parallel.
+    """
+    out = np.empty((len(strands), n, 3))
+
+    def run(rows: np.ndarray) -> None:
+        out[rows] = _spline_chunk(strands[rows], n)
+
+    chunks = np.array_split(np.arange(len(strands)), -(-len(strands) // CHUNK))
+    if len(chunks) == 1:
+        run(chunks[0])
+    else:
+        with ThreadPoolExecutor(min(len(chunks), _cores())) as pool:
+            list(pool.map(run, chunks))  # list(): re-raises a chunk's error here
+    return out
+
+
+def _cores() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+def _spline_chunk(strands: np.ndarray, n: int) -> np.ndarray:
+    """(B, m, 3), m >= 3 -> (B, n, 3): one chunk."""
     chord, ds = _fit(strands)
     # All B splines as one piecewise cubic on one axis: strand i's knots shifted by `offset`, a
     # gap as long as the strand before the next one.
@@ -72,14 +102,10 @@ def _spline(strands: np.ndarray, n: int) -> np.ndarray:
     spline = CubicHermiteSpline((chord + offset[:, None]).ravel(), strands.reshape(-1, 3),
                                 ds.reshape(-1, 3))
     pieces = spline.c[:, np.arange(b * m - 1) % m < m - 1]  # (4, B (m - 1), 3) without the gaps
-    pieces = pieces.reshape(4, b, m - 1, 3)
-    out = np.empty((b, n, 3))
-    for rows in np.array_split(np.arange(b), -(-b // CHUNK)):
-        s, arc, first, last = _fine_arc(chord[rows], pieces[:, rows], FINE * n)
-        target = np.linspace(arc[first], arc[last], n, axis=1)  # (B, n) even arc steps
-        at = np.interp(target.ravel(), arc, s) + np.repeat(offset[rows], n)
-        out[rows] = spline(at).reshape(len(rows), n, 3)
-    return out
+    s, arc, first, last = _fine_arc(chord, pieces.reshape(4, b, m - 1, 3), FINE * n)
+    target = np.linspace(arc[first], arc[last], n, axis=1)  # (B, n) even arc steps
+    at = np.interp(target.ravel(), arc, s) + np.repeat(offset, n)
+    return spline(at).reshape(b, n, 3)
 
 
 def _fine_arc(chord: np.ndarray, pieces: np.ndarray, f: int):
