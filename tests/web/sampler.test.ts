@@ -2,7 +2,7 @@
 // docs/sampler.md): words, uniforms, normals, latents and roots bit for bit.
 import { describe, expect, it } from 'vitest';
 import {
-  latent, MAX_SEED, PCG32, roots, sampleRoots, STREAM_GUIDE_ROOTS, STREAM_Z,
+  latent, MAX_SEED, PCG32, roots, densityRoots, STREAM_GUIDE_ROOTS, STREAM_Z,
 } from '../../web/src/hair/sampler';
 import { decode, readVectors, type Encoded } from './vectors';
 
@@ -73,18 +73,18 @@ describe('PCG32', () => {
   });
 });
 
-describe('sampleRoots', () => {
+describe('densityRoots', () => {
   it('never lands past the last cell of positive weight', () => {
     // u0 = 1 puts the target at the total, past every running sum; the trailing empty cell stays empty.
-    expect(Array.from(sampleRoots(new Float32Array([1, 0]), 1, 2, new Float64Array([1, 0.5, 0.25])))).toEqual([0.25, 0.25]);
+    expect(Array.from(densityRoots(new Float32Array([1, 0]), 1, 2, new Float64Array([1, 0.5, 0.25])))).toEqual([0.25, 0.25]);
   });
 
   it('refuses bad maps and uniforms', () => {
     const u = new Float64Array(3);
-    expect(() => sampleRoots(new Float32Array(5), 2, 3, u)).toThrow('2 x 3');
-    expect(() => sampleRoots(new Float32Array([1, -1]), 1, 2, u)).toThrow('non-negative');
-    expect(() => sampleRoots(new Float32Array([1, Number.NaN]), 1, 2, u)).toThrow('finite');
-    expect(() => sampleRoots(new Float32Array(2), 1, 2, u)).toThrow('positive total');
-    expect(() => sampleRoots(new Float32Array([1, 1]), 1, 2, new Float64Array(4))).toThrow('3 uniforms per root');
+    expect(() => densityRoots(new Float32Array(5), 2, 3, u)).toThrow('2 x 3');
+    expect(() => densityRoots(new Float32Array([1, -1]), 1, 2, u)).toThrow('non-negative');
+    expect(() => densityRoots(new Float32Array([1, Number.NaN]), 1, 2, u)).toThrow('finite');
+    expect(() => densityRoots(new Float32Array(2), 1, 2, u)).toThrow('positive total');
+    expect(() => densityRoots(new Float32Array([1, 1]), 1, 2, new Float64Array(4))).toThrow('3 uniforms per root');
   });
 });

@@ -182,7 +182,7 @@ export class PCG32 {
  * @param uniforms 3 * n uniforms, interleaved (u0, u1, u2) per root.
  * @returns 2 * n float32, interleaved (u, v) per root.
  */
-export function sampleRoots(
+export function densityRoots(
   weights: Float32Array | Float64Array, h: number, w: number, uniforms: Float64Array,
 ): Float32Array {
   if (!Number.isInteger(h) || !Number.isInteger(w) || h < 1 || w < 1 || weights.length !== h * w) {
@@ -254,7 +254,7 @@ export function latent(seed: number, size: number, stream: number = STREAM_Z): F
 export function roots(
   weights: Float32Array | Float64Array, h: number, w: number, seed: number, n: number, stream: number,
 ): Float32Array {
-  return sampleRoots(weights, h, w, new PCG32(seed, stream).uniforms(3 * checkCount(n)));
+  return densityRoots(weights, h, w, new PCG32(seed, stream).uniforms(3 * checkCount(n)));
 }
 
 /** The guides' curl codes of a curl seed (stream 5): guides * size float32, guide after guide. */
