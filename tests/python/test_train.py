@@ -65,6 +65,33 @@ def test_data_order_is_a_function_of_the_step(tiny_dataset, tmp_path):
     torch.testing.assert_close(trainer.batch(3), again.batch(3), rtol=0, atol=0)
 
 
+def test_repeat_draws_a_style_that_many_times_an_epoch(tiny_dataset, tmp_path):
+    plain = Trainer(tiny_dataset, tmp_path / "a", QUICK, progress=False)
+    style = plain.train_set.names[0].split("_", 1)[1]
+    times = {i: 3 if n.endswith("_" + style) else 1 for i, n in enumerate(plain.train_set.names)}
+    trainer = Trainer(tiny_dataset, tmp_path / "b", replace(QUICK, repeat=f"{style}=3"), progress=False)
+    per_epoch = sum(times.values()) // QUICK.batch
+    epoch = [i for s in range(per_epoch) for i in trainer.batch_indices(s)]
+    counted = {i: epoch.count(i) for i in times}
+    if sum(times.values()) % QUICK.batch == 0:  # an epoch's batches hold every repeat
+        assert counted == times
+    assert counted[0] >= 2 and max(counted.values()) <= 3
+
+
+def test_repeat_and_kl_weight_are_checked_and_reach_the_model(tiny_dataset, tmp_path):
+    with pytest.raises(ValueError, match="style=N"):
+        replace(QUICK, repeat="ponytail")
+    with pytest.raises(ValueError, match="style=N"):
+        replace(QUICK, repeat="ponytail=-1")
+    with pytest.raises(TrainingError, match=r"not styles of .*\(.*\)"):
+        Trainer(tiny_dataset, tmp_path / "a", replace(QUICK, repeat="mohawk=2"), progress=False)
+    with pytest.raises(ValueError, match="kl_weight"):
+        replace(QUICK, kl_weight=-1.0)
+    trainer = Trainer(tiny_dataset, tmp_path / "b", replace(QUICK, kl_weight=1e-5), progress=False)
+    assert trainer.model.cfg.kl_weight == 1e-5
+    assert Trainer(tiny_dataset, tmp_path / "c", QUICK, progress=False).model.cfg.kl_weight == 1e-4
+
+
 def test_nan_in_a_batch_stops_with_the_message_and_keeps_the_checkpoint(tiny_dataset, tmp_path):
     cfg = replace(QUICK, checkpoint_every=3)
     trainer = Trainer(tiny_dataset, tmp_path, cfg, progress=False)

@@ -8,7 +8,7 @@ from tress.cli.command import command
 from tress.learn.config import EvalConfig, TrainConfig
 
 TRAIN_OPTIONS = ("config", "steps", "batch", "lr", "final_lr", "guides", "dense", "seed",
-                 "checkpoint_every", "log_every", "init", "init_fresh", "train_only", "mirror")
+                 "checkpoint_every", "log_every", "init", "init_fresh", "train_only", "repeat", "kl_weight", "mirror")
 
 
 def add_commands(sub) -> None:
@@ -63,6 +63,10 @@ def _add_train(sub) -> None:
                    help="with --init: modules that start from scratch anyway, e.g. curls")
     p.add_argument("--train-only", metavar="MODULES",
                    help="train only these modules (e.g. curls); the rest stays frozen")
+    p.add_argument("--repeat", metavar="STYLE=N,...",
+                   help="hairstyles of these styles N times in each epoch's order (e.g. ponytail=4)")
+    p.add_argument("--kl-weight", type=float,
+                   help="guide KL weight in place of the model configuration's")
     p.add_argument("--no-mirror", dest="mirror", action="store_const", const=False,
                    help="no mirror augmentation (curls then keep the data's handedness)")
     p.add_argument("--threads", type=int, help="torch CPU threads (default: torch's)")

@@ -49,6 +49,11 @@ class Item:
         return f"{self.index:05d}_{self.style}"
 
 
+def style_of(name: str) -> str:
+    """The style of a shard name (Item.name), without opening the shard."""
+    return name.split("_", 1)[1]
+
+
 def plan(config: BuildConfig) -> list[Item]:
     """The items of a build: styles dealt round-robin in a seeded order, then included files."""
     from tress.synth import STYLES

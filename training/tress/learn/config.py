@@ -28,6 +28,12 @@ class TrainConfig:
     #   frozen and runs without autograd, so a stage trains on its own on the frozen stages'
     #   outputs (the paper trains the curl model apart). "" trains everything. Without "curls" the
     #   curl model is skipped altogether (its logged terms read 0)
+    repeat: str = ""  # comma-separated style=N: each hairstyle of that style comes N times in
+    #   every epoch's order, so a style the model reconstructs worst (ponytails) is drawn more
+    #   often; N = 0 leaves a style out. "" draws every hairstyle once an epoch
+    kl_weight: float = 0.0  # > 0: the guide KL weight instead of the model configuration's (a
+    #   smaller one lets the latent carry more of each hairstyle; the style prior, fitted on the
+    #   posteriors after training, follows it). 0 keeps the configuration's
     mirror: bool = True  # mirror augmentation; False for the curl model, whose helices wind one
     #   way as the data's do (a mirrored curl winds the other way, and its phase-free shape with it)
 
@@ -38,8 +44,21 @@ class TrainConfig:
         for name in ("steps", "batch", "guides", "dense", "checkpoint_every", "log_every"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be at least 1, got {getattr(self, name)}")
+        if self.kl_weight < 0:
+            raise ValueError(f"kl_weight must be >= 0 (0: the configuration's), got {self.kl_weight}")
+        self.repeats()  # a malformed repeat fails here, before any training
         if not 0 < self.final_lr <= self.lr:
             raise ValueError(f"Need 0 < final_lr <= lr, got lr={self.lr}, final_lr={self.final_lr}")
+
+    def repeats(self) -> dict[str, int]:
+        """repeat as {style: times}."""
+        out = {}
+        for part in filter(None, (p.strip() for p in self.repeat.split(","))):
+            style, _, times = part.partition("=")
+            if not style.strip() or not times.strip().isdigit():
+                raise ValueError(f"repeat takes style=N items (N a whole number >= 0), got {part!r}")
+            out[style.strip()] = int(times)
+        return out
 
     def lr_at(self, step: int) -> float:
         """Learning rate of optimiser step `step` (0-based): lr at 0, final_lr at steps - 1."""

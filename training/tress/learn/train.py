@@ -24,16 +24,17 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
 import torch
 
 from tress.atomic import atomic_path, write_text
+from tress.data.build import style_of
 from tress.data.loader import HairDataset
 from tress.learn.config import TrainConfig
-from tress.models.config import ModelConfig
+from tress.models.config import ModelConfig, get_config
 from tress.models.hair import HairModel
 from tress.models.losses import Losses
 
@@ -144,7 +145,10 @@ class Trainer:
             ckpt, self.cfg = None, cfg or TrainConfig()
 
         torch.manual_seed(self.cfg.seed)
-        self.model = HairModel(self.cfg.config).to(self.dist.device)
+        model_cfg = get_config(self.cfg.config)
+        if self.cfg.kl_weight:
+            model_cfg = replace(model_cfg, kl_weight=self.cfg.kl_weight)
+        self.model = HairModel(model_cfg).to(self.dist.device)
         self.optimizer = torch.optim.AdamW(self._trained_parameters(), lr=self.cfg.lr,
                                            weight_decay=self.cfg.weight_decay)
         self.net = self.model
@@ -155,9 +159,7 @@ class Trainer:
                                      seed=self.cfg.seed, mirror=self.cfg.mirror)
         self.val_set = HairDataset(data, "val", n_guides=self.cfg.guides, n_dense=self.cfg.dense,
                                    augment=False, seed=self.cfg.seed)
-        if len(self.train_set) < self.cfg.batch:
-            raise TrainingError(f"The train split has {len(self.train_set)} hairstyles, fewer than "
-                                f"the batch of {self.cfg.batch}")
+        self.epoch_items()  # a repeat naming no style of the data fails here
         self.step, self.seconds, self.saved_step = 0, 0.0, None
         if ckpt is not None:
             self._restore(ckpt)
@@ -182,17 +184,29 @@ class Trainer:
         return trained
 
     # -- data: a pure function of (seed, step)
+    def epoch_items(self) -> np.ndarray:
+        """The train split's indices an epoch goes through: each once, or as often as repeat says."""
+        repeats = self.cfg.repeats()
+        if unknown := sorted(set(repeats) - set(self.train_set.styles)):
+            raise TrainingError(f"repeat names {unknown}, not styles of {self.data} "
+                                f"({', '.join(self.train_set.styles)})")
+        items = np.asarray([i for i, name in enumerate(self.train_set.names)
+                            for _ in range(repeats.get(style_of(name), 1))], np.int64)
+        if len(items) < self.cfg.batch:
+            raise TrainingError(f"An epoch has {len(items)} hairstyles (the train split with "
+                                f"repeat {self.cfg.repeat!r}), fewer than the batch of {self.cfg.batch}")
+        return items
+
     def batch_indices(self, step: int) -> list[int]:
         """The global batch of `step`: consecutive slices of a per-epoch seeded permutation."""
-        per_epoch = len(self.train_set) // self.cfg.batch
-        epoch, k = divmod(step, per_epoch)
-        order = np.random.default_rng([self.cfg.seed, 2, epoch]).permutation(len(self.train_set))
+        items = self.epoch_items()
+        epoch, k = divmod(step, len(items) // self.cfg.batch)
+        order = items[np.random.default_rng([self.cfg.seed, 2, epoch]).permutation(len(items))]
         return order[k * self.cfg.batch:(k + 1) * self.cfg.batch].tolist()
 
     def batch(self, step: int) -> dict[str, torch.Tensor]:
         """This rank's share of step's batch."""
-        per_epoch = len(self.train_set) // self.cfg.batch
-        self.train_set.set_epoch(step // per_epoch)
+        self.train_set.set_epoch(step // (len(self.epoch_items()) // self.cfg.batch))
         mine = self.batch_indices(step)[self.dist.rank::self.dist.world]
         return collate([self.train_set[i] for i in mine], self.dist.device)
 
