@@ -139,16 +139,23 @@ def _fine_arc(chord: np.ndarray, pieces: np.ndarray, f: int):
     s = j * step[strand, None]
     z = s - chord[:, :-1].ravel()[piece, None]
     c = pieces.reshape(4, -1, 3)[:, piece].transpose(0, 2, 1)[..., None]  # (4, 3, R, 1)
-    x = c[0] * z  # (3, R, cap), Horner
-    x += c[1]
-    x *= z
-    x += c[2]
-    x *= z
-    x += c[3]
-    x = x.reshape(3, -1)
-    d = np.diff(x, axis=1)
-    seg = np.zeros(x.shape[1])
-    np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2], out=seg[1:])
+    # One axis at a time through preallocated (R, cap) buffers: three times less memory traffic
+    # than the (3, R, cap) arrays at once, and the same sums in the same order.
+    x, d, squares = np.empty(z.shape), np.empty(z.size - 1), np.zeros(z.size - 1)
+    for axis in range(3):
+        a = c[:, axis]
+        np.multiply(a[0], z, out=x)  # Horner
+        x += a[1]
+        x *= z
+        x += a[2]
+        x *= z
+        x += a[3]
+        flat = x.ravel()
+        np.subtract(flat[1:], flat[:-1], out=d)
+        d *= d
+        squares += d
+    seg = np.zeros(z.size)
+    np.sqrt(squares, out=seg[1:])
     slots = np.bincount(strand, minlength=b) * cap  # slots per strand
     start = np.cumsum(slots) - slots
     seg[start[1:]] = chord[:-1, -1]  # the jump from one strand's tip to the next one's root
