@@ -15,6 +15,9 @@
                    (tress_export.align_vectors)
     edit.json      tress.runtime.edit's densify, recurl and vary on the fitted fixtures
                    (tress_export.edit_vectors)
+    errors.json    malformed files and recipes, and the message tress.formats and Recipe.from_json
+                   give for each, for the page's readers and recipes to give word for word
+                   (tress_export.error_vectors)
 
 Arrays travel as {"dtype", "shape", "base64"} of little-endian bytes: exact and compact.
 """
@@ -270,14 +273,16 @@ def blend_vector(rng: np.random.Generator) -> dict:
 
 
 def write_vectors(out, package: ModelPackage | None = None) -> list[Path]:
-    from tress_export.align_vectors import align_vectors  # it imports encode from here
+    from tress_export.align_vectors import align_vectors  # they import from here
     from tress_export.edit_vectors import edit_vectors
+    from tress_export.error_vectors import error_vectors
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = format_files(out / "files")
     parts = {"sampler.json": sampler_vectors(), "compose.json": compose_vectors(),
-             "closest_guides.json": closest_guide_vectors(), "align.json": align_vectors()}
+             "closest_guides.json": closest_guide_vectors(), "align.json": align_vectors(),
+             "errors.json": error_vectors()}
     if package is not None:
         parts["onnx.json"] = onnx_vectors(package)
         parts["keep_out.json"] = keep_out_vectors(package)

@@ -187,7 +187,7 @@ def test_more_strands_keep_the_first_ones_and_curliness_keeps_roots(tiny_package
     ("strands", 0, "strands must be an integer in 1..1,000,000"),
     ("strands", 10**9, "strands must be"),
     ("guides", 4, "guides must be an integer in 8.."),
-    ("seed", -1, "seed must be an integer in 0..4294967295"),
+    ("seed", -1, "seed must be an integer in 0..4,294,967,295"),
     ("seed", 1.5, "seed must be"),
     ("curliness", float("nan"), "curliness must be a number"),
     ("temperature", -1.0, "temperature must be"),
@@ -203,7 +203,7 @@ def test_recipe_files_are_checked(tmp_path):
     with pytest.raises(RecipeError, match="Not a Tress recipe"):
         Recipe.read(path)
     path.write_text(json.dumps({**Recipe().to_json(), "colour": "red"}))
-    with pytest.raises(RecipeError, match=r"Unknown recipe fields: \['colour'\]"):
+    with pytest.raises(RecipeError, match="Unknown recipe fields: colour"):
         Recipe.read(path)
     path.write_text(json.dumps({**Recipe().to_json(), "version": 7}))
     with pytest.raises(RecipeError, match="Recipe version 7"):

@@ -1,4 +1,8 @@
-"""tress.formats: round trips, the hairutil fixtures, and malformed input."""
+"""tress.formats: round trips, the hairutil fixtures, and malformed input.
+
+The messages of malformed files the page reads too are tests/vectors/errors.json's
+(tress_export.error_vectors, checked in test_vectors.py); these tests are what else holds.
+"""
 from __future__ import annotations
 
 import io
@@ -277,24 +281,6 @@ def test_obj_pairs_chains_and_negative_indices(tmp_path):
             [points[e].tolist() for e in expected], name
 
 
-@pytest.mark.parametrize("text, line, reason", [
-    ("v 0 0 0\nv 1 0\nl 1 2\n", 2, "bad vertex"),
-    ("v 0 0 0\nv 1 0 x\nl 1 2\n", 2, "bad vertex"),
-    ("v 0 0 0\nv 1 0 0\nl 1\n", 3, "at least two"),
-    ("v 0 0 0\nv 1 0 0\nl 1 0\n", 3, "vertex index 0"),
-    ("v 0 0 0\nv 1 0 0\nl 1 -3\n", 3, "vertex index -3"),
-    ("v 0 0 0\nv 1 0 0\nl 1 3\n", 3, "vertex index 3"),
-    ("v 0 0 0\nv 1 0 0\nl 1 two\n", 3, "bad vertex index"),
-    ("v 0 0 0\nv 1 inf 0\nl 1 2\n", 2, "not a finite float32"),
-    ("v 0 0 0\nv 1 1e39 0\nl 1 2\n", 2, "not a finite float32"),
-    ("v 0 0 0\nv 1 0 0\n", 3, "no `l` line elements"),
-])
-def test_obj_errors_name_the_line(tmp_path, text, line, reason):
-    error = _raises(_write(tmp_path / "bad.obj", text.encode()))
-    assert (error.offset, error.unit) == (line, "line") and reason in error.reason
-    assert f"line {line}:" in str(error)
-
-
 def _vertex_only_ply(points: np.ndarray, encoding: str = "binary_little_endian") -> bytes:
     header = (f"ply\nformat {encoding} 1.0\nelement vertex {len(points)}\n"
               "property float x\nproperty float y\nproperty float z\nend_header\n").encode()
@@ -336,27 +322,6 @@ def test_ply_skips_list_elements_it_does_not_need(tmp_path):
                             b"property int vertex2\nend_header\n")
     error = _raises(_write(tmp_path / "list_first.ply", before))
     assert "list properties ['vertex_indices']" in error.reason
-
-
-@pytest.mark.parametrize("at, header_line, reason", [
-    (2, b"format binary_middle_endian 1.0", "unsupported format"),
-    (2, b"element vertex -3", "bad element line"),
-    (2, b"property float x", "property before any element"),
-    (6, b"property float", "bad property"),
-    (6, b"property quad w", "bad property"),
-    (6, b"property list uchar x", "bad list property"),
-    (6, b"element vertex 2", "duplicate element"),
-    (6, b"property float x", "duplicate property"),
-    (6, b"banana", "unknown header line"),
-])
-def test_ply_header_errors_name_the_line(tmp_path, at, header_line, reason):
-    # The header is ply / format / element vertex 2 / 3 properties / end_header.
-    data = _vertex_only_ply(np.eye(3, dtype=np.float32)[:2])
-    lines = data.split(b"\n")
-    data = b"\n".join(lines[:at] + [header_line] + lines[at:])
-    error = _raises(_write(tmp_path / "bad.ply", data), points_per_strand=2)
-    assert error.unit == "line" and reason in error.reason
-    assert error.offset == at + 1
 
 
 def test_tfx_small_file(tmp_path):
@@ -406,20 +371,6 @@ def test_absurd_counts_fail_before_allocating(tmp_path, name):
         tracemalloc.stop()
     assert peak < 1 << 20, f"{name}: {peak} bytes allocated"
     assert error.offset is not None and re.search(r"need|declare", error.reason)
-
-
-def test_declared_count_message(tmp_path):
-    error = _raises(_write(tmp_path / "Bangs.data", struct.pack("<i", 2**31 - 1) + bytes(16)))
-    assert str(error) == (f"{tmp_path / 'Bangs.data'}: byte 0: declared 2147483647 strands need "
-                          "at least 8589934588 bytes but the file has 16 left")
-
-
-def test_negative_counts(tmp_path):
-    for name in ("n.data", "n.bin"):
-        error = _raises(_write(tmp_path / name, struct.pack("<i", -1)))
-        assert (error.offset, error.reason) == (0, "negative strand count -1")
-        error = _raises(_write(tmp_path / name, struct.pack("<ii", 1, -5)))
-        assert (error.offset, error.reason) == (4, "strand 0: negative point count -5")
 
 
 @pytest.mark.parametrize("suffix", [s for s in formats.READ_FORMATS if not s.startswith(".usd")])

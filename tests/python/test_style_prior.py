@@ -82,7 +82,7 @@ def test_recipes_carry_a_style_and_read_version_1_as_the_paper_prior():
     old = {"format": "tress-recipe", "version": 1, "seed": 3, "strands": 10, "curliness": 1.0,
            "curl_seed": 0, "temperature": 1.0, "guides": 512, "model_id": ""}
     assert Recipe.from_json(old).style == "prior"
-    with pytest.raises(RecipeError, match=r"Unknown recipe fields: \['style'\]"):
+    with pytest.raises(RecipeError, match="Unknown recipe fields: style"):
         Recipe.from_json({**old, "style": "curly"})
     with pytest.raises(RecipeError, match="style must be a style name"):
         Recipe(style="Curly Hair")

@@ -1,12 +1,18 @@
+import base64
 import json
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
 import torch
 
+from tress import formats
+from tress.formats import FormatError
 from tress.runtime import sampler
+from tress.runtime.generate import Recipe, RecipeError
 from tress.runtime.torch_generate import density_roots_torch
+from tress_export.error_vectors import PAGE_FORMATS, error_vectors
 from tress_export.vectors import compose_vectors, decode, example_density, sampler_vectors
 
 VECTORS = Path(__file__).resolve().parents[1] / "vectors"
@@ -91,3 +97,23 @@ def test_format_files_are_current(tmp_path):
     format_files(tmp_path)
     for name in [f"sample{ext}" for ext in FILE_FORMATS] + ["sample.json"]:
         assert (VECTORS / "files" / name).read_bytes() == (tmp_path / name).read_bytes(), name
+
+
+def test_error_vectors_are_current():
+    stored = json.loads((VECTORS / "errors.json").read_text())
+    assert stored == json.loads(json.dumps(error_vectors()))  # a changed message must regenerate it
+
+
+def test_error_vectors_raise_their_errors(tmp_path):
+    stored = json.loads((VECTORS / "errors.json").read_text())
+    for case in stored["files"]:
+        assert Path(case["name"]).suffix in PAGE_FORMATS
+        path = tmp_path / case["name"]
+        path.write_bytes(base64.b64decode(case["bytes"]))
+        with pytest.raises(FormatError) as info:
+            formats.read(path)
+        assert str(info.value) == os.path.join(tmp_path, case["message"])  # named by its path here
+    for case in stored["recipes"]:
+        with pytest.raises(RecipeError) as info:
+            Recipe.from_json(case["recipe"])
+        assert str(info.value) == case["message"]

@@ -1,6 +1,7 @@
 // The TypeScript hairstyle readers and writers against Python's tress.formats: the reference
 // files Python writes (tests/vectors/files, from sample.json's strands), the hairutil fixtures,
-// and malformed input, whose error messages must read exactly as Python's.
+// and malformed input, whose error messages must read exactly as Python's (tests/vectors/errors.json
+// and digests of Python's messages).
 import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
@@ -340,128 +341,17 @@ describe('malformed files', () => {
     expect(counts.error).toBeGreaterThan(0);
   });
 
-  it('absurd, negative and mismatched counts fail before anything is allocated', () => {
-    // Each would need gigabytes (or more) if allocated; str(FormatError) from Python.
-    const plyHeader = (format: string, count: string): Uint8Array => ascii(`ply\nformat ${format} 1.0\n`
-      + `element vertex ${count}\nproperty float x\nproperty float y\nproperty float z\nend_header\n`);
-    const cases: [string, Uint8Array, string][] = [
-      ['Bangs.data', concat(pack(['i', 2 ** 31 - 1]), new Uint8Array(16)),
-        'Bangs.data: byte 0: declared 2147483647 strands need at least 8589934588 bytes but the file has 16 left'],
-      ['a.bin', concat(pack(['i', 2 ** 31 - 1]), new Uint8Array(16)),
-        'a.bin: byte 0: declared 2147483647 strands need at least 8589934588 bytes but the file has 16 left'],
-      ['b.data', concat(pack(['i', 1], ['i', 2 ** 31 - 1]), new Uint8Array(12)),
-        'b.data: byte 4: strand 0: declared 2147483647 points need 25769803764 bytes but the file has 12 left'],
-      ['a.hair', concat(hairHeader(2 ** 31, 2 ** 31, 3, 0, 1), new Uint8Array(20)),
-        'a.hair: byte 4: declared 2147483648 strands and 2147483648 points need 30064771072 bytes of arrays but the file has 20 after the header'],
-      ['b.hair', hairHeader(2 ** 32 - 1, 2 ** 32 - 1, 31, 0, 1),
-        'b.hair: byte 4: declared 4294967295 strands and 4294967295 points need 146028888030 bytes of arrays but the file has 0 after the header'],
-      ['c.hair', concat(hairHeader(2 ** 32 - 1, 8, 2, 2 ** 32 - 2, 1), new Uint8Array(96)),
-        'c.hair: byte 16: 4294967295 strands of 4294967294 default segments hold 18446744065119617025 points but the header declares 8'],
-      ['a.tfx', concat(tfxHeader(4, 2 ** 31, 64, 160), new Uint8Array(20)),
-        'a.tfx: byte 4: declared 2147483648 strands of 64 vertices need 2199023255552 bytes of positions at byte 160 but the file has 20 there'],
-      ['b.tfx', tfxHeader(4, 2 ** 32 - 1, 2 ** 32 - 1, 160),
-        'b.tfx: byte 4: declared 4294967295 strands of 4294967295 vertices need 295147905041913872400 bytes of positions at byte 160 but the file has 0 there'],
-      ['a.ply', concat(plyHeader('binary_little_endian', '2147483648'), new Uint8Array(20)),
-        'a.ply: byte 124: element vertex: declared 2147483648 rows of 12 bytes need 25769803776 bytes but the file has 20 left'],
-      ['b.ply', concat(plyHeader('ascii', '2147483648'), ascii('0 0 0\n1 1 1\n')),
-        'b.ply: line 8: element vertex: declared 2147483648 rows but only 3 lines remain'],
-      ['c.ply', concat(plyHeader('binary_big_endian', '99999999999999999999'), new Uint8Array(20)),
-        'c.ply: byte 131: element vertex: declared 99999999999999999999 rows of 12 bytes need 1199999999999999999988 bytes but the file has 20 left'],
-      ['n.data', pack(['i', -1]), 'n.data: byte 0: negative strand count -1'],
-      ['m.data', pack(['i', 1], ['i', -5]), 'm.data: byte 4: strand 0: negative point count -5'],
-      ['trail.data', concat(dataFile([eye]), new Uint8Array(2)), 'trail.data: byte 44: 2 unexpected bytes after the last strand'],
-    ];
-    for (const [name, bytes, message] of cases) expect(readError(name, bytes).message).toBe(message);
+  it('give the messages Python gives (tests/vectors/errors.json)', () => {
+    // Bytes built and messages computed by tress_export.error_vectors, which runs tress.formats:
+    // the page shows the message `tress inspect` would.
+    const { files } = readVectors<{ files: { name: string; bytes: string; message: string }[] }>('errors.json');
+    for (const { name, bytes, message } of files) {
+      expect(readError(name, new Uint8Array(Buffer.from(bytes, 'base64'))).message, message).toBe(message);
+    }
+    expect(files.filter((f) => f.bytes === '').map((f) => f.name)).toEqual(READ_FORMATS.map((ext) => `empty${ext}`));
   });
 
-  it('empty files and wrong magic', () => {
-    const empty: Record<string, string> = {
-      '.data': 'byte 0: need 4 bytes for the strand count but the file has 0 left',
-      '.hair': 'byte 0: need 128 bytes for the header but the file has 0 left',
-      '.obj': 'line 1: no `l` line elements by the end of the file: not an OBJ polyline file',
-      '.ply': "byte 0: magic b'' is not b'ply'",
-      '.bin': 'byte 0: need 4 bytes for the strand count but the file has 0 left',
-      '.tfx': 'byte 0: need 160 bytes for the header but the file has 0 left',
-    };
-    expect(Object.keys(empty)).toEqual([...READ_FORMATS]);
-    for (const [ext, message] of Object.entries(empty)) expect(readError(`empty${ext}`, new Uint8Array()).message).toBe(`empty${ext}: ${message}`);
-    const hair = reference('.hair');
-    const ply = reference('.ply');
-    expect(readError('x.hair', concat(ascii('HAIX'), hair.subarray(4))).message).toBe("x.hair: byte 0: magic b'HAIX' is not b'HAIR'");
-    expect(readError('x.ply', concat(ascii('plx'), ply.subarray(3))).message).toBe("x.ply: byte 0: magic b'plx' is not b'ply'");
-    expect(readError('y.ply', concat(ascii('plyx'), ply.subarray(3))).message).toBe("y.ply: line 1: first line 'plyx' is not 'ply'");
-    expect(readError('x.tfx', concat(hair, new Uint8Array(100))).message).toBe('x.tfx: byte 0: version 216095916032.0 is not a TressFX 4.x file');
-  });
-
-  it('non-finite values name the first bad value', () => {
-    const at = (bytes: Uint8Array, offset: number, value: number): Uint8Array => {
-      const out = bytes.slice();
-      new DataView(out.buffer).setFloat32(offset, value, true);
-      return out;
-    };
-    const body = text(reference('.ply')).indexOf('end_header\n') + 11;
-    const obj = text(reference('.obj')).split('\n');
-    obj[5] = 'v 0 nan 0';
-    const asciiPly = text(writeHairstyle('a.ply', sample, { ascii: true })).split('\n');
-    asciiPly[11 + 7] = `${asciiPly[18].split(' ').slice(0, 2).join(' ')} -inf`; // 11 header lines, vertex 7
-    const cases: [string, Uint8Array, string][] = [
-      ['nan.data', at(reference('.data'), 48, NaN), 'nan.data: byte 48: non-finite coordinate nan (point 3, axis y)'],
-      ['nan.hair', at(reference('.hair'), 302, -Infinity), 'nan.hair: byte 302: non-finite coordinate -inf (point 13, axis z)'],
-      ['thick.hair', at(reference('.hair'), 630, NaN), 'thick.hair: byte 630: non-finite thickness nan at point 3'],
-      ['nan.ply', at(reference('.ply'), body + 12 * 7 + 4, NaN), 'nan.ply: byte 287: coordinate nan (vertex 7, axis y) is not a finite float32'],
-      ['nan.obj', ascii(obj.join('\n')), 'nan.obj: line 6: coordinate nan (axis y) is not a finite float32'],
-      ['inf.ply', ascii(asciiPly.join('\n')), 'inf.ply: line 19: coordinate -inf (vertex 7, axis z) is not a finite float32'],
-      ['t.hair', concat(hairHeader(2, 8, 2, 3, Infinity), floats(Array.from({ length: 24 }, (_, i) => i))),
-        't.hair: byte 20: non-finite default thickness inf'],
-    ];
-    for (const [name, bytes, message] of cases) expect(readError(name, bytes).message).toBe(message);
-  });
-
-  it('obj errors name the line', () => {
-    const cases: [string, string][] = [
-      ['v 0 0 0\nv 1 0\nl 1 2\n', "line 2: bad vertex 'v 1 0': expected 'v x y z'"],
-      ['v 0 0 0\nv 1 0 x\nl 1 2\n', "line 2: bad vertex 'v 1 0 x': expected 'v x y z'"],
-      ['v 0 0 0\nv 1 0 0\nl 1\n', 'line 3: an `l` element needs at least two vertices'],
-      ['v 0 0 0\nv 1 0 0\nl 1 0\n', 'line 3: vertex index 0 with 2 vertices defined so far'],
-      ['v 0 0 0\nv 1 0 0\nl 1 -3\n', 'line 3: vertex index -3 with 2 vertices defined so far'],
-      ['v 0 0 0\nv 1 0 0\nl 1 3\n', 'line 3: vertex index 3 but the file has 2 vertices'],
-      ['v 0 0 0\nv 1 0 0\nl 1 two\n', "line 3: bad vertex index 'two'"],
-      ["v 0 0 0\nv 1 0 0\nl 1 '2'\n", `line 3: bad vertex index "'2'"`],
-      ['v 0 0 0\nv 1 inf 0\nl 1 2\n', 'line 2: coordinate inf (axis y) is not a finite float32'],
-      ['v 0 0 0\nv 1 1e39 0\nl 1 2\n', 'line 2: coordinate 1e+39 (axis y) is not a finite float32'],
-      ['v 0 0 0\nv 1 0 0\n', 'line 3: no `l` line elements by the end of the file: not an OBJ polyline file'],
-      ['v 0 0 0\nv 1\t0 0\x85\nl 1 2\nl 2 99\n', 'line 4: vertex index 99 but the file has 2 vertices'],
-      // A BOM is kept, as Python's utf-8 decoding keeps it, so the first `v` is not one.
-      ['\ufeffv 0 0 0\nv 1 0 0\nl 1 2\n', 'line 3: vertex index 2 but the file has 1 vertices'],
-    ];
-    for (const [source, message] of cases) expect(readError('bad.obj', ascii(source)).message).toBe(`bad.obj: ${message}`);
-  });
-
-  it('ply header errors name the line', () => {
-    const base = concat(ascii('ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n'
-      + 'property float y\nproperty float z\nend_header\n'), floats([1, 0, 0, 0, 1, 0]));
-    const insert = (at: number, line: string): Uint8Array => {
-      const head = text(base.subarray(0, base.length - 24)).split('\n');
-      return concat(ascii([...head.slice(0, at), line, ...head.slice(at)].join('\n')), base.subarray(base.length - 24));
-    };
-    const cases: [number, string, string][] = [
-      [2, 'format binary_middle_endian 1.0', "line 3: unsupported format line: 'format binary_middle_endian 1.0'"],
-      [2, 'element vertex -3', "line 3: bad element line; expected 'element <name> <count>': 'element vertex -3'"],
-      [2, 'property float x', "line 3: property before any element: 'property float x'"],
-      [6, 'property float', "line 7: bad property; expected 'property <type> <name>': 'property float'"],
-      [6, 'property quad w', "line 7: bad property; expected 'property <type> <name>': 'property quad w'"],
-      [6, 'property list uchar x', "line 7: bad list property; expected 'property list <type> <type> <name>': 'property list uchar x'"],
-      [6, 'element vertex 2', "line 7: duplicate element: 'element vertex 2'"],
-      [6, 'property float x', "line 7: duplicate property: 'property float x'"],
-      [6, 'banana', "line 7: unknown header line: 'banana'"],
-      [6, 'comment end_header\t\x01', 'line 8: end_header is not on a line of its own'],
-    ];
-    for (const [at, line, message] of cases) expect(readError('bad.ply', insert(at, line), 2).message).toBe(`bad.ply: ${message}`);
-    const noFormat = concat(ascii('ply\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n'), floats([1, 0, 0, 0, 1, 0]));
-    expect(readError('nf.ply', noFormat).message).toBe("nf.ply: line 6: no format line before end_header: 'end_header'");
-  });
-
-  it('zero-length, single-point and out-of-range strands', () => {
+  it('zero-length and single-point strands are dropped and counted', () => {
     const roots = readHairstyle('roots.data', dataFile([eye, [[0, 0, 0]], [], [[2, 0, 0], [0, 2, 0]]]));
     expect([roots.dropped, Array.from(roots.offsets)]).toEqual([2, [0, 3, 5]]);
     expect(Array.from(roots.points.subarray(9))).toEqual([2, 0, 0, 0, 2, 0]);
@@ -470,13 +360,6 @@ describe('malformed files', () => {
     expect([flat.dropped, Array.from(flat.offsets)]).toEqual([1, [0, 3, 5]]);
     const obj = readHairstyle('flat.obj', ascii('v 0 0 0\nv 1 0 0\nv 5 5 5\nl 1 2\nl 3 3\n'));
     expect([obj.dropped, obj.offsets.length - 1]).toEqual([1, 1]);
-    const single = readError('single.data', dataFile([[[1, 0, 0]], [[1, 1, 1], [1, 1, 1]]]));
-    expect([single.offset, single.message]).toEqual([null,
-      'single.data: no strands of nonzero length (2 strands in the file, 2 of them single-point or zero-length)']);
-    const ply = reference('.ply').slice();
-    const body = text(ply).indexOf('end_header\n') + 11;
-    new DataView(ply.buffer).setInt32(body + 12 * 40 + 8 * 3 + 4, 40, true);
-    expect(readError('edge.ply', ply).message).toBe('edge.ply: byte 707: edge 3: vertex2 40 but there are 40 vertices');
   });
 });
 
@@ -521,12 +404,9 @@ describe('layouts', () => {
       expect(strandCount(readHairstyle(`${name}.ply`, bytes, { pointsPerStrand: 50 }))).toBe(6);
       expect(readError(`${name}.ply`, bytes, 7).reason).toBe('vertex-only PLY with 300 vertices cannot hold strands of 7 points');
     }
-    const odd = concat(ascii(header('binary_little_endian').replace('300', '150')), floats(xyz.subarray(0, 450)));
-    expect(readError('odd.ply', odd).message)
-      .toBe('odd.ply: byte 117: vertex-only PLY with 150 vertices, not a multiple of 100: pass points_per_strand');
   });
 
-  it('ply list elements it does not need are skipped; before the strands they are refused', () => {
+  it('ply list elements it does not need are skipped', () => {
     const asciiPly = 'ply\nformat ascii 1.0\ncomment a face we do not need\nelement vertex 3\n'
       + 'property float x\nproperty float y\nproperty float z\n'
       + 'element face 1\nproperty list uchar int vertex_indices\n'
@@ -539,9 +419,6 @@ describe('layouts', () => {
     const rows = concat(floats([1, 0, 0, 0, 1, 0]), pack(['i', 0], ['i', 1]), Uint8Array.from([3]), new Uint8Array(12));
     const tail = concat(ascii(`ply\nformat binary_little_endian 1.0\n${vertex}${edge}${face}end_header\n`), rows);
     expect(Array.from(readHairstyle('tail.ply', tail).offsets)).toEqual([0, 2]);
-    const first = concat(ascii(`ply\nformat binary_little_endian 1.0\n${vertex}${face}${edge}end_header\n`), rows);
-    expect(readError('first.ply', first).reason).toBe("binary element face has list properties ['vertex_indices']: "
-      + 'its rows have no fixed size, and it is or precedes strand data');
   });
 
   it('ply edges alone give the hapPLY strands', () => {
@@ -567,31 +444,14 @@ describe('layouts', () => {
     const grid = floats(Array.from({ length: 24 }, (_, i) => i));
     const defaults = readHairstyle('d.hair', concat(hairHeader(2, 8, 2, 3, 0.02), grid));
     expect([Array.from(defaults.offsets), Array.from(defaults.width ?? [])]).toEqual([[0, 4, 8], [Math.fround(0.02), Math.fround(0.02)]]);
-    const cases: [string, Uint8Array, string][] = [
-      ['m.hair', concat(hairHeader(2, 8, 2, 2, 0.02), grid), 'byte 16: 2 strands of 2 default segments hold 6 points but the header declares 8'],
-      ['np.hair', concat(hairHeader(2, 8, 1, 3, 0.02), new Uint8Array(4)), 'byte 12: array flags 0x1 have no points array (bit 2)'],
-      ['u.hair', concat(hairHeader(2, 8, 0x22, 3, 0.02), new Uint8Array(4)), 'byte 12: array flags 0x22 set unknown bits'],
-      ['s.hair', concat(hairHeader(2, 8, 3, 3, 0.02), pack(['H', 3], ['H', 2]), grid),
-        "byte 132: the segments array's 2 strands hold 7 points but the header declares 8"],
-    ];
-    for (const [name, bytes, message] of cases) expect(readError(name, bytes).message).toBe(`${name}: ${message}`);
   });
 
-  it('.tfx positions, and its header checks', () => {
+  it('.tfx positions', () => {
     const xyz = Array.from({ length: 36 }, (_, i) => Math.floor(i / 3) + 1 + (i % 3));
     const positions = Array.from({ length: 12 }, (_, v) => [...xyz.slice(3 * v, 3 * v + 3), 1]).flat();
     const tfx = concat(tfxHeader(4, 3, 4, 160), floats(positions));
     const h = readHairstyle('s.tfx', tfx);
     expect([Array.from(h.offsets), Array.from(h.points)]).toEqual([[0, 4, 8, 12], xyz]);
-    const inf = tfx.slice();
-    new DataView(inf.buffer).setFloat32(160 + 16 * 5 + 8, Infinity, true);
-    const cases: [string, Uint8Array, string][] = [
-      ['v3.tfx', concat(tfxHeader(3, 3, 4, 160), floats(positions)), 'byte 0: version 3.0 is not a TressFX 4.x file'],
-      ['k.tfx', concat(tfxHeader(4, 3, 1, 160), floats(positions)), 'byte 8: 1 vertices per strand; at least 2 are needed'],
-      ['o.tfx', concat(tfxHeader(4, 3, 4, 100), floats(positions)), 'byte 12: vertex positions at byte 100 overlap the 160-byte header'],
-      ['inf.tfx', inf, 'byte 248: non-finite coordinate inf (vertex 5, axis z)'],
-    ];
-    for (const [name, bytes, message] of cases) expect(readError(name, bytes).message).toBe(`${name}: ${message}`);
   });
 });
 

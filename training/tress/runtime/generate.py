@@ -66,20 +66,17 @@ class Recipe:
     model_id: str = ""  # the package it was made with ("" = whatever is installed)
 
     def __post_init__(self) -> None:
-        for name in ("seed", "curl_seed"):
-            try:
-                sampler.check_seed(getattr(self, name), name)
-            except ValueError as exc:
-                raise RecipeError(str(exc)) from None
+        _check_int("seed", self.seed, 0, sampler.MAX_SEED)
+        _check_int("curl_seed", self.curl_seed, 0, sampler.MAX_SEED)
         _check_int("strands", self.strands, 1, MAX_STRANDS)
         _check_int("guides", self.guides, 8, MAX_GUIDES)
         _check_float("curliness", self.curliness, MAX_CURLINESS)
         _check_float("temperature", self.temperature, MAX_TEMPERATURE)
         if not isinstance(self.style, str) or not NAME.match(self.style):
             raise RecipeError("style must be a style name (lowercase letters, digits and _, at most "
-                              f"32), got {self.style!r}")
+                              f"32), got {_shown(self.style)}")
         if not isinstance(self.model_id, str):
-            raise RecipeError(f"model_id must be a string, got {self.model_id!r}")
+            raise RecipeError(f"model_id must be a string, got {_shown(self.model_id)}")
 
     def to_json(self) -> dict:
         return {"format": RECIPE_FORMAT, "version": RECIPE_VERSION, **asdict(self)}
@@ -91,11 +88,11 @@ class Recipe:
                               f"\"format\": \"{RECIPE_FORMAT}\")")
         version = data.get("version")
         if version not in (1, RECIPE_VERSION) or isinstance(version, bool):
-            raise RecipeError(f"Recipe version {version!r}; this Tress reads versions 1 and {RECIPE_VERSION}")
+            raise RecipeError(f"Recipe version {_shown(version)}; this Tress reads versions 1 and {RECIPE_VERSION}")
         known = {f.name for f in fields(cls)} - ({"style"} if version == 1 else set())
         unknown = sorted(set(data) - known - {"format", "version"})
         if unknown:
-            raise RecipeError(f"Unknown recipe fields: {unknown}")
+            raise RecipeError(f"Unknown recipe fields: {', '.join(unknown)}")
         defaults = {"style": PRIOR} if version == 1 else {}
         try:
             return cls(**{**defaults, **{k: v for k, v in data.items() if k in known}})
@@ -120,13 +117,22 @@ class Recipe:
 
 def _check_int(name: str, value, lo: int, hi: int) -> None:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
-        raise RecipeError(f"{name} must be an integer in {lo}..{hi:,}, got {value!r}")
+        raise RecipeError(f"{name} must be an integer in {lo}..{hi:,}, got {_shown(value)}")
 
 
 def _check_float(name: str, value, hi: float) -> None:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
             or not 0 <= value <= hi:
-        raise RecipeError(f"{name} must be a number in 0..{hi}, got {value!r}")
+        raise RecipeError(f"{name} must be a number in 0..{hi:g}, got {_shown(value)}")
+
+
+def _shown(value) -> str:
+    """A bad value as the JSON a recipe file holds it in (compact, as the page's JSON.stringify
+    writes it); repr for what JSON cannot hold (a numpy scalar passed to Recipe)."""
+    try:
+        return json.dumps(value, ensure_ascii=False, separators=(",", ":"))
+    except TypeError:
+        return repr(value)
 
 
 class Blend(NamedTuple):

@@ -1,7 +1,8 @@
 // A recipe: everything that decides a generated hairstyle (docs/generation.md "Recipes"), the
-// same fields, ranges and messages as training/tress/runtime/generate.py `Recipe`, so a recipe file
-// moves between `tress generate` and the browser either way. Also its share-link form, the URL
-// hash, which must carry the numbers exactly so a link regenerates the same strands.
+// same fields, ranges and messages as training/tress/runtime/generate.py `Recipe` (the messages
+// compared on tests/vectors/errors.json), so a recipe file moves between `tress generate` and the
+// browser either way. Also its share-link form, the URL hash, which must carry the numbers exactly
+// so a link regenerates the same strands.
 import { MAX_SEED } from './sampler';
 import { ANY, PRIOR } from './styles';
 
@@ -52,9 +53,8 @@ export function makeRecipe(fields: Partial<Recipe> = {}, maxStrands: number = MA
   // carry them into a frozen recipe.
   const r = { ...DEFAULT_RECIPE };
   for (const k of FIELDS) if (k in fields) (r as Record<string, unknown>)[k] = fields[k];
-  // Seeds' bound ungrouped, as sampler.check_seed prints it.
-  checkInt('seed', r.seed, 0, MAX_SEED, String(MAX_SEED));
-  checkInt('curl_seed', r.curl_seed, 0, MAX_SEED, String(MAX_SEED));
+  checkInt('seed', r.seed, 0, MAX_SEED);
+  checkInt('curl_seed', r.curl_seed, 0, MAX_SEED);
   checkInt('strands', r.strands, 1, maxStrands);
   checkInt('guides', r.guides, MIN_GUIDES, MAX_GUIDES);
   checkFloat('curliness', r.curliness, MAX_CURLINESS);
@@ -80,14 +80,14 @@ export function recipeFromJson(data: unknown, maxStrands: number = MAX_STRANDS):
   if (!isObject(data) || data.format !== RECIPE_FORMAT) {
     throw new RecipeError(`Not a Tress recipe (expected a JSON object with "format": "${RECIPE_FORMAT}")`);
   }
-  const version = data.version;
+  const version = data.version ?? null; // missing: null, as Python's data.get gives None
   if (version !== 1 && version !== RECIPE_VERSION) {
     throw new RecipeError(`Recipe version ${show(version)}; this Tress reads versions 1 and ${RECIPE_VERSION}`);
   }
   // Version 1 had no style: its recipes drew z from N(0, I), which is style "prior" now.
   const known = version === 1 ? FIELDS.filter((k) => k !== 'style') : FIELDS;
   const unknown = Object.keys(data).filter((k) => !(known as string[]).includes(k) && k !== 'format' && k !== 'version');
-  if (unknown.length > 0) throw new RecipeError(`Unknown recipe fields: ${listed(unknown.sort())}`);
+  if (unknown.length > 0) throw new RecipeError(`Unknown recipe fields: ${clipped(unknown.sort().join(', '))}`);
   return makeRecipe({ ...(version === 1 ? { style: PRIOR } : {}), ...(data as Partial<Recipe>) }, maxStrands);
 }
 
@@ -148,7 +148,7 @@ export function recipeFromHash(hash: string, maxStrands: number = MAX_STRANDS): 
     values.set(key, part.slice(eq + 1));
   }
   const unknown = [...values.keys()].filter((k) => !(LINK_NUMBERS as readonly string[]).includes(k) && k !== 'style' && k !== 'model');
-  if (unknown.length > 0) throw new RecipeError(`Unknown link fields: ${listed(unknown.sort())}`);
+  if (unknown.length > 0) throw new RecipeError(`Unknown link fields: ${clipped(unknown.sort().join(', '))}`);
   const fields: Record<string, unknown> = {};
   for (const key of LINK_NUMBERS) {
     const value = values.get(key);
@@ -170,16 +170,15 @@ export function recipeFromHash(hash: string, maxStrands: number = MAX_STRANDS): 
 }
 
 // ---------------------------------------------------------------------- checks
-function checkInt(name: string, value: unknown, lo: number, hi: number, hiText = hi.toLocaleString('en-US')): void {
+function checkInt(name: string, value: unknown, lo: number, hi: number): void {
   if (typeof value !== 'number' || !Number.isInteger(value) || value < lo || value > hi) {
-    throw new RecipeError(`${name} must be an integer in ${lo}..${hiText}, got ${show(value)}`);
+    throw new RecipeError(`${name} must be an integer in ${lo}..${hi.toLocaleString('en-US')}, got ${show(value)}`);
   }
 }
 
 function checkFloat(name: string, value: unknown, hi: number): void {
   if (typeof value !== 'number' || !Number.isFinite(value) || !(value >= 0 && value <= hi)) {
-    // toFixed(1): Python prints the float bound as 4.0.
-    throw new RecipeError(`${name} must be a number in 0..${hi.toFixed(1)}, got ${show(value)}`);
+    throw new RecipeError(`${name} must be a number in 0..${hi}, got ${show(value)}`);
   }
 }
 
@@ -187,13 +186,9 @@ function isObject(value: unknown): value is Record<string, unknown> {
   return typeof value === 'object' && value !== null && !Array.isArray(value);
 }
 
+/** A bad value as JSON, as a recipe file holds it; numbers by String, which writes NaN and Infinity. */
 function show(value: unknown): string {
   return clipped(typeof value === 'number' || value === undefined ? String(value) : JSON.stringify(value) ?? String(value));
-}
-
-/** A list of names as Python prints it: ['a', 'b']. */
-function listed(names: string[]): string {
-  return clipped(`[${names.map((k) => `'${k}'`).join(', ')}]`);
 }
 
 /** What an error message quotes of a value: a pasted link or file can hold megabytes. */
