@@ -552,9 +552,8 @@ export class Viewer {
 
 /**
  * A renderer whose canvas keeps its pixels between frames, so a slow renderer fills a picture in
- * over several; multisampled except on a software renderer, where multisampling costs more than it
- * shows (SwiftShader here: a head alone 380 ms a frame with it, 60 ms without; 10,000 strands 7 s
- * and 3.2 s).
+ * over several; multisampled except on a software renderer, where multisampling costs several
+ * times a frame's time for little to see (web/README.md).
  */
 function createRenderer(): THREE.WebGLRenderer {
   // The plain one first: a context takes most of a second to make on a software renderer, and

@@ -17,7 +17,7 @@ export type Ort = typeof OrtModule;
 /** The build of onnxruntime-web for `backend`. */
 export async function loadOrt(backend: Backend): Promise<Ort> {
   // The package root is the JSEP WebGPU build; its '/webgpu' export (the newer WebGPU EP on an
-  // asyncify build) ran 150 strands on SwiftShader in 80 s against the root's 22 s.
+  // asyncify build) was several times slower on SwiftShader.
   return backend === 'webgpu' ? import('onnxruntime-web') : import('onnxruntime-web/wasm');
 }
 

@@ -68,9 +68,8 @@ function describe(error: unknown): string {
 async function init(request: InitRequest): Promise<void> {
   if (pkg !== null) throw new Error('The generation worker is already initialised');
   // Threads need SharedArrayBuffer, which only a cross-origin isolated page has.
-  // One core is left to the page and the browser's GPU process: on the 2-core test machine one
-  // WASM thread generated 10,000 strands in 3.1-3.5 s and two threads in 5.3-5.7 s (headless
-  // chromium, first run; web/README.md).
+  // One core is left to the page and the browser's GPU process: on a 2-core machine a second
+  // WASM thread made generation slower, not faster (web/README.md has the figures).
   const threads = !self.crossOriginIsolated ? 1
     : request.engine.threads ?? Math.max(1, Math.min((navigator.hardwareConcurrency || 1) - 1, MAX_THREADS));
   // onnxruntime-web's WASM (15 MB) is fetched and compiled while the models download: the two
@@ -264,8 +263,8 @@ function progress(id: number): Required<Pick<GenerateOptions, 'onProgress' | 'on
     onStrands: (start, chunk, total) => {
       // The first chunks only, one a lane, and only where more are to come after them (a round
       // of chunks that is the whole hairstyle comes with it): on two cores with a software
-      // renderer each preview's mesh work and frame came out of the generation's time (100,000
-      // strands: 3.5 s more of 15 with every chunk shown).
+      // renderer each preview's mesh work and frame come out of the generation's time
+      // (web/README.md measures it).
       const lanes = pkg?.runner.lanes ?? 1;
       if (total <= lanes * CHUNK || previews++ >= lanes) return;
       // A copy: the whole hairstyle goes at the end, transferred.
