@@ -24,12 +24,11 @@ import numpy as np
 from tress.core.hairstyle import Hairstyle
 from tress.core.spectral import DEFAULT, StrandSpectrum, as_dense, compose, decompose
 from tress.runtime import sampler
-from tress.runtime.generate import MAX_GUIDES, Recipe, RecipeError, generate_from, strand_stages
+from tress.runtime.generate import MAX_GUIDES, MIN_GUIDES, Recipe, RecipeError, generate_from, strand_stages
 from tress.runtime.package import ModelPackage
 from tress.runtime.style_prior import PRIOR, latents
 
 ENCODED = 512  # guides and dense strands the encoder reads, as in training (tress.learn.train)
-MIN_GUIDES = 8  # densify's K nearest guides
 
 
 class EditError(ValueError):

@@ -37,6 +37,7 @@ from tress.runtime.style_prior import ANY, NAME, PRIOR, latents
 RECIPE_FORMAT = "tress-recipe"
 RECIPE_VERSION = 2  # 2: style (a version 1 recipe drew z from N(0, I): style "prior")
 MAX_STRANDS = 1_000_000  # 100 points each: 400 MB of float32 output
+MIN_GUIDES = 8  # densify's K nearest guides
 MAX_GUIDES = 4096
 MAX_CURLINESS = 4.0
 MAX_TEMPERATURE = 4.0
@@ -69,7 +70,7 @@ class Recipe:
         _check_int("seed", self.seed, 0, sampler.MAX_SEED)
         _check_int("curl_seed", self.curl_seed, 0, sampler.MAX_SEED)
         _check_int("strands", self.strands, 1, MAX_STRANDS)
-        _check_int("guides", self.guides, 8, MAX_GUIDES)
+        _check_int("guides", self.guides, MIN_GUIDES, MAX_GUIDES)
         _check_float("curliness", self.curliness, MAX_CURLINESS)
         _check_float("temperature", self.temperature, MAX_TEMPERATURE)
         if not isinstance(self.style, str) or not NAME.match(self.style):

@@ -4,6 +4,8 @@
 // The 64-bit LCG state is kept as two uint32 halves: BigInt would be exact too, but allocates on
 // every step and is tens of times slower, and a hairstyle draws hundreds of thousands of words.
 
+import constants from './recipe.json';
+
 /** Streams of a hairstyle's draws (docs/sampler.md "Streams"). */
 export const STREAM_Z = 1;
 export const STREAM_GUIDE_ROOTS = 2;
@@ -12,8 +14,8 @@ export const STREAM_CURL = 4;
 export const STREAM_CURL_CODES = 5;
 export const STREAM_STYLE = 6;
 
-/** Seeds are 32-bit so a URL or JSON number carries them exactly. */
-export const MAX_SEED = 2 ** 32 - 1;
+/** Seeds are 32-bit so a URL or JSON number carries them exactly (Python's, recipe.json). */
+export const MAX_SEED = constants.max_seed;
 
 // 6364136223846793005 = 0x5851f42d_4c957f2d, split for 32-bit arithmetic.
 const MUL_HI = 0x5851f42d;
