@@ -1,12 +1,13 @@
-"""What the page takes from Python: web/src/hair/head.json (alignment), web/src/hair/recipe.json
-(recipe limits) and tests/vectors/align.json are what the Python code writes today."""
+"""What the page takes from Python: web/src/hair/head.json (alignment), web/src/constants.json
+(recipe limits, streams, representation and the rest both languages use) and
+tests/vectors/align.json are what the Python code writes today."""
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from tress_export import head_constants, recipe_constants
+from tress_export import head_constants, page_constants
 from tress_export.align_vectors import align_vectors
 from tress_export.vectors import decode
 
@@ -37,9 +38,9 @@ def test_the_page_head_constants_are_current():
     _close(json.loads(head_constants.PATH.read_text()), json.loads(head_constants.render()))
 
 
-def test_the_page_recipe_constants_are_current():
-    stale = f"{recipe_constants.PATH} is stale: python -m tress_export.recipe_constants rewrites it"
-    assert json.loads(recipe_constants.PATH.read_text()) == recipe_constants.recipe_constants(), stale
+def test_the_page_constants_are_current():
+    stale = f"{page_constants.PATH} is stale: python -m tress_export.page_constants rewrites it"
+    assert json.loads(page_constants.PATH.read_text()) == page_constants.page_constants(), stale
 
 
 def test_align_vectors_are_current():

@@ -2,10 +2,12 @@
 // as docs/representation.md "Compose" states it. Every step is linear in the strand, so as in
 // Python the recipe runs once on identity inputs to give two operator matrices, and composing is
 // then one small matrix product per strand.
+import constants from '../constants.json';
 
-export const N_POINTS = 100; // points per composed strand
-export const LOW_CUT = 8; // DCT coefficients [0, LOW_CUT) come from the low-pass curve
-export const HIGH_CUT = 40; // [LOW_CUT, HIGH_CUT) are the curl coefficients; above is zero
+// Python's representation (tress.core.spectral.DEFAULT, through constants.json).
+export const N_POINTS = constants.representation.n_points; // points per composed strand
+export const LOW_CUT = constants.representation.low_cut; // DCT coefficients [0, LOW_CUT) come from the low-pass curve
+export const HIGH_CUT = constants.representation.high_cut; // [LOW_CUT, HIGH_CUT) are the curl coefficients; above is zero
 export const LOW_POINTS = 2 * LOW_CUT; // points of the stored low-pass curve
 export const HIGH_COEFFS = HIGH_CUT - LOW_CUT;
 

@@ -3,18 +3,19 @@
 // compared on tests/vectors/errors.json), so a recipe file moves between `tress generate` and the
 // browser either way. Also its share-link form, the URL hash, which must carry the numbers exactly
 // so a link regenerates the same strands.
-import constants from './recipe.json';
+import constants from '../constants.json';
 import { MAX_SEED } from './sampler';
 import { ANY, PRIOR } from './styles';
 
-// Python's values (recipe.json, written by python -m tress_export.recipe_constants).
-export const RECIPE_FORMAT = constants.format;
-export const RECIPE_VERSION = constants.version; // 2: style (a version 1 recipe drew z from N(0, I): style "prior")
-export const MAX_STRANDS = constants.max_strands; // 100 points each: 400 MB of float32 output
-export const MIN_GUIDES = constants.min_guides;
-export const MAX_GUIDES = constants.max_guides;
-export const MAX_CURLINESS = constants.max_curliness;
-export const MAX_TEMPERATURE = constants.max_temperature;
+// Python's values (constants.json, written by python -m tress_export.page_constants).
+const RECIPE = constants.recipe;
+export const RECIPE_FORMAT = RECIPE.format;
+export const RECIPE_VERSION = RECIPE.version; // 2: style (a version 1 recipe drew z from N(0, I): style "prior")
+export const MAX_STRANDS = RECIPE.max_strands; // 100 points each: 400 MB of float32 output
+export const MIN_GUIDES = RECIPE.min_guides;
+export const MAX_GUIDES = RECIPE.max_guides;
+export const MAX_CURLINESS = RECIPE.max_curliness;
+export const MAX_TEMPERATURE = RECIPE.max_temperature;
 /** Hex digits of the model id a share link carries: enough to tell packages apart, short to paste. */
 export const LINK_MODEL_DIGITS = 16;
 
@@ -37,7 +38,7 @@ export const DEFAULT_RECIPE: Recipe = Object.freeze({
 const FIELDS = Object.keys(DEFAULT_RECIPE) as (keyof Recipe)[];
 
 /** A style name in recipes and links (style_prior.NAME). */
-const STYLE_NAME = new RegExp(constants.style_name);
+const STYLE_NAME = new RegExp(RECIPE.style_name);
 
 /** A recipe that cannot be run: malformed or out of range. */
 export class RecipeError extends Error {

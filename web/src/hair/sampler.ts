@@ -4,18 +4,18 @@
 // The 64-bit LCG state is kept as two uint32 halves: BigInt would be exact too, but allocates on
 // every step and is tens of times slower, and a hairstyle draws hundreds of thousands of words.
 
-import constants from './recipe.json';
+import constants from '../constants.json';
 
 /** Streams of a hairstyle's draws (docs/sampler.md "Streams"). */
-export const STREAM_Z = 1;
-export const STREAM_GUIDE_ROOTS = 2;
-export const STREAM_DENSE_ROOTS = 3;
-export const STREAM_CURL = 4;
-export const STREAM_CURL_CODES = 5;
-export const STREAM_STYLE = 6;
+export const STREAM_Z = constants.streams.z;
+export const STREAM_GUIDE_ROOTS = constants.streams.guide_roots;
+export const STREAM_DENSE_ROOTS = constants.streams.dense_roots;
+export const STREAM_CURL = constants.streams.curl;
+export const STREAM_CURL_CODES = constants.streams.curl_codes;
+export const STREAM_STYLE = constants.streams.style;
 
-/** Seeds are 32-bit so a URL or JSON number carries them exactly (Python's, recipe.json). */
-export const MAX_SEED = constants.max_seed;
+/** Seeds are 32-bit so a URL or JSON number carries them exactly (Python's, constants.json). */
+export const MAX_SEED = constants.recipe.max_seed;
 
 // 6364136223846793005 = 0x5851f42d_4c957f2d, split for 32-bit arithmetic.
 const MUL_HI = 0x5851f42d;

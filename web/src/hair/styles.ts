@@ -1,11 +1,11 @@
 // Style priors: the distribution a recipe's `style` draws the guide latent z from, and the curl
 // input it gives curl_field (docs/sampler.md "Style priors"; training/tress/runtime/style_prior.py is the
 // other implementation, tests/vectors/sampler.json checks both).
-import constants from './recipe.json';
+import constants from '../constants.json';
 import { PCG32, picker, STREAM_STYLE } from './sampler';
 
-export const ANY = constants.any;
-export const PRIOR = constants.prior;
+export const ANY = constants.recipe.any;
+export const PRIOR = constants.recipe.prior;
 
 /** The manifest's `styles` entry (the parts the browser reads). */
 export interface StyleSpec {

@@ -11,12 +11,13 @@
 // where there is no root uv; with fewer than three guides the last slots repeat the nearest
 // guide with weight 0.
 
+import constants from '../constants.json';
 import { type Hairstyle, strandCount } from './hairstyle';
 
-/** Unreal's triplet of closest guides. */
-export const K = 3;
+/** Unreal's triplet of closest guides (Python's, constants.json). */
+export const K = constants.closest_guides.k;
 /** The densifier's distance_eps: a strand on a guide gets almost all its weight. */
-export const EPS = 1e-6;
+export const EPS = constants.closest_guides.eps;
 
 /** strand: (M) hairstyle indices of the dense (not guide) strands, in order; guides: (M * K)
  * hairstyle indices of each one's closest guides, nearest first; weights: (M * K) summing to 1

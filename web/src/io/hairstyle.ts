@@ -1,10 +1,12 @@
 // A hairstyle in memory: ragged strands as one flat point array plus offsets, mirroring Python's
 // tress.core.hairstyle.Hairstyle (N strands, P points in all). Readers keep a file's own units and
 // frame.
+import constants from '../constants.json';
 
 /** Metres, a strand's width where a hairstyle has none: a typical human hair is 0.05-0.1 mm across
- * (the .usda widths and the .hair header's default thickness; tress.core.hairstyle.DEFAULT_WIDTH). */
-export const DEFAULT_WIDTH = 1e-4;
+ * (the .usda widths and the .hair header's default thickness; tress.core.hairstyle.DEFAULT_WIDTH,
+ * through constants.json). */
+export const DEFAULT_WIDTH = constants.files.default_width;
 
 /** N ragged strands, root first.
  *

@@ -12,12 +12,13 @@
 
 import { type ClosestGuides, closestGuides, K } from './closestGuides';
 import { FormatError } from './errors';
+import constants from '../constants.json';
 import { DEFAULT_WIDTH, type Hairstyle, strandCount } from './hairstyle';
 import { formatG } from './printf';
 import { encodeText } from './text';
 
-/** Tip width over root width: hair thins towards its tip. */
-export const TIP_WIDTH = 0.25;
+/** Tip width over root width: hair thins towards its tip (Python's, constants.json). */
+export const TIP_WIDTH = constants.files.tip_width;
 
 /** The .usda bytes of a valid hairstyle (metres, +Y up: align it first).
  *

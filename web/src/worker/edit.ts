@@ -6,6 +6,7 @@
 // Every edit encodes what it is given with the guide_encoder graph (the guides, and for a whole
 // hairstyle an evenly strided sample of its strands) to the posterior mean z, and runs the
 // generation graphs from there with the given curves standing in for what the model would draw.
+import constants from '../constants.json';
 import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../hair/compose';
 import { decompose, denseStrands, type Spectrum } from '../hair/decompose';
 import type { HeadGrid } from '../hair/headGrid';
@@ -19,8 +20,8 @@ import {
   type Manifest, output, type Strands, strandStages, tensor,
 } from './pipeline';
 
-/** Guides and other strands the encoder reads of a whole hairstyle, as in training. */
-export const ENCODED = 512;
+/** Guides and other strands the encoder reads of a whole hairstyle, as in training (Python's, constants.json). */
+export const ENCODED = constants.edit.encoded;
 
 /** Hair or settings an edit cannot take (tress.runtime.edit's EditError, with its messages). */
 export class EditError extends Error {
