@@ -14,7 +14,7 @@ import { FormatError } from './errors';
 import { type Hairstyle, pointCount, strandCount } from './hairstyle';
 import { formatG } from './printf';
 import { pyFloat, pyFloatRepr, pyInt, pySplit, pyStrRepr, pyStrip } from './pytext';
-import { encodeText } from './text';
+import { TextBytes } from './text';
 
 /** The hairstyle in an .obj file's bytes; `file` only names it in errors. */
 export function readObj(bytes: Uint8Array, file: string): Hairstyle {
@@ -90,14 +90,14 @@ function resolve(tokens: string[], nVertices: number, file: string, lineNo: numb
 export function writeObj(h: Hairstyle): Uint8Array {
   const n = strandCount(h);
   const p = pointCount(h);
-  const parts = [`# Tress hairstyle: ${n} strands, ${p} points\n`];
+  const out = new TextBytes().add(`# Tress hairstyle: ${n} strands, ${p} points\n`);
   for (let i = 0; i < 3 * p; i += 3) {
-    parts.push(`v ${formatG(h.points[i], 9)} ${formatG(h.points[i + 1], 9)} ${formatG(h.points[i + 2], 9)}\n`);
+    out.add(`v ${formatG(h.points[i], 9)} ${formatG(h.points[i + 1], 9)} ${formatG(h.points[i + 2], 9)}\n`);
   }
   for (let s = 0; s < n; s++) {
     const indices: number[] = [];
     for (let q = h.offsets[s]; q < h.offsets[s + 1]; q++) indices.push(q + 1);
-    parts.push(`l ${indices.join(' ')}\n`);
+    out.add(`l ${indices.join(' ')}\n`);
   }
-  return encodeText(parts);
+  return out.bytes();
 }

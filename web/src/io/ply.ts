@@ -23,7 +23,7 @@ import { FormatError, type Unit } from './errors';
 import { type Hairstyle, pointCount, strandCount } from './hairstyle';
 import { formatG } from './printf';
 import { pyBytesRepr, pyFloat, pyFloatRepr, pyListRepr, pySplit, pyStrRepr, pyStrip } from './pytext';
-import { encodeText } from './text';
+import { TextBytes } from './text';
 
 type Dtype = 'i1' | 'u1' | 'i2' | 'u2' | 'i4' | 'u4' | 'f4' | 'f8';
 
@@ -369,14 +369,14 @@ export function writePly(h: Hairstyle, ascii = false): Uint8Array {
     + 'property int vertex1\nproperty int vertex2\n'
     + 'end_header\n';
   if (ascii) {
-    const parts = [header];
+    const out = new TextBytes().add(header);
     for (let i = 0; i < 3 * p; i += 3) {
-      parts.push(`${formatG(h.points[i], 9)} ${formatG(h.points[i + 1], 9)} ${formatG(h.points[i + 2], 9)}\n`);
+      out.add(`${formatG(h.points[i], 9)} ${formatG(h.points[i + 1], 9)} ${formatG(h.points[i + 2], 9)}\n`);
     }
-    for (let s = 0; s < n; s++) for (let q = h.offsets[s]; q + 1 < h.offsets[s + 1]; q++) parts.push(`${q} ${q + 1}\n`);
-    return encodeText(parts);
+    for (let s = 0; s < n; s++) for (let q = h.offsets[s]; q + 1 < h.offsets[s + 1]; q++) out.add(`${q} ${q + 1}\n`);
+    return out.bytes();
   }
-  const head = encodeText([header]);
+  const head = new TextEncoder().encode(header);
   const out = new Uint8Array(head.length + 12 * p + 8 * nEdges);
   out.set(head);
   const view = new DataView(out.buffer);

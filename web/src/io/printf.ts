@@ -4,10 +4,11 @@
 // is detected and redone; everything else toExponential already rounds correctly.
 
 const FRACTION_BITS = 52n;
-// Up to 12 digits the rounding error measured in doubles is within 2e-4 of the true one, in units
-// of the last digit (10^p 2^-53), far inside the slack.
-const QUICK_DIGITS = 12;
-const TIE_SLACK = 1e-2;
+// Written out, so each is the exact double (every power of ten to 1e22 is one).
+const POW10 = [1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+  1e17, 1e18, 1e19, 1e20, 1e21, 1e22];
+// Four times a product's rounding error relative to its value (2^-53), for safety.
+const SCALED_ERROR = 2 ** -51;
 const bits = new DataView(new ArrayBuffer(8));
 
 /** `x` as printf("%.{precision}g", x) and Python's `"%.{precision}g" % x` write it. */
@@ -29,22 +30,38 @@ export function formatG(x: number, precision: number): string {
 
 /** The p significant digits of a > 0 rounded half to even, and the decimal exponent of the first. */
 function roundHalfEven(a: number, p: number): [string, number] {
-  const text = a.toExponential(p - 1);
-  const e = text.indexOf('e');
-  const exponent = Number(text.slice(e + 1));
-  const rounded: [string, number] = [p === 1 ? text[0] : text[0] + text.slice(2, e), exponent];
-  // A tie leaves a rounding error of exactly half a unit in the last digit. The error measured in
-  // doubles is that within TIE_SLACK where p is small and the unit a normal double: only then
-  // can a value far from half a unit skip the exact test.
-  const unit = 10 ** (exponent - p + 1);
-  const quick = p <= QUICK_DIGITS && unit > 1e-290 && unit < 1e290;
-  if (quick && Math.abs(Math.abs(a - Number(text)) / unit - 0.5) > TIE_SLACK) return rounded;
+  const quick = scaledDigits(a, p);
+  if (quick !== null) return quick;
+  const rounded = splitExponential(a.toExponential(p - 1));
   const longer = a.toExponential(p);
   // A tie needs a to be exactly a (p + 1)-digit decimal ending in 5: then `longer` is a itself.
   if (!/5e/.test(longer) || Number(longer) !== a || !isExactly(longer, a)) return rounded;
-  const [digits, longerExponent] = splitExponential(longer);
+  const [digits, exponent] = splitExponential(longer);
   const down = digits.slice(0, p);
-  return Number(down[p - 1]) % 2 === 0 ? [down, longerExponent] : rounded;
+  return Number(down[p - 1]) % 2 === 0 ? [down, exponent] : rounded;
+}
+
+/**
+ * roundHalfEven's digits from a scaled to p integer digits in doubles, or null where that cannot
+ * be trusted: a scaled by an exact power of ten is within 10^p 2^-53 of the true product, so its
+ * rounding is the true one unless its fraction lies that close to a half (a possible tie).
+ */
+function scaledDigits(a: number, p: number): [string, number] | null {
+  if (p > 15) return null;
+  let exponent = Math.floor(Math.log10(a));
+  for (let tries = 0; tries < 2; tries++) {
+    const k = p - 1 - exponent;
+    if (k < -22 || k > 22) return null;
+    const scaled = k >= 0 ? a * POW10[k] : a / POW10[-k];
+    // log10 can miss by one next to a power of ten.
+    if (scaled < POW10[p - 1]) { exponent -= 1; continue; }
+    if (scaled >= POW10[p]) { exponent += 1; continue; }
+    const whole = Math.floor(scaled);
+    if (Math.abs(scaled - whole - 0.5) <= POW10[p] * SCALED_ERROR) return null;
+    const digits = scaled - whole > 0.5 ? whole + 1 : whole;
+    return digits === POW10[p] ? [String(digits / 10), exponent + 1] : [String(digits), exponent];
+  }
+  return null;
 }
 
 /** `text` without its trailing zeros. */

@@ -1,6 +1,26 @@
-// Text output for the writers: many small strings, encoded once.
+// Text output for the writers: many small strings written straight into UTF-8 bytes. Holding
+// millions of numbers as strings for one join at the end costs more in garbage collection than
+// formatting them does.
 
-/** UTF-8 bytes of the concatenated parts. */
-export function encodeText(parts: string[]): Uint8Array {
-  return new TextEncoder().encode(parts.join(''));
+export class TextBytes {
+  private buffer = new Uint8Array(1 << 16);
+  private length = 0;
+  private readonly encoder = new TextEncoder();
+
+  add(text: string): this {
+    // UTF-8 takes at most 3 bytes per UTF-16 code unit.
+    const most = 3 * text.length;
+    if (this.length + most > this.buffer.length) {
+      const grown = new Uint8Array(Math.max(2 * this.buffer.length, this.length + most));
+      grown.set(this.buffer.subarray(0, this.length));
+      this.buffer = grown;
+    }
+    this.length += this.encoder.encodeInto(text, this.buffer.subarray(this.length)).written;
+    return this;
+  }
+
+  /** The bytes written so far, in a buffer of their own. */
+  bytes(): Uint8Array {
+    return this.buffer.slice(0, this.length);
+  }
 }

@@ -15,7 +15,7 @@ import { FormatError } from './errors';
 import constants from '../constants.json';
 import { DEFAULT_WIDTH, type Hairstyle, strandCount } from './hairstyle';
 import { formatG } from './printf';
-import { encodeText } from './text';
+import { TextBytes } from './text';
 
 /** Tip width over root width: hair thins towards its tip (Python's, constants.json). */
 export const TIP_WIDTH = constants.files.tip_width;
@@ -37,17 +37,20 @@ export function writeUsda(h: Hairstyle, defaultWidth = DEFAULT_WIDTH, closest: C
     + ')\n\n'
     + 'def Xform "Groom" (\n    prepend apiSchemas = ["GroomAPI"]\n)\n{\n';
   const width = (s: number): number => (h.width ? h.width[s] : Math.fround(defaultWidth));
-  const prims: string[][] = [];
+  const out = new TextBytes().add(header);
   if (near === null) {
-    prims.push(curves('Strands', h, Array.from({ length: n }, (_, s) => s), width, null));
+    curves(out, 'Strands', h, Array.from({ length: n }, (_, s) => s), width, null);
   } else {
     const guides: number[] = [];
     for (let s = 0; s < n; s++) if (h.guide?.[s]) guides.push(s);
     // `tress guides` writes guides alone
-    if (near.strand.length > 0) prims.push(curves('Strands', h, Array.from(near.strand), width, near));
-    prims.push(curves('Guides', h, guides, width, null));
+    if (near.strand.length > 0) {
+      curves(out, 'Strands', h, Array.from(near.strand), width, near);
+      out.add('\n');
+    }
+    curves(out, 'Guides', h, guides, width, null);
   }
-  return encodeText([header, ...prims.flatMap((p, i) => (i > 0 ? ['\n', ...p] : p)), '}\n']);
+  return out.add('}\n').bytes();
 }
 
 /** `closest`, after checking it describes this hairstyle's strands and guides (Python's messages). */
@@ -73,46 +76,57 @@ function checked(closest: ClosestGuides, h: Hairstyle, file: string): ClosestGui
   return closest;
 }
 
-/** One BasisCurves of the strands at `index`; `near` for dense strands. */
-function curves(name: string, h: Hairstyle, index: number[], width: (s: number) => number,
-  near: ClosestGuides | null): string[] {
+/** One BasisCurves of the strands at `index` onto `out`; `near` for dense strands. */
+function curves(out: TextBytes, name: string, h: Hairstyle, index: number[], width: (s: number) => number,
+  near: ClosestGuides | null): void {
   const lo = [Infinity, Infinity, Infinity];
   const hi = [-Infinity, -Infinity, -Infinity];
-  const points: string[] = [];
-  const widths: string[] = [];
   const counts: number[] = [];
   for (const s of index) {
-    const count = h.offsets[s + 1] - h.offsets[s];
-    counts.push(count);
-    for (let q = 0; q < count; q++) {
-      const xyz = h.points.subarray(3 * (h.offsets[s] + q), 3 * (h.offsets[s] + q) + 3);
-      xyz.forEach((v, c) => { lo[c] = Math.min(lo[c], v); hi[c] = Math.max(hi[c], v); });
-      points.push(tuple(xyz));
-      widths.push(formatG(Math.fround(width(s) * (1 - (1 - TIP_WIDTH) * (q / (count - 1)))), 9));
+    counts.push(h.offsets[s + 1] - h.offsets[s]);
+    for (let i = 3 * h.offsets[s]; i < 3 * h.offsets[s + 1]; i += 3) {
+      for (let c = 0; c < 3; c++) {
+        lo[c] = Math.min(lo[c], h.points[i + c]);
+        hi[c] = Math.max(hi[c], h.points[i + c]);
+      }
     }
   }
-  const out = [
-    `    def BasisCurves "${name}"\n    {\n`
+  out.add(`    def BasisCurves "${name}"\n    {\n`
     + '        uniform token type = "linear"\n'
-    + '        uniform token wrap = "nonperiodic"\n',
-    `        float3[] extent = [${tuple(lo)}, ${tuple(hi)}]\n`,
-    `        int[] curveVertexCounts = [${counts.join(', ')}]\n`,
-    `        point3f[] points = [${points.join(', ')}]\n`,
-    `        float[] widths = [${widths.join(', ')}] (\n            interpolation = "vertex"\n        )\n`,
-    uniform('int[]', 'groom_id', index.map(String)),
-  ];
-  if (h.guide) out.push(uniform('int[]', 'groom_guide', index.map((s) => (h.guide?.[s] ? '1' : '0'))));
+    + '        uniform token wrap = "nonperiodic"\n'
+    + `        float3[] extent = [${tuple(lo)}, ${tuple(hi)}]\n`
+    + `        int[] curveVertexCounts = [${counts.join(', ')}]\n`
+    + '        point3f[] points = [');
+  let first = true;
+  for (const s of index) {
+    for (let i = 3 * h.offsets[s]; i < 3 * h.offsets[s + 1]; i += 3) {
+      out.add(`${first ? '' : ', '}(${formatG(h.points[i], 9)}, ${formatG(h.points[i + 1], 9)}, ${formatG(h.points[i + 2], 9)})`);
+      first = false;
+    }
+  }
+  out.add(']\n        float[] widths = [');
+  first = true;
+  for (const s of index) {
+    const count = h.offsets[s + 1] - h.offsets[s];
+    const w = width(s);
+    for (let q = 0; q < count; q++) {
+      out.add(`${first ? '' : ', '}${formatG(Math.fround(w * (1 - (1 - TIP_WIDTH) * (q / (count - 1)))), 9)}`);
+      first = false;
+    }
+  }
+  out.add('] (\n            interpolation = "vertex"\n        )\n');
+  out.add(uniform('int[]', 'groom_id', index.map(String)));
+  if (h.guide) out.add(uniform('int[]', 'groom_guide', index.map((s) => (h.guide?.[s] ? '1' : '0'))));
   if (h.rootUv) {
     const uv = h.rootUv;
-    out.push(uniform('float2[]', 'groom_root_uv', index.map((s) => tuple(uv.subarray(2 * s, 2 * s + 2)))));
+    out.add(uniform('float2[]', 'groom_root_uv', index.map((s) => tuple(uv.subarray(2 * s, 2 * s + 2)))));
   }
   if (near) {
     const triplets = (values: ArrayLike<number>): string[] => Array.from(near.strand, (_, m) => tuple(Array.from({ length: K }, (_, q) => values[K * m + q])));
-    out.push(uniform('float3[]', 'groom_closest_guides', triplets(near.guides)),
-      uniform('float3[]', 'groom_guide_weights', triplets(near.weights)));
+    out.add(uniform('float3[]', 'groom_closest_guides', triplets(near.guides)));
+    out.add(uniform('float3[]', 'groom_guide_weights', triplets(near.weights)));
   }
-  out.push('    }\n');
-  return out;
+  out.add('    }\n');
 }
 
 function uniform(kind: string, name: string, values: string[]): string {
