@@ -15,7 +15,17 @@ const NON_PRINTABLE = /[\p{C}\p{Z}]/u; // what str.isprintable() refuses, but fo
 
 /** Python's `s.split()`: the tokens between runs of whitespace. */
 export function pySplit(s: string): string[] {
-  return s.split(SPLIT).filter((token) => token !== '');
+  // Most lines of a file have no whitespace but spaces: those split without the expression.
+  return s.split(spacedAscii(s) ? ' ' : SPLIT).filter((token) => token !== '');
+}
+
+/** Whether `s` holds printable ASCII and spaces alone. */
+function spacedAscii(s: string): boolean {
+  for (let i = 0; i < s.length; i++) {
+    const c = s.charCodeAt(i);
+    if (c < 32 || c > 126) return false;
+  }
+  return true;
 }
 
 /** Python's `s.strip()`. */
@@ -25,11 +35,28 @@ export function pyStrip(s: string): string {
 
 /** Python's `float(token)`, or null where it raises ValueError. */
 export function pyFloat(token: string): number | null {
+  // Over digits, signs, points and exponents JS's Number() reads what float() reads, so the
+  // regular expressions are only for tokens it refuses (underscores, inf, nan, junk).
+  if (plainDecimal(token)) {
+    const value = Number(token);
+    if (!Number.isNaN(value)) return value;
+  }
   if (SPECIAL.test(token)) {
     const value = token.replace(/^[+-]/, '').toLowerCase() === 'nan' ? NaN : Infinity;
     return token.startsWith('-') ? -value : value;
   }
   return DECIMAL.test(token) ? Number(token.replace(/_/g, '')) : null;
+}
+
+/** Whether a token is non-empty and of 0-9 . e E + - alone. */
+function plainDecimal(token: string): boolean {
+  if (token.length === 0) return false;
+  for (let i = 0; i < token.length; i++) {
+    const c = token.charCodeAt(i);
+    // 0-9, '.', '+', '-', 'e', 'E'
+    if (!((c >= 48 && c <= 57) || c === 46 || c === 43 || c === 45 || c === 101 || c === 69)) return false;
+  }
+  return true;
 }
 
 /** Python's `int(token)`, or null where it raises ValueError (exact up to 2^53). */
