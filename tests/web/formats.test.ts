@@ -197,6 +197,20 @@ describe('reference files written by Python', () => {
     }
   });
 
+  it('the text writers report rising progress to 1 and write the same bytes while they do', () => {
+    // Enough points for several reports (WriteProgress reports every 65,536).
+    const n = 3000;
+    const big = fromDense(n, 100, Float32Array.from({ length: n * 300 }, (_, i) => Math.sin(i) * 0.2));
+    for (const [ext, options] of [['.usda', {}], ['.obj', {}], ['.ply', { ascii: true }]] as const) {
+      const heard: number[] = [];
+      const got = writeHairstyle(`big${ext}`, big, { ...options, progress: (f) => heard.push(f) });
+      expect(heard.length, ext).toBeGreaterThan(1);
+      expect(heard.every((f, i) => f > 0 && f <= 1 && (i === 0 || f > heard[i - 1])), ext).toBe(true);
+      expect(heard.at(-1), ext).toBeGreaterThan(0.75);
+      expect(Buffer.from(got).equals(Buffer.from(writeHairstyle(`big${ext}`, big, options))), ext).toBe(true);
+    }
+  });
+
   it('ascii .ply writes the numbers Python writes', () => {
     // No ascii .ply among the reference files: its header is the binary one's and its vertex
     // rows are the .obj's `v` lines, so both come from Python's bytes.

@@ -1,10 +1,11 @@
 // WorkerCalls (web/src/worker/WorkerCalls.ts) on a stand-in worker: replies by id, error replies,
-// and a failed worker replaced by a new one for the next request.
+// progress replies, and a failed worker replaced by a new one for the next request.
 import { describe, expect, test } from 'vitest';
 import { WorkerCalls } from '../../web/src/worker/WorkerCalls';
 
 type Request = { id: number; value: number };
-type Reply = { id: number; type: 'done'; value: number } | { id: number; type: 'error'; message: string };
+type Reply = { id: number; type: 'done'; value: number } | { id: number; type: 'error'; message: string }
+  | { id: number; type: 'progress'; fraction: number };
 
 /** Answers each request when told to, as a worker would. */
 class FakeWorker extends EventTarget {
@@ -51,6 +52,21 @@ describe('WorkerCalls', () => {
     workers[0].answer({ id: a.id, type: 'done', value: 10 });
     await expect(first).resolves.toEqual({ id: a.id, type: 'done', value: 10 });
     await expect(second).resolves.toEqual({ id: b.id, type: 'done', value: 20 });
+  });
+
+  test('progress replies reach the request\'s callback and leave it waiting for its answer', async () => {
+    const { calls: c, workers } = calls();
+    const heard: number[] = [];
+    let settled = false;
+    const call = c.call({ value: 1 }, [], (fraction) => heard.push(fraction)).finally(() => { settled = true; });
+    const { id } = workers[0].received[0];
+    workers[0].answer({ id, type: 'progress', fraction: 0.25 });
+    workers[0].answer({ id, type: 'progress', fraction: 0.75 });
+    await Promise.resolve();
+    expect(settled).toBe(false);
+    workers[0].answer({ id, type: 'done', value: 10 });
+    await expect(call).resolves.toEqual({ id, type: 'done', value: 10 });
+    expect(heard).toEqual([0.25, 0.75]);
   });
 
   test('an error reply rejects with its message', async () => {

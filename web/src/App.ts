@@ -535,7 +535,7 @@ export class App {
     this.progress.show(label, null);
     try {
       const saved = guides !== null && GUIDE_FORMATS.has(format) ? { ...guides, pointsPerGuide: N_POINTS } : null;
-      saveFile(name, await this.files.write(name, hairstyle, saved));
+      saveFile(name, await this.files.write(name, hairstyle, saved, (fraction) => this.progress.show(label, fraction)));
     } catch (error) {
       this.errors.show(`Could not save ${name}: ${message(error)}`);
     } finally {

@@ -28,6 +28,9 @@ export interface WriteOptions {
   /** .usda: the dense strands' closest guides (a generated hairstyle's, closestGuides.ts fromBlend);
    * without, the rule from the roots. */
   closest?: ClosestGuides;
+  /** Called with the share of the work done (0..1) as the text writers (.usda, .obj, ASCII .ply)
+   * go; the binary ones are done before a progress line would show. */
+  progress?: (fraction: number) => void;
 }
 
 type Reader = (bytes: Uint8Array, file: string, options: ReadOptions) => Hairstyle;
@@ -44,9 +47,10 @@ const READERS = new Map<string, Reader>([
 const WRITERS = new Map<string, Writer>([
   ['.data', writeUsc],
   ['.hair', writeCyHair],
-  ['.obj', writeObj],
-  ['.ply', (h, _file, options) => writePly(h, options.ascii ?? false)],
-  ['.usda', (h, file, options) => writeUsda(h, options.defaultWidth ?? DEFAULT_WIDTH, options.closest ?? null, file)],
+  ['.obj', (h, _file, options) => writeObj(h, options.progress)],
+  ['.ply', (h, _file, options) => writePly(h, options.ascii ?? false, options.progress)],
+  ['.usda', (h, file, options) => writeUsda(h, options.defaultWidth ?? DEFAULT_WIDTH, options.closest ?? null, file,
+    options.progress)],
 ]);
 
 /** The written formats that flag guide strands: the page saves its guides in them. */

@@ -14,7 +14,7 @@ import { FormatError } from './errors';
 import { type Hairstyle, pointCount, strandCount } from './hairstyle';
 import { formatG } from './printf';
 import { pyFloat, pyFloatRepr, pyInt, pySplit, pyStrRepr, pyStrip } from './pytext';
-import { TextBytes } from './text';
+import { TextBytes, WriteProgress } from './text';
 
 /** The hairstyle in an .obj file's bytes; `file` only names it in errors. */
 export function readObj(bytes: Uint8Array, file: string): Hairstyle {
@@ -87,11 +87,13 @@ function resolve(tokens: string[], nVertices: number, file: string, lineNo: numb
 }
 
 /** The .obj bytes of a valid hairstyle: a comment, `v` lines, one `l` chain per strand. */
-export function writeObj(h: Hairstyle): Uint8Array {
+/** `progress`: the share of the points written so far (WriteProgress). */
+export function writeObj(h: Hairstyle, progress?: (fraction: number) => void): Uint8Array {
   const n = strandCount(h);
   const p = pointCount(h);
   const out = new TextBytes().add(`# Tress hairstyle: ${n} strands, ${p} points\n`);
-  for (let i = 0; i < 3 * p; i += 3) {
+  const written = new WriteProgress(p, progress);
+  for (let i = 0; i < 3 * p; i += 3, written.add(1)) {
     out.add(`v ${formatG(h.points[i], 9)} ${formatG(h.points[i + 1], 9)} ${formatG(h.points[i + 2], 9)}\n`);
   }
   for (let s = 0; s < n; s++) {

@@ -23,7 +23,7 @@ import { FormatError, type Unit } from './errors';
 import { type Hairstyle, pointCount, strandCount } from './hairstyle';
 import { formatG } from './printf';
 import { pyBytesRepr, pyFloat, pyFloatRepr, pyListRepr, pySplit, pyStrRepr, pyStrip } from './pytext';
-import { TextBytes } from './text';
+import { TextBytes, WriteProgress } from './text';
 
 type Dtype = 'i1' | 'u1' | 'i2' | 'u2' | 'i4' | 'u4' | 'f4' | 'f8';
 
@@ -356,7 +356,7 @@ function parseRows(lines: string[], width: number, file: string, firstLine: numb
 // ---------------------------------------------------------------------------------- write
 /** The .ply bytes of a valid hairstyle: vertex + edge, strand i's edges joining its consecutive
  * points root to tip; binary little endian, or ascii text with `ascii`. */
-export function writePly(h: Hairstyle, ascii = false): Uint8Array {
+export function writePly(h: Hairstyle, ascii = false, progress?: (fraction: number) => void): Uint8Array {
   const n = strandCount(h);
   const p = pointCount(h);
   const nEdges = p - n;
@@ -370,7 +370,8 @@ export function writePly(h: Hairstyle, ascii = false): Uint8Array {
     + 'end_header\n';
   if (ascii) {
     const out = new TextBytes().add(header);
-    for (let i = 0; i < 3 * p; i += 3) {
+    const written = new WriteProgress(p, progress);
+    for (let i = 0; i < 3 * p; i += 3, written.add(1)) {
       out.add(`${formatG(h.points[i], 9)} ${formatG(h.points[i + 1], 9)} ${formatG(h.points[i + 2], 9)}\n`);
     }
     for (let s = 0; s < n; s++) for (let q = h.offsets[s]; q + 1 < h.offsets[s + 1]; q++) out.add(`${q} ${q + 1}\n`);

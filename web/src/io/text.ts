@@ -24,3 +24,19 @@ export class TextBytes {
     return this.buffer.slice(0, this.length);
   }
 }
+
+/** A writer's progress over `total` points written, reported to `report` (0..1) every STEP. */
+export class WriteProgress {
+  private static readonly STEP = 1 << 16;
+  private done = 0;
+  private next = WriteProgress.STEP;
+
+  constructor(private readonly total: number, private readonly report?: (fraction: number) => void) {}
+
+  add(points: number): void {
+    this.done += points;
+    if (this.report === undefined || this.done < this.next) return;
+    this.next = this.done + WriteProgress.STEP;
+    this.report(Math.min(this.done / this.total, 1));
+  }
+}

@@ -15,7 +15,7 @@ import { FormatError } from './errors';
 import constants from '../constants.json';
 import { DEFAULT_WIDTH, type Hairstyle, strandCount } from './hairstyle';
 import { formatG } from './printf';
-import { TextBytes } from './text';
+import { TextBytes, WriteProgress } from './text';
 
 /** Tip width over root width: hair thins towards its tip (Python's, constants.json). */
 export const TIP_WIDTH = constants.files.tip_width;
@@ -24,9 +24,10 @@ export const TIP_WIDTH = constants.files.tip_width;
  *
  * defaultWidth: every strand's width when the hairstyle has none (stored as float32, as Python
  * does). closest: the dense strands' closest guides (a generated hairstyle's, fromBlend); null:
- * closestGuides' rule. `file` names the file in errors. */
+ * closestGuides' rule. `file` names the file in errors. progress: the share written so far
+ * (WriteProgress; each point counts twice, its position and its width). */
 export function writeUsda(h: Hairstyle, defaultWidth = DEFAULT_WIDTH, closest: ClosestGuides | null = null,
-  file = 'hairstyle.usda'): Uint8Array {
+  file = 'hairstyle.usda', progress?: (fraction: number) => void): Uint8Array {
   const n = strandCount(h);
   const near = closest === null ? closestGuides(h) : checked(closest, h, file);
   const header = '#usda 1.0\n(\n'
@@ -38,17 +39,18 @@ export function writeUsda(h: Hairstyle, defaultWidth = DEFAULT_WIDTH, closest: C
     + 'def Xform "Groom" (\n    prepend apiSchemas = ["GroomAPI"]\n)\n{\n';
   const width = (s: number): number => (h.width ? h.width[s] : Math.fround(defaultWidth));
   const out = new TextBytes().add(header);
+  const written = new WriteProgress(2 * h.offsets[n], progress);
   if (near === null) {
-    curves(out, 'Strands', h, Array.from({ length: n }, (_, s) => s), width, null);
+    curves(out, written, 'Strands', h, Array.from({ length: n }, (_, s) => s), width, null);
   } else {
     const guides: number[] = [];
     for (let s = 0; s < n; s++) if (h.guide?.[s]) guides.push(s);
     // `tress guides` writes guides alone
     if (near.strand.length > 0) {
-      curves(out, 'Strands', h, Array.from(near.strand), width, near);
+      curves(out, written, 'Strands', h, Array.from(near.strand), width, near);
       out.add('\n');
     }
-    curves(out, 'Guides', h, guides, width, null);
+    curves(out, written, 'Guides', h, guides, width, null);
   }
   return out.add('}\n').bytes();
 }
@@ -77,7 +79,7 @@ function checked(closest: ClosestGuides, h: Hairstyle, file: string): ClosestGui
 }
 
 /** One BasisCurves of the strands at `index` onto `out`; `near` for dense strands. */
-function curves(out: TextBytes, name: string, h: Hairstyle, index: number[], width: (s: number) => number,
+function curves(out: TextBytes, written: WriteProgress, name: string, h: Hairstyle, index: number[], width: (s: number) => number,
   near: ClosestGuides | null): void {
   const lo = [Infinity, Infinity, Infinity];
   const hi = [-Infinity, -Infinity, -Infinity];
@@ -103,6 +105,7 @@ function curves(out: TextBytes, name: string, h: Hairstyle, index: number[], wid
       out.add(`${first ? '' : ', '}(${formatG(h.points[i], 9)}, ${formatG(h.points[i + 1], 9)}, ${formatG(h.points[i + 2], 9)})`);
       first = false;
     }
+    written.add(h.offsets[s + 1] - h.offsets[s]);
   }
   out.add(']\n        float[] widths = [');
   first = true;
@@ -113,6 +116,7 @@ function curves(out: TextBytes, name: string, h: Hairstyle, index: number[], wid
       out.add(`${first ? '' : ', '}${formatG(Math.fround(w * (1 - (1 - TIP_WIDTH) * (q / (count - 1)))), 9)}`);
       first = false;
     }
+    written.add(count);
   }
   out.add('] (\n            interpolation = "vertex"\n        )\n');
   out.add(uniform('int[]', 'groom_id', index.map(String)));

@@ -18,9 +18,10 @@ export class FileClient {
   }
 
   /** The bytes of `name`'s format for the hairstyle (copied to the worker, so it stays as it is),
-   * its guides after it when given. */
-  async write(name: string, hairstyle: Hairstyle, guides: Guides | null): Promise<Uint8Array> {
-    const reply = await this.calls.call({ type: 'write', name, hairstyle, guides });
+   * its guides after it when given; `progress` hears the share written as it goes. */
+  async write(name: string, hairstyle: Hairstyle, guides: Guides | null,
+    progress?: (fraction: number) => void): Promise<Uint8Array> {
+    const reply = await this.calls.call({ type: 'write', name, hairstyle, guides }, [], progress);
     if (reply.type !== 'written') throw new Error(`The file worker answered ${reply.type} to a write`);
     return reply.bytes;
   }

@@ -1,11 +1,13 @@
 // The page's side of a worker that answers each request with one reply of the same id (the
-// alignment and file workers): one promise a request. A reply of type 'error' rejects it. The
+// alignment and file workers): one promise a request. A reply of type 'error' rejects it; replies
+// of type 'progress' before the answer go to the request's progress callback. The
 // worker starts with the first request; if it fails (a script that cannot load, a file that
 // exhausts its memory) every request waiting on it is rejected and the next one starts a new worker.
 
 interface Pending<Reply> {
   resolve: (reply: Reply) => void;
   reject: (error: Error) => void;
+  progress?: (fraction: number) => void;
 }
 
 /** What every such worker may answer instead of its result. */
@@ -30,12 +32,14 @@ export class WorkerCalls<Request extends { id: number }, Reply extends { id: num
    */
   constructor(private readonly make: () => Worker, private readonly what: string) {}
 
-  /** Sends the request (its `transfer` buffers moved, not copied) and resolves to the reply. */
-  call(request: Unnumbered<Request>, transfer: Transferable[] = []): Promise<Reply> {
+  /** Sends the request (its `transfer` buffers moved, not copied) and resolves to the reply;
+   * `progress` hears the worker's progress replies until then. */
+  call(request: Unnumbered<Request>, transfer: Transferable[] = [],
+    progress?: (fraction: number) => void): Promise<Reply> {
     const id = ++this.next;
     const worker = this.worker ?? this.start();
     return new Promise((resolve, reject) => {
-      this.pending.set(id, { resolve, reject });
+      this.pending.set(id, { resolve, reject, progress });
       worker.postMessage({ ...request, id }, { transfer });
     });
   }
@@ -63,6 +67,10 @@ export class WorkerCalls<Request extends { id: number }, Reply extends { id: num
   private receive(reply: Reply | ErrorReply): void {
     const waiting = this.pending.get(reply.id);
     if (waiting === undefined) return;
+    if (reply.type === 'progress' && 'fraction' in reply) {
+      waiting.progress?.(reply.fraction as number);
+      return;
+    }
     this.pending.delete(reply.id);
     if (reply.type === 'error' && 'message' in reply) waiting.reject(new Error(reply.message));
     else waiting.resolve(reply as Reply);

@@ -21,5 +21,7 @@ export type FileRequest =
 
 export type FileReply =
   | { id: number; type: 'read'; hairstyle: Hairstyle }
+  /** A save on its way: the share written (0..1); the request's answer is still to come. */
+  | { id: number; type: 'progress'; fraction: number }
   | { id: number; type: 'written'; bytes: Uint8Array }
   | ErrorReply;
