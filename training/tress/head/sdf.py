@@ -319,4 +319,4 @@ CANONICAL_HEAD = Head()
 # ridge's front z 0.112, the cheeks' about 0.07), the place hair hangs over the eyes.
 FACE_BOX = ((-0.061, 1.62, 0.07), (0.059, 1.78, 0.25))  # (x, y, z) low and high corners, metres
 SKIN_CLEARANCE = 0.001  # metres hair keeps above the skin: it lies on the scalp, not in it
-#   (grooming, collision, conforming and keep-out all keep it; it covers the head grid's error)
+#   (grooming, conforming and keep-out all keep it; it covers the head grid's error)

@@ -2,7 +2,6 @@
 
 align.py      `tress align`: a similarity fit of a hairstyle's roots onto the canonical scalp
 conform.py    the smooth deformations that bring fitted roots onto the skin and hair out of it
-collision.py  push-out plus follow-the-leader, keeping segment lengths
-relax.py      settling strands outside a HeadGrid (grooming's and keep-out's step)
+relax.py      follow-the-leader and settling strands outside a HeadGrid (grooming's and keep-out's step)
 shape.py      reports of how a hairstyle sits on the head (inside fraction, root offsets)
 """

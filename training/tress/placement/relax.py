@@ -1,9 +1,9 @@
 """Length-preserving relaxation of strands against the head grid: push-out and follow-the-leader.
 
-follow-the-leader (Mueller et al. 2012, "Fast simulation of inextensible hair and fur"; the
-whole-strand pass is tress.placement.collision.follow_the_leader): from the root outward, each point is
-put back at its rest distance from its (already placed) predecessor, in the direction it now
-has. Here it runs point by point with the push-out inside each step (`place`), so a strand
+follow-the-leader (Mueller et al. 2012, "Fast simulation of inextensible hair and fur"): from the
+root outward, each point is put back at its rest distance from its (already placed) predecessor,
+in the direction it now has. `follow_the_leader` is that pass over whole strands (grooming's
+equal segments); `place` runs it point by point with the push-out inside each step, so a strand
 that meets the head slides along it; every segment ends at its rest length and roots never move.
 
 Strands are (N, P, 3) arrays; the loops run over the P points, vectorised across strands.
@@ -16,6 +16,19 @@ from tress.core.curves import unit
 from tress.head.grid import HeadGrid
 from tress.head.sdf import SKIN_CLEARANCE
 
+
+def follow_the_leader(x: np.ndarray, rest: np.ndarray) -> None:
+    """Restore segment lengths in place, from the root outward. x: (N, P, 3); rest: (N,) one length per
+    strand or (N, P - 1) per segment. Never moves a root; a zero rest length puts a point on its
+    predecessor."""
+    rest = np.asarray(rest, x.dtype)
+    rest = rest[:, None] if rest.ndim == 1 else rest  # (N, 1) or (N, P - 1)
+    for i in range(1, x.shape[1]):
+        step = x[:, i] - x[:, i - 1]  # (N, 3)
+        norm = np.sqrt(np.einsum("nc,nc->n", step, step))[:, None]
+        r = rest[:, min(i - 1, rest.shape[1] - 1), None]
+        # A zero step (coincident points) has no direction: the point stays on its predecessor.
+        x[:, i] = x[:, i - 1] + step * (r / np.maximum(norm, 1e-12))
 
 
 def push_out(points: np.ndarray, grid: HeadGrid, clearance, trigger=None, ramp: float = 0.0) -> None:

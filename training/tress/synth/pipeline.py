@@ -26,8 +26,7 @@ from tress.core.curves import arc_lengths, cut
 from tress.core.hairstyle import Hairstyle
 from tress.head.grid import head_grid
 from tress.head.scalp import canonical_scalp
-from tress.placement.collision import follow_the_leader
-from tress.placement.relax import settle
+from tress.placement.relax import follow_the_leader, settle
 from tress.synth import detail
 from tress.synth.guides import cut_below, grow_guides
 from tress.synth.interpolate import GROUP_GAP, guide_weights, interpolate

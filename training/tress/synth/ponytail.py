@@ -12,7 +12,7 @@ import numpy as np
 from tress.core.curves import arc_lengths, cut, sample_arc, unit
 from tress.head.grid import HeadGrid
 from tress.head.scalp import canonical_scalp
-from tress.placement.collision import follow_the_leader
+from tress.placement.relax import follow_the_leader
 from tress.synth.growth import Flow, Growth, grow
 
 CAPTURE = 1.2  # a guide joins the tail within this many bundle radii of the tie
