@@ -8,15 +8,19 @@
 # Settings come from the environment (defaults in brackets): COUNT hairstyles [1200], STRANDS per
 # hairstyle [10000], MINUTES of training [8], CONFIG [small], INIT weights to start from
 # [checkpoints/small.pt; "" for a fresh model], DEVICE [cuda], BATCH [16], DATA folder
-# [data/accelerator], PYTHON [python3]. What the machine's Python lacks travels as wheels in .whl/
+# [data/accelerator], PYTHON [python3], TRAIN_ARGS more `tress train` options [the shipped run's:
+# "--repeat ponytail=4,curly=2 --kl-weight 1e-5"]. What the machine's Python lacks travels as wheels in .whl/
 # (`make wheels` fetches them for Python 3.12). The tiny check this script is tested with, on CPU:
 #
-#   COUNT=8 STRANDS=300 MINUTES=0.2 DEVICE=cpu BATCH=2 DATA=/tmp/acc-data scripts/accelerator.sh /tmp/acc
+#   COUNT=24 STRANDS=300 MINUTES=0.2 DEVICE=cpu BATCH=2 DATA=/tmp/acc-data scripts/accelerator.sh /tmp/acc
+#
+# (24 hairstyles: the style prior needs two training hairstyles of a style.)
 set -euo pipefail
 out=${1:?usage: scripts/accelerator.sh OUT}
 count=${COUNT:-1200} strands=${STRANDS:-10000} minutes=${MINUTES:-8} config=${CONFIG:-small}
 init=${INIT-checkpoints/small.pt} device=${DEVICE:-cuda} batch=${BATCH:-16} data=${DATA:-data/accelerator}
 python=${PYTHON:-python3}
+read -r -a train_args <<<"${TRAIN_ARGS---repeat ponytail=4,curly=2 --kl-weight 1e-5}"
 
 if compgen -G ".whl/*.whl" >/dev/null; then
   "$python" -m pip install -q --no-index --no-deps --no-compile --no-cache-dir --upgrade --target /tmp/site .whl/*.whl
@@ -32,7 +36,7 @@ tress dataset build "$data" --count "$count" --strands "$strands" --workers "$(n
 
 # The learning-rate schedule runs over --steps, so measure a step first and fit the steps to the
 # budget (the first steps include start-up, so this errs short).
-start=(--data "$data" --config "$config" --device "$device" --batch "$batch")
+start=(--data "$data" --config "$config" --device "$device" --batch "$batch" "${train_args[@]}")
 [ -n "$init" ] && start+=(--init "$init")
 probe=20
 tress train "${start[@]}" --out "$runs/probe" --steps 1000 --stop-at "$probe" --json >"$runs/probe.json"
