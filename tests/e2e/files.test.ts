@@ -31,19 +31,23 @@ function groom(): Hairstyle {
   return { points: all, offsets, dropped: 0 };
 }
 
-interface Watch { ticks: Record<string, number>; labels: string[] }
+interface Watch { ticks: Record<string, number>; labels: string[]; fractions: Record<string, number[]> }
 
 /** Counts, per label of the progress line, the page's 5 ms timer ticks while it shows: a writer on
- * the page's thread would leave none. Every label shown is recorded, however briefly. */
+ * the page's thread would leave none. Every label shown is recorded, however briefly, and the
+ * bar's fractions under it (none while it only spins). */
 async function watchProgress(): Promise<void> {
   await page.evaluate(() => {
-    const watch: Watch = { ticks: {}, labels: [] };
+    const watch: Watch = { ticks: {}, labels: [], fractions: {} };
     (window as unknown as { progressWatch: Watch }).progressWatch = watch;
     const progress = document.getElementById('progress')!;
     const label = progress.querySelector('.label')!;
+    const bar = progress.querySelector('progress')!;
     const record = (): void => {
       const text = label.textContent ?? '';
-      if (!progress.hidden && watch.labels.at(-1) !== text) watch.labels.push(text);
+      if (progress.hidden) return;
+      if (watch.labels.at(-1) !== text) watch.labels.push(text);
+      if (bar.hasAttribute('value')) (watch.fractions[text] ??= []).push(bar.value);
     };
     new MutationObserver(record).observe(progress, { attributes: true, childList: true, subtree: true, characterData: true });
     setInterval(() => {
@@ -93,7 +97,11 @@ describe('long file work runs off the page\'s thread, with progress', () => {
       const watch = await watched();
       expect(watch.labels).toContain(`Saving groom${format}…`);
       // The text formats take long enough here for many ticks; a binary one may take less than one.
-      if (format === '.usda' || format === '.obj') expect(watch.ticks[`Saving groom${format}…`]).toBeGreaterThan(1);
+      if (format === '.usda' || format === '.obj') {
+        expect(watch.ticks[`Saving groom${format}…`]).toBeGreaterThan(1);
+        // The bar fills as the writer goes instead of spinning.
+        expect(watch.fractions[`Saving groom${format}…`]?.some((f) => f > 0 && f < 1)).toBe(true);
+      }
       expect((await pageStatus(page)).error).toBeNull();
     });
   }
