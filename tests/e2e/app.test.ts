@@ -90,8 +90,8 @@ async function clickSlider(slider: ReturnType<Page['locator']>, fraction: number
  * Asserts that `mine`, the page's strands of `recipe`, are `tress generate --recipe`'s: roots
  * exactly (the sampler and the UV table are bit-exact); curves within the graphs' float32
  * differences (onnxruntime-web's WASM kernels against native ones) for the strands keep-out leaves
- * alone (at least 80 % of a hairstyle's), and within 1 cm for those it re-places, whose walk along
- * the skin magnifies them (docs/generation.md, "What a recipe reproduces").
+ * alone (at least 80 % of a hairstyle's), and within 2 cm for those it re-places, whose walk along
+ * the skin magnifies them (9.5 mm measured, on an AMD EPYC: native kernels differ by CPU) (docs/generation.md, "What a recipe reproduces").
  */
 function expectLikePython(recipe: Recipe, mine: ReturnType<typeof parse>, name: string): void {
   if (!existsSync(PYTHON)) throw new Error(`${PYTHON} is missing: \`make venv\` (make test-e2e does it) makes it`);
@@ -112,7 +112,7 @@ function expectLikePython(recipe: Recipe, mine: ReturnType<typeof parse>, name: 
   console.log(`${name}: page against tress, 80th percentile strand ${differences[Math.floor(0.8 * differences.length)].toExponential(2)} m, `
     + `90th ${differences[Math.floor(0.9 * differences.length)].toExponential(2)} m, worst ${differences[differences.length - 1].toExponential(2)} m`);
   expect(differences[Math.floor(0.8 * differences.length)], '80th percentile strand').toBeLessThanOrEqual(1e-5);
-  expect(differences[differences.length - 1], 'worst strand').toBeLessThanOrEqual(1e-2);
+  expect(differences[differences.length - 1], 'worst strand').toBeLessThanOrEqual(2e-2);
 }
 
 async function saveHair(name?: string) {
