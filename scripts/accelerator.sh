@@ -9,8 +9,9 @@
 # hairstyle [10000], MINUTES of training [8], CONFIG [small], INIT weights to start from
 # [checkpoints/small.pt; "" for a fresh model], DEVICE [cuda], BATCH [16], DATA folder
 # [data/accelerator], PYTHON [python3], TRAIN_ARGS more `tress train` options [the shipped run's:
-# "--repeat ponytail=4,curly=2 --kl-weight 1e-5"]. What the machine's Python lacks travels as wheels in .whl/
-# (`make wheels` fetches them for Python 3.12). The tiny check this script is tested with, on CPU:
+# "--repeat ponytail=4,curly=2 --kl-weight 1e-5"]. What the machine's Python lacks travels as
+# wheels in .whl/ (`make wheels` fetches them for Python 3.12). The tiny check this script is
+# tested with, on CPU:
 #
 #   COUNT=24 STRANDS=300 MINUTES=0.2 DEVICE=cpu BATCH=2 DATA=/tmp/acc-data scripts/accelerator.sh /tmp/acc
 #

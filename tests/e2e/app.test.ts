@@ -91,7 +91,8 @@ async function clickSlider(slider: ReturnType<Page['locator']>, fraction: number
  * exactly (the sampler and the UV table are bit-exact); curves within the graphs' float32
  * differences (onnxruntime-web's WASM kernels against native ones) for the strands keep-out leaves
  * alone (at least 80 % of a hairstyle's), and within 2 cm for those it re-places, whose walk along
- * the skin magnifies them (9.5 mm measured, on an AMD EPYC: native kernels differ by CPU) (docs/generation.md, "What a recipe reproduces").
+ * the skin magnifies them (9.5 mm measured on an AMD EPYC; native kernels differ by CPU)
+ * (docs/generation.md, "What a recipe reproduces").
  */
 function expectLikePython(recipe: Recipe, mine: ReturnType<typeof parse>, name: string): void {
   if (!existsSync(PYTHON)) throw new Error(`${PYTHON} is missing: \`make venv\` (make test-e2e does it) makes it`);

@@ -18,9 +18,9 @@ from tress.head.sdf import SKIN_CLEARANCE
 
 
 def follow_the_leader(x: np.ndarray, rest: np.ndarray) -> None:
-    """Restore segment lengths in place, from the root outward. x: (N, P, 3); rest: (N,) one length per
-    strand or (N, P - 1) per segment. Never moves a root; a zero rest length puts a point on its
-    predecessor."""
+    """Restore segment lengths in place, from the root outward. x: (N, P, 3); rest: (N,) one
+    length per strand or (N, P - 1) per segment. Never moves a root; a zero rest length puts a
+    point on its predecessor."""
     rest = np.asarray(rest, x.dtype)
     rest = rest[:, None] if rest.ndim == 1 else rest  # (N, 1) or (N, P - 1)
     for i in range(1, x.shape[1]):

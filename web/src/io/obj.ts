@@ -12,7 +12,7 @@ import { assemble } from './assemble';
 import { chainEdges } from './edges';
 import { FormatError } from './errors';
 import { type Hairstyle, pointCount, strandCount } from './hairstyle';
-import { formatG } from './printf';
+import { formatPoint } from './printf';
 import { pyFloat, pyFloatRepr, pyInt, pySplit, pyStrRepr, pyStrip } from './pytext';
 import { TextBytes, WriteProgress } from './text';
 
@@ -86,16 +86,14 @@ function resolve(tokens: string[], nVertices: number, file: string, lineNo: numb
   });
 }
 
-/** The .obj bytes of a valid hairstyle: a comment, `v` lines, one `l` chain per strand. */
-/** `progress`: the share of the points written so far (WriteProgress). */
+/** The .obj bytes of a valid hairstyle: a comment, `v` lines, one `l` chain per strand;
+ * `progress` hears the share of the points written so far (WriteProgress). */
 export function writeObj(h: Hairstyle, progress?: (fraction: number) => void): Uint8Array {
   const n = strandCount(h);
   const p = pointCount(h);
   const out = new TextBytes().add(`# Tress hairstyle: ${n} strands, ${p} points\n`);
   const written = new WriteProgress(p, progress);
-  for (let i = 0; i < 3 * p; i += 3, written.add(1)) {
-    out.add(`v ${formatG(h.points[i], 9)} ${formatG(h.points[i + 1], 9)} ${formatG(h.points[i + 2], 9)}\n`);
-  }
+  for (let i = 0; i < p; i++, written.add(1)) out.add(`v ${formatPoint(h.points, i, ' ')}\n`);
   for (let s = 0; s < n; s++) {
     const indices: number[] = [];
     for (let q = h.offsets[s]; q < h.offsets[s + 1]; q++) indices.push(q + 1);

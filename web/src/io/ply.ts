@@ -21,7 +21,7 @@ import { assemble } from './assemble';
 import { chainEdges } from './edges';
 import { FormatError, type Unit } from './errors';
 import { type Hairstyle, pointCount, strandCount } from './hairstyle';
-import { formatG } from './printf';
+import { formatPoint } from './printf';
 import { pyBytesRepr, pyFloat, pyFloatRepr, pyListRepr, pySplit, pyStrRepr, pyStrip } from './pytext';
 import { TextBytes, WriteProgress } from './text';
 
@@ -371,9 +371,7 @@ export function writePly(h: Hairstyle, ascii = false, progress?: (fraction: numb
   if (ascii) {
     const out = new TextBytes().add(header);
     const written = new WriteProgress(p, progress);
-    for (let i = 0; i < 3 * p; i += 3, written.add(1)) {
-      out.add(`${formatG(h.points[i], 9)} ${formatG(h.points[i + 1], 9)} ${formatG(h.points[i + 2], 9)}\n`);
-    }
+    for (let i = 0; i < p; i++, written.add(1)) out.add(`${formatPoint(h.points, i, ' ')}\n`);
     for (let s = 0; s < n; s++) for (let q = h.offsets[s]; q + 1 < h.offsets[s + 1]; q++) out.add(`${q} ${q + 1}\n`);
     return out.bytes();
   }

@@ -64,6 +64,12 @@ function scaledDigits(a: number, p: number): [string, number] | null {
   return null;
 }
 
+/** Point `i` (of x, y, z, ...) of `points` as three %.9g numbers between `separator`s: how the
+ * text writers write a position. */
+export function formatPoint(points: ArrayLike<number>, i: number, separator: string): string {
+  return `${formatG(points[3 * i], 9)}${separator}${formatG(points[3 * i + 1], 9)}${separator}${formatG(points[3 * i + 2], 9)}`;
+}
+
 /** `text` without its trailing zeros. */
 function trimZeros(text: string): string {
   let end = text.length;

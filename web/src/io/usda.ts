@@ -14,7 +14,7 @@ import { type ClosestGuides, closestGuides, K } from './closestGuides';
 import { FormatError } from './errors';
 import constants from '../constants.json';
 import { DEFAULT_WIDTH, type Hairstyle, strandCount } from './hairstyle';
-import { formatG } from './printf';
+import { formatG, formatPoint } from './printf';
 import { TextBytes, WriteProgress } from './text';
 
 /** Tip width over root width: hair thins towards its tip (Python's, constants.json). */
@@ -79,8 +79,8 @@ function checked(closest: ClosestGuides, h: Hairstyle, file: string): ClosestGui
 }
 
 /** One BasisCurves of the strands at `index` onto `out`; `near` for dense strands. */
-function curves(out: TextBytes, written: WriteProgress, name: string, h: Hairstyle, index: number[], width: (s: number) => number,
-  near: ClosestGuides | null): void {
+function curves(out: TextBytes, written: WriteProgress, name: string, h: Hairstyle, index: number[],
+  width: (s: number) => number, near: ClosestGuides | null): void {
   const lo = [Infinity, Infinity, Infinity];
   const hi = [-Infinity, -Infinity, -Infinity];
   const counts: number[] = [];
@@ -101,8 +101,8 @@ function curves(out: TextBytes, written: WriteProgress, name: string, h: Hairsty
     + '        point3f[] points = [');
   let first = true;
   for (const s of index) {
-    for (let i = 3 * h.offsets[s]; i < 3 * h.offsets[s + 1]; i += 3) {
-      out.add(`${first ? '' : ', '}(${formatG(h.points[i], 9)}, ${formatG(h.points[i + 1], 9)}, ${formatG(h.points[i + 2], 9)})`);
+    for (let i = h.offsets[s]; i < h.offsets[s + 1]; i++) {
+      out.add(`${first ? '' : ', '}(${formatPoint(h.points, i, ', ')})`);
       first = false;
     }
     written.add(h.offsets[s + 1] - h.offsets[s]);

@@ -19,7 +19,7 @@ self.addEventListener('message', (event: MessageEvent<FileRequest>) => {
       const saved = guides === null ? hairstyle : withGuides(hairstyle, guides.points, guides.uv, guides.pointsPerGuide);
       // A generated groom's closest guides are the model's (its blend weights), not the rule.
       const progress = (fraction: number): void => reply({ id, type: 'progress', fraction }, []);
-      const bytes = writeHairstyle(name, saved, guides === null ? { progress } : { closest: guides.closest, progress });
+      const bytes = writeHairstyle(name, saved, { closest: guides?.closest, progress });
       reply({ id, type: 'written', bytes }, [bytes.buffer]);
     }
   } catch (error) {
