@@ -419,7 +419,7 @@ describe('parseManifest', () => {
     expect(() => parseManifest({ ...json, representation: { ...json.representation, n_points: 64 } })).toThrow('representation');
     expect(() => parseManifest('{}')).toThrow('not a Tress model manifest');
     const components = [...json.styles.components, { style: 'mohawk', weight: 1 }];
-    expect(() => parseManifest({ ...json, styles: { ...json.styles, components } })).toThrow('styles.components[22].style "mohawk" is not in styles.names');
+    expect(() => parseManifest({ ...json, styles: { ...json.styles, components } })).toThrow(`styles.components[${components.length - 1}].style "mohawk" is not in styles.names`);
     expect(() => parseManifest({ ...json, styles: { ...json.styles, components: [{ style: 'bob', weight: -1 }] } })).toThrow('must not be negative');
     const { styles: _styles, ...without } = json;
     expect(parseManifest(without).styles).toBeUndefined();

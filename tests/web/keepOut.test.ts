@@ -90,7 +90,9 @@ describe('keepOut', () => {
         if (grid.distance(kept[a], kept[a + 1], kept[a + 2]) < 0) inside++;
       }
     }
-    expect(insideBefore).toBeGreaterThan(1000);
+    // Enough points inside for the test to mean something (the vector's deepest strands of one
+    // sample: 800-1,500 points on the models so far).
+    expect(insideBefore).toBeGreaterThan(500);
     expect(inside).toBeLessThan(insideBefore / 10);
     // The vector's last strands never reach into the head: untouched, bit for bit.
     const last = strands.length - size;
