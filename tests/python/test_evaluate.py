@@ -129,5 +129,8 @@ def test_evaluate_with_a_style_prior_reports_recognition_and_the_any_prior(train
     # The tiny dataset's styles are not "a" or "b": nothing is recognised as asked.
     assert report["recognised_min"] == 0 and all(len(r["as"]) == 2 for r in report["recognition"].values())
     assert report["any_draws"] == 8 and 1 <= report["any_styles_reached"] <= 4
-    assert 0 <= report["face_crossing"] <= 1 and 0 <= report["any"]["one_nna"] <= 1
+    assert 0 <= report["face_crossing"] <= 1
+    # `any`'s generation figures are the mean over independent sets of samples, with their range.
+    one_nna = report["any"]["one_nna"]
+    assert one_nna["n"] == EvalConfig().draws and 0 <= one_nna["min"] <= one_nna["mean"] <= one_nna["max"] <= 1
     assert "Styles: styles among 44 draws of any" in markdown({"m": {"styles": report}})

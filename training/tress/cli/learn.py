@@ -90,6 +90,8 @@ def _add_eval(sub) -> None:
     p.add_argument("--samples", type=int, default=e.samples, help="prior samples (0: one per test hairstyle)")
     p.add_argument("--style-samples", type=int, default=e.style_samples,
                    help="draws of each style (with a style prior)")
+    p.add_argument("--draws", type=int, default=e.draws,
+                   help="sets of `any` samples, and of training hairstyles, whose MMD / COV / 1-NNA are averaged")
     p.add_argument("--temperature", type=float, default=e.temperature)
     p.add_argument("--seed", type=int, default=e.seed)
 
@@ -184,7 +186,7 @@ def _eval(args):
 
     cfg = EvalConfig(guides=args.guides, dense=args.dense, sample_strands=args.sample_strands,
                      samples=args.samples, temperature=args.temperature, seed=args.seed,
-                     style_samples=args.style_samples)
+                     style_samples=args.style_samples, draws=args.draws)
     reports = {}
     for path in [args.checkpoint, *([args.baseline] if args.baseline else [])]:
         model, ckpt = load_model(path)

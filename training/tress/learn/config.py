@@ -75,3 +75,7 @@ class EvalConfig:
     temperature: float = 1.0  # z ~ N(0, T^2 I)
     seed: int = 0
     style_samples: int = 10  # draws of each style for the recognition figures
+    # Independent sets of samples (and of training hairstyles in their place) whose MMD, COV
+    # and 1-NNA against the test split are averaged: with a few tens of hairstyles a set, one
+    # set's 1-NNA moves by 0.1 from one seed to the next.
+    draws: int = 5

@@ -29,7 +29,8 @@ reported x 1e-4 m^2 as in the paper.
   curves plus the curl-band share, which tells wavy from straight hair of the same shape; it
   recognises 44 of the 44 held-out val and test hairstyles), the share recognised as the style
   asked for; how many of the styles `any` reaches in 4 x 11 draws; and the generation figures
-  above with z from `any` beside those from N(0, I).
+  above with z from `any` beside those from N(0, I), as the mean (and range) over EvalConfig.draws
+  sets of samples, as for the training hairstyles: one set's 1-NNA is too noisy to hold to a target.
 """
 from __future__ import annotations
 
@@ -279,17 +280,20 @@ def style_report(model: HairModel, prior, data, cfg: EvalConfig, references: lis
         recognised[style] = {"recognised": names.count(style) / len(names), "as": names,
                              "face_crossing": face,
                              "face_crossing_data": recognise.face_of(style)}
-    count = len(references)
-    gen = style_samples(model, prior, "any", max(count, 4 * len(prior.names)), cfg, g)
+    gen = style_samples(model, prior, "any", 4 * len(prior.names), cfg, g)
     strands = composed(gen)
     reached = recognise(gen, strands)
-    samples = list(world(gen.dense_root, gen.dense_low).reshape(len(reached), -1, 16, 3))[:count]
+
+    def any_set() -> list[np.ndarray]:
+        drawn = style_samples(model, prior, "any", len(references), cfg, g)
+        return list(world(drawn.dense_root, drawn.dense_low).reshape(len(references), -1, 16, 3))
+
     return {"recognition": recognised,
             "recognised_min": min(r["recognised"] for r in recognised.values()),
             "face_crossing": float(np.mean([face_crossing(s) for s in strands])),
             "face_crossing_data": float(recognise.face.mean()),
             "any_styles_reached": len(set(reached)), "any_draws": len(reached),
-            "any": generation_scores(set_distances(samples + references), count)}
+            "any": drawn_scores(any_set, references, cfg.draws)}
 
 
 def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig(), styles=None) -> dict:
@@ -317,26 +321,29 @@ def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig(), styles=None
     return report
 
 
-REFERENCE_DRAWS = 5  # draws of training hairstyles in data_scores
+def drawn_scores(draw, references: list[np.ndarray], draws: int) -> dict:
+    """MMD, COV and 1-NNA against `references` of `draws` sets from draw() (each a list of as
+    many strand sets as there are references): the mean, least and greatest of each."""
+    scores = [generation_scores(set_distances(draw() + references), len(references)) for _ in range(draws)]
+    return {key: {"mean": float(np.mean([s[key] for s in scores])),
+                  "min": float(min(s[key] for s in scores)), "max": float(max(s[key] for s in scores)),
+                  "n": len(scores)} for key in scores[0]}
 
 
 def data_scores(data, cfg: EvalConfig, references: list[np.ndarray]) -> dict:
     """What a generator whose samples are the data itself scores: MMD, COV and 1-NNA of as many
-    training hairstyles as there are `references` (drawn REFERENCE_DRAWS times, seeded) against
-    the test split, the mean and range of each. With a test split of tens of hairstyles the
-    figures are noisy and COV stays well under 1 even for real hair: the yardstick for the
-    samples' figures."""
+    training hairstyles as there are `references` (cfg.draws seeded draws) against the test
+    split, the mean and range of each. With a test split of tens of hairstyles the figures are
+    noisy and COV stays well under 1 even for real hair: the yardstick for the samples' figures."""
     train = HairDataset(data, "train", n_guides=cfg.guides, n_dense=cfg.dense, augment=False,
                         seed=cfg.seed)
     rng = np.random.default_rng([cfg.seed, 4])
-    scores = []
-    for _ in range(REFERENCE_DRAWS):
-        sets = [_strand_sample(train, int(i), cfg.sample_strands, rng)
+
+    def training_set() -> list[np.ndarray]:
+        return [_strand_sample(train, int(i), cfg.sample_strands, rng)
                 for i in rng.choice(len(train), len(references), replace=False)]
-        scores.append(generation_scores(set_distances(sets + references), len(sets)))
-    return {key: {"mean": float(np.mean([s[key] for s in scores])),
-                  "min": float(min(s[key] for s in scores)), "max": float(max(s[key] for s in scores)),
-                  "n": len(scores)} for key in scores[0]}
+
+    return drawn_scores(training_set, references, cfg.draws)
 
 
 def curl_statistics(gen, strands: np.ndarray, test: HairDataset, cfg: EvalConfig,
