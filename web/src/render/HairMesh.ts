@@ -223,7 +223,9 @@ function writeTangents(points: Float32Array, offsets: Uint32Array, tangent: Int8
       const dx = points[b] - points[a];
       const dy = points[b + 1] - points[a + 1];
       const dz = points[b + 2] - points[a + 2];
-      const scale = 127 / (Math.hypot(dx, dy, dz) || 1);
+      // Math.hypot guards against overflow that strand coordinates never reach, at ~3 x the cost
+      // of the square root: this loop runs over every point on every curliness move.
+      const scale = 127 / (Math.sqrt(dx * dx + dy * dy + dz * dz) || 1);
       tangent[4 * i] = Math.round(dx * scale);
       tangent[4 * i + 1] = Math.round(dy * scale);
       tangent[4 * i + 2] = Math.round(dz * scale);
