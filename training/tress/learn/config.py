@@ -74,7 +74,9 @@ class EvalConfig:
     samples: int = 0  # prior samples; 0: as many as test hairstyles
     temperature: float = 1.0  # z ~ N(0, T^2 I)
     seed: int = 0
-    style_samples: int = 10  # draws of each style for the recognition figures
+    # Draws of each style for the recognition figures: the share recognised, which 10 draws
+    # measured to +-0.15 (side_part 3 of 10 in one eval, 15 of 20 on other seeds).
+    style_samples: int = 30
     # Independent sets of samples (and of training hairstyles in their place) whose MMD, COV
     # and 1-NNA against the test split are averaged: with a few tens of hairstyles a set, one
     # set's 1-NNA moves by 0.1 from one seed to the next.
