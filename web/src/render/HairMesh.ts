@@ -1,12 +1,17 @@
 // Dense strands as one LineSegments draw, shaded as fibres (Kajiya-Kay): a line has a tangent,
-// not a normal, so diffuse and highlights come from the angle between tangent and light.
+// not a normal, so diffuse and highlights come from the angle between tangent and light. The
+// tangent comes from the points themselves: one buffer of points is read three times, at each
+// vertex and one point either side (attribute offsets), so new points (another curliness, a
+// chunk of strands) are one upload with nothing computed per point first.
 import * as THREE from 'three';
 import { HEAD_CENTRE } from './canonicalHead';
 import { spreadOrder } from './spreadOrder';
 
 const vertexShader = /* glsl */ `
-in vec4 strandTangent; // xyz unit tangent, w the strand's colour variation in [-1, 1]
-in float along;        // 0 at the root, 1 at the tip
+in vec3 before;       // the point before this one in the buffer, and after it:
+in vec3 after;        // this strand's neighbours, but at its root and its tip
+in float along;       // 0 at the root, 1 at the tip
+in float variation;   // the strand's colour variation in [-1, 1]
 uniform vec3 centre; // the head's: the direction away from it stands in for a normal
 out vec3 vTangent;
 out vec3 vRadial;
@@ -16,12 +21,14 @@ out float vVariation;
 
 void main() {
   vec4 mv = modelViewMatrix * vec4(position, 1.0);
+  // Central differences inside the strand, one-sided at its ends (along is exactly 0 and 1 there).
+  vec3 d = (along < 1.0 ? after : position) - (along > 0.0 ? before : position);
   // A direction, so the linear part of modelView, not the normal matrix.
-  vTangent = mat3(modelViewMatrix) * strandTangent.xyz;
+  vTangent = mat3(modelViewMatrix) * d;
   vRadial = mat3(modelViewMatrix) * (position - centre);
   vView = -mv.xyz;
   vAlong = along;
-  vVariation = strandTangent.w;
+  vVariation = variation;
   gl_Position = projectionMatrix * mv;
 }
 `;
@@ -74,13 +81,15 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
   readonly segments: number;
   /** Segments of the first i strands in the index's order (spreadOrder), i = 0..N. */
   private readonly segmentsBefore: Uint32Array;
+  /** The points, padded (strandGeometry): what the three point attributes read. */
+  private readonly points: THREE.InterleavedBuffer;
 
   /**
-   * @param points P * 3 strand points, strand after strand, root first (kept, not copied).
+   * @param points P * 3 strand points, strand after strand, root first (copied).
    * @param offsets N + 1: strand i is points offsets[i] .. offsets[i + 1] - 1.
    */
   constructor(points: Float32Array, private readonly offsets: Uint32Array, colour: THREE.ColorRepresentation) {
-    const { geometry, segmentsBefore } = strandGeometry(points, offsets);
+    const { geometry, segmentsBefore, buffer } = strandGeometry(points, offsets);
     super(geometry, new THREE.ShaderMaterial({
       lights: true,
       uniforms: THREE.UniformsUtils.merge([
@@ -92,6 +101,7 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
     }));
     this.strandCount = offsets.length - 1;
     this.segmentsBefore = segmentsBefore;
+    this.points = buffer;
     this.segments = segmentsBefore[this.strandCount];
     this.setColour(colour);
     // Hair around the head is always in view; culling would cost a pass over every point.
@@ -124,23 +134,17 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
 
   /**
    * The same strands in new places (another curliness or curl seed: N strands of the same point
-   * counts): positions and tangents replaced, the index and the rest kept, so nothing but the
-   * points is built or uploaded again.
+   * counts): the points replaced and uploaded, the index and the rest kept.
    */
   setPoints(points: Float32Array): void {
-    const position = this.geometry.getAttribute('position') as THREE.BufferAttribute;
-    if (points.length !== position.array.length) {
-      throw new Error(`setPoints needs ${position.array.length / 3} points, got ${points.length / 3}`);
+    const padded = this.points.array as Float32Array;
+    if (points.length !== padded.length - 3 * PAD_POINTS) {
+      throw new Error(`setPoints needs ${(padded.length - 3 * PAD_POINTS) / 3} points, got ${points.length / 3}`);
     }
-    const tangent = this.geometry.getAttribute('strandTangent') as THREE.BufferAttribute;
-    writeTangents(points, this.offsets, tangent.array as Int8Array);
-    // The attribute keeps its GL buffer and uploads the new array into it, whole (setStrands'
-    // parts still to go are in it).
-    position.array = points;
-    for (const attribute of [position, tangent]) {
-      attribute.clearUpdateRanges();
-      attribute.needsUpdate = true;
-    }
+    padded.set(points, 3);
+    forgetBounds(this.geometry);
+    this.points.clearUpdateRanges();
+    this.points.needsUpdate = true;
   }
 
   /**
@@ -148,20 +152,15 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
    * it holds): written into the mesh's points, and only their part uploaded.
    */
   setStrands(first: number, points: Float32Array): void {
-    const position = this.geometry.getAttribute('position') as THREE.BufferAttribute;
+    const padded = this.points.array as Float32Array;
     const from = 3 * this.offsets[first];
-    if (from + points.length > position.array.length) {
-      throw new Error(`setStrands: ${points.length / 3} points from strand ${first} run past the mesh's ${position.array.length / 3}`);
+    if (from + points.length > padded.length - 3 * PAD_POINTS) {
+      throw new Error(`setStrands: ${points.length / 3} points from strand ${first} run past the mesh's ${(padded.length - 3 * PAD_POINTS) / 3}`);
     }
-    (position.array as Float32Array).set(points, from);
-    let last = first;
-    while (last < this.strandCount && 3 * this.offsets[last + 1] <= from + points.length) last++;
-    const tangent = this.geometry.getAttribute('strandTangent') as THREE.BufferAttribute;
-    writeTangents(position.array as Float32Array, this.offsets, tangent.array as Int8Array, first, last);
-    position.addUpdateRange(from, points.length);
-    position.needsUpdate = true;
-    tangent.addUpdateRange(4 * this.offsets[first], 4 * (this.offsets[last] - this.offsets[first]));
-    tangent.needsUpdate = true;
+    padded.set(points, 3 + from);
+    forgetBounds(this.geometry);
+    this.points.addUpdateRange(3 + from, points.length);
+    this.points.needsUpdate = true;
   }
 
   setColour(colour: THREE.ColorRepresentation): void {
@@ -174,19 +173,35 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
   }
 }
 
-/** The strands' geometry, its index strand after strand in spreadOrder, and the index's segment counts. */
-function strandGeometry(points: Float32Array, offsets: Uint32Array): { geometry: THREE.BufferGeometry; segmentsBefore: Uint32Array } {
+/**
+ * Room in the buffer for one point before the first and one after the last: the neighbours'
+ * attributes read a point either side of each vertex's, and those reads stay inside the buffer.
+ */
+const PAD_POINTS = 2;
+
+/**
+ * The strands' geometry, its index strand after strand in spreadOrder, the index's segment
+ * counts, and the padded buffer of points that position, before and after read.
+ */
+function strandGeometry(points: Float32Array, offsets: Uint32Array):
+  { geometry: THREE.BufferGeometry; segmentsBefore: Uint32Array; buffer: THREE.InterleavedBuffer } {
   const n = offsets.length - 1;
   const count = points.length / 3;
-  // Int8 tangents and a Uint8 position along the strand: 5 bytes a point beside the 12 of xyz,
+  const padded = new Float32Array(points.length + 3 * PAD_POINTS);
+  padded.set(points, 3);
+  const buffer = new THREE.InterleavedBuffer(padded, 3);
+  // A Uint8 position along the strand and an Int8 colour variation: 14 bytes a point with xyz,
   // which keeps 100,000 strands of 100 points within a browser's buffer budget.
-  const tangent = new Int8Array(count * 4);
-  writeTangents(points, offsets, tangent);
   const along = new Uint8Array(count);
+  const variation = new Int8Array(count);
   for (let s = 0; s < n; s++) {
     const first = offsets[s];
     const last = offsets[s + 1] - 1;
-    for (let i = first; i <= last; i++) along[i] = Math.round((255 * (i - first)) / Math.max(last - first, 1));
+    const shade = Math.round(127 * strandVariation(s));
+    for (let i = first; i <= last; i++) {
+      along[i] = Math.round((255 * (i - first)) / Math.max(last - first, 1));
+      variation[i] = shade;
+    }
   }
   const index = new Uint32Array((count - n) * 2);
   const segmentsBefore = new Uint32Array(n + 1);
@@ -201,37 +216,47 @@ function strandGeometry(points: Float32Array, offsets: Uint32Array): { geometry:
     segmentsBefore[j + 1] = k / 2;
   }
   const geometry = new THREE.BufferGeometry();
-  geometry.setAttribute('position', new THREE.BufferAttribute(points, 3));
-  geometry.setAttribute('strandTangent', new THREE.BufferAttribute(tangent, 4, true));
+  geometry.setAttribute('before', new THREE.InterleavedBufferAttribute(buffer, 3, 0));
+  geometry.setAttribute('position', new THREE.InterleavedBufferAttribute(buffer, 3, 3));
+  geometry.setAttribute('after', new THREE.InterleavedBufferAttribute(buffer, 3, 6));
   geometry.setAttribute('along', new THREE.BufferAttribute(along, 1, true));
+  geometry.setAttribute('variation', new THREE.BufferAttribute(variation, 1, true));
   geometry.setIndex(new THREE.BufferAttribute(index, 1));
-  return { geometry, segmentsBefore };
+  // three's own bounds would read the offset attributes' counts (the padded buffer's) past the
+  // points: these read the points alone, when asked for (framing the hair).
+  const unpadded = (): Float32Array => padded.subarray(3, 3 + points.length);
+  geometry.computeBoundingBox = () => {
+    geometry.boundingBox = bounds(unpadded(), geometry.boundingBox ?? new THREE.Box3());
+  };
+  geometry.computeBoundingSphere = () => {
+    const box = bounds(unpadded(), new THREE.Box3());
+    geometry.boundingSphere = box.isEmpty() ? new THREE.Sphere() : box.getBoundingSphere(new THREE.Sphere());
+  };
+  return { geometry, segmentsBefore, buffer };
 }
 
-/**
- * Each point's unit tangent, Int8 (central differences inside the strand, one-sided at its
- * ends), and in w its strand's colour variation; of strands from..to.
- */
-function writeTangents(points: Float32Array, offsets: Uint32Array, tangent: Int8Array, from = 0, to = offsets.length - 1): void {
-  for (let s = from; s < to; s++) {
-    const first = offsets[s];
-    const last = offsets[s + 1] - 1;
-    const variation = Math.round(127 * strandVariation(s));
-    for (let i = first; i <= last; i++) {
-      const a = 3 * Math.max(i - 1, first);
-      const b = 3 * Math.min(i + 1, last);
-      const dx = points[b] - points[a];
-      const dy = points[b + 1] - points[a + 1];
-      const dz = points[b + 2] - points[a + 2];
-      // Math.hypot guards against overflow that strand coordinates never reach, at ~3 x the cost
-      // of the square root: this loop runs over every point on every curliness move.
-      const scale = 127 / (Math.sqrt(dx * dx + dy * dy + dz * dz) || 1);
-      tangent[4 * i] = Math.round(dx * scale);
-      tangent[4 * i + 1] = Math.round(dy * scale);
-      tangent[4 * i + 2] = Math.round(dz * scale);
-      tangent[4 * i + 3] = variation;
-    }
+/** The points moved: bounds are worked out again when next asked for. */
+function forgetBounds(geometry: THREE.BufferGeometry): void {
+  geometry.boundingBox = null;
+  geometry.boundingSphere = null;
+}
+
+/** `box` made the bounds of P * 3 points. */
+function bounds(points: Float32Array, box: THREE.Box3): THREE.Box3 {
+  box.makeEmpty();
+  const { min, max } = box;
+  for (let i = 0; i < points.length; i += 3) {
+    const x = points[i];
+    const y = points[i + 1];
+    const z = points[i + 2];
+    if (x < min.x) min.x = x;
+    if (x > max.x) max.x = x;
+    if (y < min.y) min.y = y;
+    if (y > max.y) max.y = y;
+    if (z < min.z) min.z = z;
+    if (z > max.z) max.z = z;
   }
+  return box;
 }
 
 /** A fixed pseudo-random value in [-1, 1] per strand index, so a hairstyle always looks the same. */
