@@ -44,8 +44,10 @@ def test_evaluate_reports_every_table(trained, tiny_dataset):
                 "curl_amplitude_ratio"):
         assert math.isfinite(rec[key]["mean"]) and rec[key]["mean"] >= 0, key
     assert rec["dense_nearest_true_guide"]["mean"] > 0
-    for key in ("inside_head", "inside_head_1mm", "inside_head_raw", "roots_off_scalp", "cov", "one_nna"):
+    for key in ("inside_head", "inside_head_1mm", "inside_head_raw", "roots_off_scalp"):
         assert 0 <= gen[key] <= 1, key
+    for key in ("cov", "one_nna"):  # over several sets of samples
+        assert gen[key]["n"] > 1 and 0 <= gen[key]["min"] <= gen[key]["mean"] <= gen[key]["max"] <= 1, key
     assert gen["inside_head"] <= gen["inside_head_raw"]
     # Real training hairstyles in place of samples: the yardstick, drawn several times.
     data = report["generation_data"]

@@ -29,8 +29,9 @@ reported x 1e-4 m^2 as in the paper.
   curves plus the curl-band share, which tells wavy from straight hair of the same shape; it
   recognises 44 of the 44 held-out val and test hairstyles), the share recognised as the style
   asked for; how many of the styles `any` reaches in 4 x 11 draws; and the generation figures
-  above with z from `any` beside those from N(0, I), as the mean (and range) over EvalConfig.draws
-  sets of samples, as for the training hairstyles: one set's 1-NNA is too noisy to hold to a target.
+  above with z from `any` beside those from N(0, I). MMD, COV and 1-NNA, for either prior and for
+  the training hairstyles, are the mean (and range) over EvalConfig.draws sets of samples: one
+  set's 1-NNA is too noisy to hold to a target.
 """
 from __future__ import annotations
 
@@ -140,9 +141,8 @@ def _strand_sample(data: HairDataset, i: int, count: int, rng: np.random.Generat
 
 
 @torch.no_grad()
-def prior_samples(model: HairModel, cfg: EvalConfig, count: int):
+def prior_samples(model: HairModel, cfg: EvalConfig, count: int, g: torch.Generator):
     """`count` generated hairstyles (tress.runtime.torch_generate.Generated, batch rows)."""
-    g = torch.Generator().manual_seed(cfg.seed)
     z = torch.randn(count, model.cfg.latent, generator=g) * cfg.temperature
     return generate(model, z, cfg.guides, cfg.sample_strands, g)
 
@@ -307,13 +307,20 @@ def evaluate(model: HairModel, data, cfg: EvalConfig = EvalConfig(), styles=None
               "reconstruction": reconstruction(model, test, lambda i: _dense_low(test, i))}
 
     count = cfg.samples or len(test)
-    gen = prior_samples(model, cfg, count)
+    g = torch.Generator().manual_seed(cfg.seed)
+    gen = prior_samples(model, cfg, count, g)
     rng = np.random.default_rng([cfg.seed, 3])
     references = [_strand_sample(test, i, cfg.sample_strands, rng) for i in range(len(test))]
-    samples = list(world(gen.dense_root, gen.dense_low).reshape(count, -1, 16, 3))
+    sets = [list(world(gen.dense_root, gen.dense_low).reshape(count, -1, 16, 3))]
+
+    def prior_set() -> list[np.ndarray]:  # the first set is gen's, the others new
+        if sets:
+            return sets.pop()
+        drawn = prior_samples(model, cfg, count, g)
+        return list(world(drawn.dense_root, drawn.dense_low).reshape(count, -1, 16, 3))
+
     strands = composed(gen)
-    report["generation"] = {"samples": count,
-                            **generation_scores(set_distances(samples + references), count),
+    report["generation"] = {"samples": count, **drawn_scores(prior_set, references, cfg.draws),
                             **plausibility(gen, strands), **curl_statistics(gen, strands, test, cfg, rng)}
     report["generation_data"] = data_scores(data, cfg, references)
     if styles is not None:
