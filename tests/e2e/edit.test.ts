@@ -93,6 +93,16 @@ function tress(command: string, input: { name: string; bytes: Uint8Array }, args
  * The page's strands against Python's from the same input: roots bit for bit, the strands keep-out leaves alone within 1e-5 m (90th percentile), every strand
  * within the 3 mm promised for those it re-places (docs/generation.md).
  */
+/**
+ * The page's first `strands` strands against tress's (docs/generation.md, "What a recipe
+ * reproduces"): roots exactly; the strands keep-out leaves alone within 1e-5 m, the graphs'
+ * float32 differences, and those it re-places within 3 mm (their walk along the skin magnifies
+ * those differences; the documented bound is 2 cm). Which strands were re-placed the output does
+ * not say, so the tight bound holds the LEFT_ALONE share of them: 72 of the 100 that run 10
+ * densifies from Bangs_100, whose fringe lies on the forehead (run 9's left more than 90).
+ */
+const LEFT_ALONE = 0.6;
+
 function expectLikePython(mine: Hairstyle, theirs: Hairstyle, strands: number): number[] {
   expect(Array.from(mine.offsets.subarray(0, strands + 1))).toEqual(Array.from(theirs.offsets.subarray(0, strands + 1)));
   const differences: number[] = [];
@@ -104,9 +114,11 @@ function expectLikePython(mine: Hairstyle, theirs: Hairstyle, strands: number): 
     differences.push(worst);
   }
   differences.sort((a, b) => a - b);
-  console.log(`page against tress: 90th percentile strand ${differences[Math.floor(0.9 * differences.length)].toExponential(2)} m, `
+  const left = differences[Math.floor(LEFT_ALONE * differences.length)];
+  console.log(`page against tress: ${100 * LEFT_ALONE}th percentile strand ${left.toExponential(2)} m, `
+    + `90th ${differences[Math.floor(0.9 * differences.length)].toExponential(2)} m, `
     + `worst ${differences[differences.length - 1].toExponential(2)} m (${strands} strands)`);
-  expect(differences[Math.floor(0.9 * differences.length)], '90th percentile strand').toBeLessThanOrEqual(1e-5);
+  expect(left, `${100 * LEFT_ALONE}th percentile strand`).toBeLessThanOrEqual(1e-5);
   expect(differences[differences.length - 1], 'worst strand').toBeLessThanOrEqual(3e-3);
   return differences;
 }
