@@ -5,7 +5,7 @@
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, inject, test } from 'vitest';
 import { download, launchBrowser, newPage, pageStatus, waitForHairstyle } from './harness.mjs';
-import { expectDrawn, link, parse, screenshot } from './support';
+import { expectDrawn, link, parse, pictureDifference, screenshot } from './support';
 
 const origin = inject('origin');
 // Enough strands that they take seconds after the guides on any machine.
@@ -78,9 +78,14 @@ describe('curliness and curl re-roll from the hairstyle on screen', () => {
       const r = 3 * before.offsets[s];
       expect(Array.from(after.points.subarray(r, r + 3))).toEqual(Array.from(before.points.subarray(r, r + 3)));
     }
+    // Shown at once from the mesh's curls, then the worker's strands drawn as they are.
+    expect(moved.curlPreviews).toBe(1);
+    const movedPicture = await screenshot(page, 'interactive-curliness-moved');
     await page.goto(origin + link({ ...SMALL, curliness: 1.37 }));
     await waitForHairstyle(page, { strands: SMALL.strands, recipe: { ...SMALL, curliness: 1.37 } });
     expect((await saveHair()).points).toEqual(after.points);
+    const fresh = await screenshot(page, 'interactive-curliness-fresh');
+    expect(pictureDifference(fresh.image, movedPicture.image, fresh.view), 'the moved hairstyle drawn as a fresh page draws it').toBeLessThan(0.05);
   });
 
   test('a curl re-roll gives what a fresh page of the re-rolled recipe gives, byte for byte, roots unmoved', async () => {
@@ -101,6 +106,14 @@ describe('curliness and curl re-roll from the hairstyle on screen', () => {
       if (after.points[r + 3 * 50] !== before.points[r + 3 * 50]) moved++;
     }
     expect(moved).toBeGreaterThan(SMALL.strands / 2);
+    // The re-rolled curls came to the mesh: curliness moves along them at once.
+    await controller('curliness').locator('input').fill('0.8');
+    await controller('curliness').locator('input').press('Enter');
+    const curlier = await waitForHairstyle(page, { strands: SMALL.strands, recipe: { curliness: 0.8, curl_seed: rolled.recipe?.curl_seed } });
+    expect(curlier.curlPreviews).toBe(rolled.curlPreviews + 1);
+    await controller('curliness').locator('input').fill('1.37');
+    await controller('curliness').locator('input').press('Enter');
+    await waitForHairstyle(page, { strands: SMALL.strands, recipe: { curliness: 1.37, curl_seed: rolled.recipe?.curl_seed } });
     await page.goto(origin + link({ ...SMALL, curliness: 1.37, curl_seed: rolled.recipe?.curl_seed }));
     await waitForHairstyle(page, { strands: SMALL.strands, recipe: rolled.recipe ?? {} });
     expect((await saveHair()).points).toEqual(after.points);

@@ -63,6 +63,21 @@ export function expectDrawn(image: Image, rect: Rect, what: string): ReturnType<
   return stats;
 }
 
+/** Mean absolute difference per colour channel (0..255) of two screenshots in the middle of `rect`. */
+export function pictureDifference(a: Image, b: Image, rect: Rect): number {
+  expect([b.width, b.height, b.channels]).toEqual([a.width, a.height, a.channels]);
+  const { x, y, width, height } = middle(rect);
+  const colours = Math.min(a.channels, 3);
+  let sum = 0;
+  for (let row = y; row < y + height; row++) {
+    for (let col = x; col < x + width; col++) {
+      const i = (row * a.width + col) * a.channels;
+      for (let k = 0; k < colours; k++) sum += Math.abs(a.data[i + k] - b.data[i + k]);
+    }
+  }
+  return sum / (width * height * colours);
+}
+
 /** Saves a downloaded file under ARTIFACTS (for the Python reader, and for people). */
 export function keep(name: string, bytes: Uint8Array): string {
   mkdirSync(ARTIFACTS, { recursive: true });

@@ -28,7 +28,7 @@ import { needsCopy, viewsOf } from './ui/viewModes';
 import { AlignClient } from './worker/AlignClient';
 import { FileClient } from './worker/FileClient';
 import { GenerationClient } from './worker/GenerationClient';
-import type { Edit, Edited, EngineChoice, Ready, Result } from './worker/messages';
+import type { CurlsReply, Edit, Edited, EngineChoice, Ready, Result } from './worker/messages';
 
 const DEFAULT_COLOUR = '#4e2f1f';
 /** What the progress line says while each kind of request runs. */
@@ -113,6 +113,7 @@ export class App {
       guides: (guides) => void this.showGuides(guides),
       strands: (start, strands) => this.showStrands(start, strands),
       result: (result) => void this.showResult(result),
+      curls: (curls) => this.showCurls(curls),
       edited: (edited) => void this.showEdited(edited),
       error: (message) => this.fail(message),
     });
@@ -171,9 +172,31 @@ export class App {
     const copy = needsCopy(this.panel.settings.view) && !(this.sameStrands(recipe) && this.shown?.hasCopy === true);
     // A slider's answers are drawn light as they come (showResult); nothing changes on screen yet,
     // and a frame asked for now would only hold the answer's back while the GPU drew it.
+    publish({ state: 'generating', guidesShown: null, strandsShown: 0, shownAt: null });
     if (kind === 'generate') this.client.generate(recipe, copy);
-    else this.client.recompose(recipe, copy);
-    publish({ state: 'generating', sent: { ...this.client.sent }, guidesShown: null, strandsShown: 0, shownAt: null });
+    else if (!this.previewCurliness(recipe, copy)) this.client.recompose(recipe, copy);
+    publish({ sent: { ...this.client.sent } });
+  }
+
+  /**
+   * Another curliness of the hairstyle on screen, shown at once: its mesh moves the points along
+   * its curls (HairMesh.showCurliness) until the worker's strands, kept out of the head, come.
+   * They are asked for once the moved points are on screen: on two cores the worker's compose
+   * and keep-out beside that frame made it twice as long. False where the mesh cannot.
+   */
+  private previewCurliness(recipe: Recipe, copy: boolean): boolean {
+    const hair = this.viewer.get('hair');
+    if (!(hair instanceof HairMesh) || !this.sameCurls(recipe) || !hair.showCurliness(recipe.curliness)) return false;
+    this.viewer.busy();
+    publish({ curlPreviews: window.__tress.curlPreviews + 1 });
+    void this.viewer.shown().then((at) => {
+      // A later request (the drag's next value) asks for its own strands.
+      if (this.requested !== recipe) return;
+      publish({ shownAt: at });
+      this.client.recompose(recipe, copy);
+      publish({ sent: { ...this.client.sent } });
+    });
+    return true;
   }
 
   /** Runs an edit (docs/edit.md) on the hairstyle on screen, which stays until the edit's comes. */
@@ -261,19 +284,26 @@ export class App {
     const filled = hair === this.filling && hair instanceof HairMesh && hair.strandCount === n;
     this.filling = null;
     this.viewer.setPreview(false);
+    const r = result.recipe;
     if (filled) {
       // The mesh the chunks filled in: its strands as they are, whole.
-      hair.setPoints(result.strands);
+      hair.setPoints(result.strands, r.curliness);
       this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
       this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
     } else if (this.sameStrands(result.recipe) && hair instanceof HairMesh) {
       // The hairstyle on screen with other curls: its guides and copy stay, its strands move,
-      // drawn first as while a slider moves (a share of them, at once), then whole.
-      hair.setPoints(result.strands);
+      // drawn first as while a slider moves (a share of them, at once), then whole. New curls
+      // come after it (showCurls); until then the old ones cannot move these points.
+      if (!this.sameCurls(r)) hair.setCurls(null);
+      hair.setPoints(result.strands, r.curliness);
+      // A curliness asked for since, still to come, is shown as the drag's were.
+      if (this.sameCurls(this.requested, r)) hair.showCurliness(this.requested.curliness);
       this.viewer.busy();
       if (result.copy !== null) this.viewer.set('copy', new HairMesh(result.copy, hairstyle.offsets, colour));
     } else {
-      this.viewer.set('hair', this.hairMesh(result.strands, hairstyle.offsets));
+      const mesh = this.hairMesh(result.strands, hairstyle.offsets);
+      mesh.curliness = r.curliness;
+      this.viewer.set('hair', mesh);
       this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
       this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
     }
@@ -281,7 +311,6 @@ export class App {
     const meshes = performance.now() - start;
     // total: the worker's stages and the meshes, from request to something to draw.
     const timings = { ...result.timings, meshes, total: (result.timings.total ?? 0) + meshes };
-    const r = result.recipe;
     this.shown = { hairstyle, recipe: r, name: `tress-${r.seed}-${r.curl_seed}`, hasCopy, note: '',
       guides: { points: result.guides, uv: result.guideUv, closest: result.closest } };
     this.writtenHash = recipeToHash(r);
@@ -289,8 +318,9 @@ export class App {
     // A recipe made with other models still runs; the user is told it is not the hairstyle it was made as.
     this.showNotice(result.notice);
     const shown = this.shown;
+    // Not where the request's curliness was on screen already (previewCurliness).
     void this.viewer.shown().then((at) => {
-      if (this.shown === shown) publish({ shownAt: at });
+      if (this.shown === shown && window.__tress.shownAt === null) publish({ shownAt: at });
     });
     await this.drawn(timings);
   }
@@ -437,6 +467,20 @@ export class App {
     const state = this.client.busy ? 'generating' : 'ready';
     if (state === 'ready') this.progress.hide();
     publish({ state, strands, points, recipe: shown.recipe, timings });
+  }
+
+  /**
+   * A hairstyle's curls, after the result that brought them: the mesh on screen moves along them
+   * where they are its hairstyle's (not a newer one's, nor other curls').
+   */
+  private showCurls(curls: CurlsReply): void {
+    const hair = this.viewer.get('hair');
+    if (hair instanceof HairMesh && hair.strandCount === curls.recipe.strands && this.sameCurls(curls.recipe)) hair.setCurls(curls);
+  }
+
+  /** Whether `recipe` has the strands and curls of `of` (default: what is on screen), but perhaps another curliness. */
+  private sameCurls(recipe: Recipe, of: Recipe | null | undefined = this.shown?.recipe): boolean {
+    return of !== undefined && of !== null && sameHairstyle(of, recipe) && of.curl_seed === recipe.curl_seed;
   }
 
   /** Whether the recipe's strands are those on screen, but for their curls (another curliness or curl seed). */

@@ -2,8 +2,11 @@
 // not a normal, so diffuse and highlights come from the angle between tangent and light. The
 // tangent comes from the points themselves: one buffer of points is read three times, at each
 // vertex and one point either side (attribute offsets), so new points (another curliness, a
-// chunk of strands) are one upload with nothing computed per point first.
+// chunk of strands) are one upload with nothing computed per point first. The hairstyle's curls
+// come the same way, in 16 bits (setCurls): the shader adds a multiple of them, so another
+// curliness is on screen in the next frame, before the worker's exact strands come.
 import * as THREE from 'three';
+import type { QuantizedCurls } from '../hair/curlBands';
 import { HEAD_CENTRE } from './canonicalHead';
 import { spreadOrder } from './spreadOrder';
 
@@ -13,6 +16,12 @@ in vec3 after;        // this strand's neighbours, but at its root and its tip
 in float along;       // 0 at the root, 1 at the tip
 in float variation;   // the strand's colour variation in [-1, 1]
 uniform vec3 centre; // the head's: the direction away from it stands in for a normal
+#ifdef CURLS
+in vec3 curlBefore;   // the curl offsets at curliness 1 over their amplitude, read as the points are
+in vec3 curl;
+in vec3 curlAfter;
+uniform float curlShift; // (curliness shown - the points' curliness) x amplitude; 0 shows the points as they are
+#endif
 out vec3 vTangent;
 out vec3 vRadial;
 out vec3 vView;
@@ -20,12 +29,20 @@ out float vAlong;
 out float vVariation;
 
 void main() {
-  vec4 mv = modelViewMatrix * vec4(position, 1.0);
+  vec3 p = position;
+  vec3 b = before;
+  vec3 a = after;
+#ifdef CURLS
+  p += curlShift * curl;
+  b += curlShift * curlBefore;
+  a += curlShift * curlAfter;
+#endif
+  vec4 mv = modelViewMatrix * vec4(p, 1.0);
   // Central differences inside the strand, one-sided at its ends (along is exactly 0 and 1 there).
-  vec3 d = (along < 1.0 ? after : position) - (along > 0.0 ? before : position);
+  vec3 d = (along < 1.0 ? a : p) - (along > 0.0 ? b : p);
   // A direction, so the linear part of modelView, not the normal matrix.
   vTangent = mat3(modelViewMatrix) * d;
-  vRadial = mat3(modelViewMatrix) * (position - centre);
+  vRadial = mat3(modelViewMatrix) * (p - centre);
   vView = -mv.xyz;
   vAlong = along;
   vVariation = variation;
@@ -83,6 +100,10 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
   private readonly segmentsBefore: Uint32Array;
   /** The points, padded (strandGeometry): what the three point attributes read. */
   private readonly points: THREE.InterleavedBuffer;
+  /** The curliness the points were composed at (NaN: not known, so curliness cannot move them). */
+  curliness = NaN;
+  /** The largest curl offset (m) the curl attributes' 1 stands for; NaN without curls. */
+  private curlAmplitude = NaN;
 
   /**
    * @param points P * 3 strand points, strand after strand, root first (copied).
@@ -94,7 +115,8 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
       lights: true,
       uniforms: THREE.UniformsUtils.merge([
         THREE.UniformsLib.lights,
-        { diffuse: { value: new THREE.Color() }, centre: { value: HEAD_CENTRE.clone() }, opacity: { value: 1.0 } },
+        { diffuse: { value: new THREE.Color() }, centre: { value: HEAD_CENTRE.clone() }, opacity: { value: 1.0 },
+          curlShift: { value: 0 } },
       ]),
       vertexShader,
       fragmentShader,
@@ -134,14 +156,17 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
 
   /**
    * The same strands in new places (another curliness or curl seed: N strands of the same point
-   * counts): the points replaced and uploaded, the index and the rest kept.
+   * counts), composed at `curliness` (NaN: not known): the points replaced and uploaded and drawn
+   * as they are, the index and the rest kept.
    */
-  setPoints(points: Float32Array): void {
+  setPoints(points: Float32Array, curliness = NaN): void {
     const padded = this.points.array as Float32Array;
     if (points.length !== padded.length - 3 * PAD_POINTS) {
       throw new Error(`setPoints needs ${(padded.length - 3 * PAD_POINTS) / 3} points, got ${points.length / 3}`);
     }
     padded.set(points, 3);
+    this.curliness = curliness;
+    this.material.uniforms.curlShift.value = 0;
     forgetBounds(this.geometry);
     this.points.clearUpdateRanges();
     this.points.needsUpdate = true;
@@ -161,6 +186,44 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
     forgetBounds(this.geometry);
     this.points.addUpdateRange(3 + from, points.length);
     this.points.needsUpdate = true;
+  }
+
+  /**
+   * The hairstyle's curl offsets at curliness 1 (CurlBands.quantized: one a point, in the points'
+   * order), which showCurliness moves the points along; null drops them (other curls to come).
+   */
+  setCurls(curls: QuantizedCurls | null): void {
+    const geometry = this.geometry;
+    for (const name of ['curlBefore', 'curl', 'curlAfter']) geometry.deleteAttribute(name);
+    this.material.uniforms.curlShift.value = 0;
+    if (curls === null) {
+      this.curlAmplitude = NaN;
+      delete this.material.defines.CURLS;
+    } else {
+      const count = (this.points.array.length / 3) - PAD_POINTS;
+      if (curls.values.length !== 3 * count) throw new Error(`setCurls needs ${count} points' curls, got ${curls.values.length / 3}`);
+      const padded = new Int16Array(curls.values.length + 3 * PAD_POINTS);
+      padded.set(curls.values, 3);
+      const buffer = new THREE.InterleavedBuffer(padded, 3);
+      geometry.setAttribute('curlBefore', new THREE.InterleavedBufferAttribute(buffer, 3, 0, true));
+      geometry.setAttribute('curl', new THREE.InterleavedBufferAttribute(buffer, 3, 3, true));
+      geometry.setAttribute('curlAfter', new THREE.InterleavedBufferAttribute(buffer, 3, 6, true));
+      this.curlAmplitude = curls.amplitude;
+      this.material.defines.CURLS = '';
+    }
+    this.material.needsUpdate = true;
+  }
+
+  /**
+   * Draws the strands at `curliness` from the next frame on: the points moved along the curls by
+   * the difference from their own curliness (not kept out of the head again, which the worker's
+   * strands are). False, and nothing changed, without curls or a known curliness.
+   */
+  showCurliness(curliness: number): boolean {
+    const shift = (curliness - this.curliness) * this.curlAmplitude;
+    if (!Number.isFinite(shift)) return false;
+    this.material.uniforms.curlShift.value = shift;
+    return true;
   }
 
   setColour(colour: THREE.ColorRepresentation): void {

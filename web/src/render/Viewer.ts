@@ -53,8 +53,11 @@ const CAMERA_OFFSET = new THREE.Vector3(0.52, 0.15, 1.02);
 export const DAMPING_MAX_FRAME_MS = 50;
 /** ... and damping comes back only after this many quick frames in a row. */
 const QUICK_FRAMES_TO_DAMP = 10;
-/** What a frame may take while the view moves (ms of GPU time): about 10 frames a second. */
-export const LIGHT_FRAME_MS = 100;
+/**
+ * What a frame may take while the view moves (ms of GPU time): about 15 frames a second, and a
+ * curliness move on screen within a tenth of a second of the slider's input (App.previewCurliness).
+ */
+export const LIGHT_FRAME_MS = 60;
 /**
  * ... and one filling in a picture at rest: longer, as nobody is moving it (input waits for it,
  * but each frame has a cost of its own, compositing the canvas, which fewer frames pay less often).

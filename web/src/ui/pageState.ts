@@ -30,6 +30,11 @@ export interface PageStatus {
   strandsShown: number;
   /** performance.now() when the answer to the last request was first on screen (a frame done on the GPU); null before. */
   shownAt: number | null;
+  /**
+   * Curliness moves put on screen at once from the mesh's curls, ahead of the worker's strands
+   * (App.previewCurliness), since the page started.
+   */
+  curlPreviews: number;
   /** What the last frame drew (null before the first). */
   frame: FrameState | null;
   /** Requests sent to the generation worker so far, by kind. */
@@ -49,7 +54,7 @@ declare global {
 }
 
 const status: PageStatus = { state: 'loading', strands: 0, points: 0, backend: '', recipe: null, timings: {}, camera: null,
-  headDrawn: null, guidesShown: null, strandsShown: 0, shownAt: null, frame: null, sent: { generate: 0, recompose: 0, edit: 0 } };
+  headDrawn: null, guidesShown: null, strandsShown: 0, shownAt: null, curlPreviews: 0, frame: null, sent: { generate: 0, recompose: 0, edit: 0 } };
 window.__tress = status;
 
 export function publish(update: Partial<PageStatus>): void {

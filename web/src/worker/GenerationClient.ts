@@ -5,7 +5,7 @@
 // it, so a drag sends a few requests, not one per input event, and the last value always goes.
 import type { Recipe } from '../hair/recipe';
 import type { Hairstyle } from '../io/hairstyle';
-import type { DownloadProgress, Edit, Edited, EngineChoice, Ready, Result, WorkerReply, WorkerRequest } from './messages';
+import type { CurlsReply, DownloadProgress, Edit, Edited, EngineChoice, Ready, Result, WorkerReply, WorkerRequest } from './messages';
 
 export interface GenerationEvents {
   download(progress: DownloadProgress): void;
@@ -16,6 +16,8 @@ export interface GenerationEvents {
   /** The newest request's strands from `start` on, ahead of its hairstyle. */
   strands(start: number, strands: Float32Array): void;
   result(result: Result): void;
+  /** The curls of a hairstyle a result brought (the page matches them to what is on screen). */
+  curls(curls: CurlsReply): void;
   /** An edit's hairstyle. */
   edited(edited: Edited): void;
   /** A failed request (id) or a failure of the worker or its models (null). */
@@ -130,6 +132,9 @@ export class GenerationClient {
         if (reply.id !== this.latest) break;
         this.answered();
         this.events.result(reply);
+        break;
+      case 'curls':
+        this.events.curls(reply);
         break;
       case 'edited':
         if (reply.id !== this.latest) break;

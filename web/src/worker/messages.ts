@@ -1,6 +1,7 @@
 // What the page and the generation worker (worker.ts) say to each other. Requests carry an id
 // that grows with every request the page sends: the worker answers only the newest one, so a
 // slider dragged through ten values draws the last value, not ten hairstyles in turn.
+import type { QuantizedCurls } from '../hair/curlBands';
 import type { Recipe } from '../hair/recipe';
 import type { ClosestGuides } from '../io/closestGuides';
 import type { Hairstyle } from '../io/hairstyle';
@@ -133,6 +134,17 @@ export interface Result {
   notice: string;
 }
 
+/**
+ * The curl band (at curliness 1) of the hairstyle a Result just brought, in 16 bits: sent after
+ * it whenever its curls are new (not for another curliness), so the page can move the strands
+ * on screen to another curliness at once while the worker composes them (HairMesh.setCurls).
+ */
+export interface CurlsReply extends QuantizedCurls {
+  type: 'curls';
+  /** The Result's recipe: the page matches the curls to the hairstyle on screen by it. */
+  recipe: Recipe;
+}
+
 /** An edit's hairstyle; its arrays arrive as transferred buffers. */
 export interface Edited {
   type: 'edited';
@@ -154,7 +166,7 @@ export interface Failure {
   message: string;
 }
 
-export type WorkerReply = DownloadProgress | Ready | StageProgress | GuidesPreview | StrandsPreview | Result | Edited | Failure;
+export type WorkerReply = DownloadProgress | Ready | StageProgress | GuidesPreview | StrandsPreview | Result | CurlsReply | Edited | Failure;
 
 // ---------------------------------------------------------------------- worker <-> strand lanes
 /** What the generation worker says to a strand lane (strandWorker.ts). */

@@ -2,6 +2,7 @@
 // imports it), downloads the model package, and runs the recipes and edits the page sends, one
 // at a time, answering only the newest (messages.ts).
 import { compose, N_POINTS } from '../hair/compose';
+import type { CurlBands } from '../hair/curlBands';
 import { sameHairstyle } from '../hair/recipe';
 import { HeadGrid } from '../hair/headGrid';
 import { StylePrior } from '../hair/styles';
@@ -38,6 +39,8 @@ let queue: Promise<void> = Promise.resolve();
 // The last finished hairstyle, for the next request's shortcuts (produce). Its strands went to the
 // page (transferred, so detached here); recompose rebuilds strands from the parts it keeps.
 let current: Generation | null = null;
+// The bands whose curls the page was last sent (CurlsReply): another curliness needs none.
+let curlsSent: CurlBands | null = null;
 
 // onnxruntime-web starts its WASM threads as module workers on the script that holds it, which is
 // this one; they are named em-pthread and must not answer the page's requests.
@@ -223,6 +226,11 @@ async function serve(request: Exclude<WorkerRequest, InitRequest>): Promise<void
     current = gen;
     if (request.id !== newest) return;
     send(request.id, gen, request.copy);
+    if (gen.dense.bands !== curlsSent) {
+      curlsSent = gen.dense.bands;
+      const curls = gen.dense.bands.quantized();
+      reply({ type: 'curls', recipe: gen.recipe, ...curls }, [curls.values.buffer]);
+    }
   } catch (error) {
     if (error instanceof Superseded || request.id !== newest) return;
     reply({ type: 'error', id: request.id, message: describe(error) });
