@@ -80,28 +80,12 @@ describe('CurlBands', () => {
     expect(sameBits(out, viaBands(root, low, other, 1.5).strands)).toBe(true);
   });
 
-  it('quantizes the curl band to 16 bits within half a step of its amplitude / 32767', () => {
-    const { root, low, high } = cases[1];
-    const { bands } = viaBands(root, low, high, 1);
-    const { values, amplitude } = bands.quantized();
-    expect(amplitude).toBe(bands.curl.reduce((m, v) => Math.max(m, Math.abs(v)), 0));
-    expect(amplitude).toBeGreaterThan(1e-4);
-    let worst = 0;
-    for (let i = 0; i < values.length; i++) worst = Math.max(worst, Math.abs((values[i] * amplitude) / 32767 - bands.curl[i]));
-    expect(worst).toBeLessThanOrEqual((0.5 + 1e-3) * (amplitude / 32767));
-    expect(Math.max(...Array.from(values, Math.abs))).toBe(32767);
-    const flat = new CurlBands(root).quantized();
-    expect(flat.amplitude).toBe(0);
-    expect(flat.values.every((v) => v === 0)).toBe(true);
-  });
-
-  it("moves strands to another curliness along the quantized curls as the page's mesh does: within 1e-5 m of composing there where keep-out leaves both alone", () => {
+  it("moves strands to another curliness along the curl band as the page's mesh does: within 1e-5 m of composing there where keep-out leaves both alone", () => {
     const { root, low, high } = cases[1];
     const n = root.length / 3;
     const size = N_POINTS * 3;
     const from = 1;
     const { bands, strands } = viaBands(root, low, high, from);
-    const { values, amplitude } = bands.quantized();
     for (const to of [0, 0.6, 1.4, 2]) {
       const exact = viaBands(root, low, high, to).strands;
       const plain = compose(root, low, high, to);
@@ -110,8 +94,8 @@ describe('CurlBands', () => {
       for (let s = 0; s < n; s++) {
         let far = 0;
         for (let o = s * size; o < (s + 1) * size; o++) {
-          // The vertex shader's sum: the point, plus the shift times the normalized 16-bit curl.
-          const preview = Math.fround(strands[o] + Math.fround((to - from) * amplitude) * Math.fround(values[o] / 32767));
+          // The vertex shader's sum, in float32: the point plus the shift times the curl.
+          const preview = Math.fround(strands[o] + Math.fround(Math.fround(to - from) * bands.curl[o]));
           far = Math.max(far, Math.abs(preview - exact[o]));
         }
         const kept = maxAbsDiff(strands.subarray(s * size, (s + 1) * size), compose(root, low, high, from).subarray(s * size, (s + 1) * size)) < 1e-6

@@ -243,7 +243,9 @@ export class App {
 
   private async showHead(head: Promise<HeadMesh>): Promise<void> {
     try {
-      this.viewer.set('head', await head);
+      const mesh = await head;
+      mesh.setDiffuseOnly(this.viewer.software);
+      this.viewer.set('head', mesh);
       await this.viewer.drawn();
       publish({ headDrawn: performance.now() });
     } catch (error) {
@@ -475,7 +477,7 @@ export class App {
    */
   private showCurls(curls: CurlsReply): void {
     const hair = this.viewer.get('hair');
-    if (hair instanceof HairMesh && hair.strandCount === curls.recipe.strands && this.sameCurls(curls.recipe)) hair.setCurls(curls);
+    if (hair instanceof HairMesh && hair.strandCount === curls.recipe.strands && this.sameCurls(curls.recipe)) hair.setCurls(curls.curl);
   }
 
   /** Whether `recipe` has the strands and curls of `of` (default: what is on screen), but perhaps another curliness. */

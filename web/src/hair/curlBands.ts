@@ -16,17 +16,6 @@ export interface ComposeTimes {
   keep_out: number;
 }
 
-/**
- * The curl band in 16 bits, for the page's mesh to move its points along while the worker
- * composes the exact strands (HairMesh.setCurls): value v is stored as round(32767 v / amplitude).
- */
-export interface QuantizedCurls {
-  /** N * N_POINTS * 3, strand-major as the strands. */
-  values: Int16Array;
-  /** The largest |curl| offset (m): what a stored 32767 stands for. */
-  amplitude: number;
-}
-
 export class CurlBands {
   /** Strands. */
   readonly count: number;
@@ -58,19 +47,6 @@ export class CurlBands {
   /** The same strands with new curls to come (set with a null low band): roots and low band shared. */
   recurled(): CurlBands {
     return new CurlBands(this.root, this.low);
-  }
-
-  /** The curl band in 16 bits, a step of amplitude / 32767 (at most a few micrometres). */
-  quantized(): QuantizedCurls {
-    const { curl } = this;
-    let amplitude = 0;
-    for (let i = 0; i < curl.length; i++) amplitude = Math.max(amplitude, Math.abs(curl[i]));
-    const values = new Int16Array(curl.length);
-    if (amplitude > 0) {
-      const scale = 32767 / amplitude;
-      for (let i = 0; i < curl.length; i++) values[i] = Math.round(curl[i] * scale);
-    }
-    return { values, amplitude };
   }
 
   /**

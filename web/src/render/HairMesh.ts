@@ -3,10 +3,9 @@
 // tangent comes from the points themselves: one buffer of points is read three times, at each
 // vertex and one point either side (attribute offsets), so new points (another curliness, a
 // chunk of strands) are one upload with nothing computed per point first. The hairstyle's curls
-// come the same way, in 16 bits (setCurls): the shader adds a multiple of them, so another
+// come the same way (setCurls): the shader adds a multiple of them, so another
 // curliness is on screen in the next frame, before the worker's exact strands come.
 import * as THREE from 'three';
-import type { QuantizedCurls } from '../hair/curlBands';
 import { HEAD_CENTRE } from './canonicalHead';
 import { spreadOrder } from './spreadOrder';
 
@@ -16,12 +15,10 @@ in vec3 after;        // this strand's neighbours, but at its root and its tip
 in float along;       // 0 at the root, 1 at the tip
 in float variation;   // the strand's colour variation in [-1, 1]
 uniform vec3 centre; // the head's: the direction away from it stands in for a normal
-#ifdef CURLS
-in vec3 curlBefore;   // the curl offsets at curliness 1 over their amplitude, read as the points are
-in vec3 curl;
+in vec3 curlBefore;   // the curl offsets at curliness 1, read as the points are
+in vec3 curl;         // (0 where the mesh has none)
 in vec3 curlAfter;
-uniform float curlShift; // (curliness shown - the points' curliness) x amplitude; 0 shows the points as they are
-#endif
+uniform float curlShift; // curliness shown - the points' curliness: 0 shows the points as they are
 out vec3 vTangent;
 out vec3 vRadial;
 out vec3 vView;
@@ -29,14 +26,9 @@ out float vAlong;
 out float vVariation;
 
 void main() {
-  vec3 p = position;
-  vec3 b = before;
-  vec3 a = after;
-#ifdef CURLS
-  p += curlShift * curl;
-  b += curlShift * curlBefore;
-  a += curlShift * curlAfter;
-#endif
+  vec3 p = position + curlShift * curl;
+  vec3 b = before + curlShift * curlBefore;
+  vec3 a = after + curlShift * curlAfter;
   vec4 mv = modelViewMatrix * vec4(p, 1.0);
   // Central differences inside the strand, one-sided at its ends (along is exactly 0 and 1 there).
   vec3 d = (along < 1.0 ? a : p) - (along > 0.0 ? b : p);
@@ -90,6 +82,7 @@ void main() {
 `;
 
 const OVERLAY_OPACITY = 0.3;
+const CURL_ATTRIBUTES = ['curlBefore', 'curl', 'curlAfter'];
 
 export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.ShaderMaterial> {
   /** Strands in the hairstyle. */
@@ -102,8 +95,8 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
   private readonly points: THREE.InterleavedBuffer;
   /** The curliness the points were composed at (NaN: not known, so curliness cannot move them). */
   curliness = NaN;
-  /** The largest curl offset (m) the curl attributes' 1 stands for; NaN without curls. */
-  private curlAmplitude = NaN;
+  /** Whether the curl attributes hold the hairstyle's curls (setCurls). */
+  private hasCurls = false;
 
   /**
    * @param points P * 3 strand points, strand after strand, root first (copied).
@@ -121,6 +114,9 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
       vertexShader,
       fragmentShader,
     }));
+    // One program with or without curls (no recompile when they come): without, the curl
+    // attributes read as zero.
+    Object.assign(this.material.defaultAttributeValues, Object.fromEntries(CURL_ATTRIBUTES.map((name) => [name, [0, 0, 0]])));
     this.strandCount = offsets.length - 1;
     this.segmentsBefore = segmentsBefore;
     this.points = buffer;
@@ -189,29 +185,22 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
   }
 
   /**
-   * The hairstyle's curl offsets at curliness 1 (CurlBands.quantized: one a point, in the points'
-   * order), which showCurliness moves the points along; null drops them (other curls to come).
+   * The hairstyle's curl offsets at curliness 1 (P * 3, in the points' order; copied), which
+   * showCurliness moves the points along; null drops them (other curls to come). float32: 16-bit
+   * vertex formats took SwiftShader seconds to upload (converted on the CPU), float32 a tenth.
    */
-  setCurls(curls: QuantizedCurls | null): void {
+  setCurls(curl: Float32Array | null): void {
     const geometry = this.geometry;
-    for (const name of ['curlBefore', 'curl', 'curlAfter']) geometry.deleteAttribute(name);
+    for (const name of CURL_ATTRIBUTES) geometry.deleteAttribute(name);
     this.material.uniforms.curlShift.value = 0;
-    if (curls === null) {
-      this.curlAmplitude = NaN;
-      delete this.material.defines.CURLS;
-    } else {
-      const count = (this.points.array.length / 3) - PAD_POINTS;
-      if (curls.values.length !== 3 * count) throw new Error(`setCurls needs ${count} points' curls, got ${curls.values.length / 3}`);
-      const padded = new Int16Array(curls.values.length + 3 * PAD_POINTS);
-      padded.set(curls.values, 3);
-      const buffer = new THREE.InterleavedBuffer(padded, 3);
-      geometry.setAttribute('curlBefore', new THREE.InterleavedBufferAttribute(buffer, 3, 0, true));
-      geometry.setAttribute('curl', new THREE.InterleavedBufferAttribute(buffer, 3, 3, true));
-      geometry.setAttribute('curlAfter', new THREE.InterleavedBufferAttribute(buffer, 3, 6, true));
-      this.curlAmplitude = curls.amplitude;
-      this.material.defines.CURLS = '';
-    }
-    this.material.needsUpdate = true;
+    this.hasCurls = curl !== null;
+    if (curl === null) return;
+    const padded = this.points.array.length;
+    if (curl.length !== padded - 3 * PAD_POINTS) throw new Error(`setCurls needs ${(padded - 3 * PAD_POINTS) / 3} points' curls, got ${curl.length / 3}`);
+    const values = new Float32Array(padded);
+    values.set(curl, 3);
+    const buffer = new THREE.InterleavedBuffer(values, 3);
+    CURL_ATTRIBUTES.forEach((name, i) => geometry.setAttribute(name, new THREE.InterleavedBufferAttribute(buffer, 3, 3 * i)));
   }
 
   /**
@@ -220,8 +209,8 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
    * strands are). False, and nothing changed, without curls or a known curliness.
    */
   showCurliness(curliness: number): boolean {
-    const shift = (curliness - this.curliness) * this.curlAmplitude;
-    if (!Number.isFinite(shift)) return false;
+    const shift = curliness - this.curliness;
+    if (!this.hasCurls || !Number.isFinite(shift)) return false;
     this.material.uniforms.curlShift.value = shift;
     return true;
   }

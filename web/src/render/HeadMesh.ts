@@ -7,7 +7,11 @@ import { parseManifest } from '../worker/pipeline';
 
 const SKIN = 0xd8a78c;
 
-export class HeadMesh extends THREE.Mesh<THREE.BufferGeometry, THREE.MeshStandardMaterial> {
+export class HeadMesh extends THREE.Mesh<THREE.BufferGeometry, THREE.MeshStandardMaterial | THREE.MeshLambertMaterial> {
+  private readonly standard: THREE.MeshStandardMaterial;
+  /** Diffuse only, for a software renderer (setDiffuseOnly): a third cheaper a frame there. */
+  private readonly lambert = new THREE.MeshLambertMaterial({ color: SKIN });
+
   /**
    * The package's head, fetched by the page itself (not by the generation worker, so that it is
    * drawn while the worker loads the models) and checked against manifest.json like every other
@@ -37,11 +41,22 @@ export class HeadMesh extends THREE.Mesh<THREE.BufferGeometry, THREE.MeshStandar
   }
 
   private constructor(geometry: THREE.BufferGeometry) {
-    super(geometry, new THREE.MeshStandardMaterial({ color: SKIN, roughness: 0.7, metalness: 0 }));
+    const standard = new THREE.MeshStandardMaterial({ color: SKIN, roughness: 0.7, metalness: 0 });
+    super(geometry, standard);
+    this.standard = standard;
+  }
+
+  /**
+   * Diffuse skin (no sheen) where frames are drawn on the CPU (Viewer.software): the head is most
+   * of a frame's fixed cost there, which a slider's first frame pays.
+   */
+  setDiffuseOnly(on: boolean): void {
+    this.material = on ? this.lambert : this.standard;
   }
 
   dispose(): void {
     this.geometry.dispose();
-    this.material.dispose();
+    this.standard.dispose();
+    this.lambert.dispose();
   }
 }

@@ -105,7 +105,7 @@ const DIRECTIONS: Record<'front' | 'side' | 'back', THREE.Vector3> = {
 export class Viewer {
   private readonly renderer: THREE.WebGLRenderer;
   /** A software renderer (SwiftShader, llvmpipe) draws parts in their cheap form always (Movable). */
-  private readonly software: boolean;
+  readonly software: boolean;
   private readonly camera = new THREE.PerspectiveCamera(FOV, 1, 0.01, 20);
   private readonly controls: OrbitControls;
   private readonly scene = new THREE.Scene();

@@ -1,7 +1,6 @@
 // What the page and the generation worker (worker.ts) say to each other. Requests carry an id
 // that grows with every request the page sends: the worker answers only the newest one, so a
 // slider dragged through ten values draws the last value, not ten hairstyles in turn.
-import type { QuantizedCurls } from '../hair/curlBands';
 import type { Recipe } from '../hair/recipe';
 import type { ClosestGuides } from '../io/closestGuides';
 import type { Hairstyle } from '../io/hairstyle';
@@ -135,14 +134,16 @@ export interface Result {
 }
 
 /**
- * The curl band (at curliness 1) of the hairstyle a Result just brought, in 16 bits: sent after
- * it whenever its curls are new (not for another curliness), so the page can move the strands
- * on screen to another curliness at once while the worker composes them (HairMesh.setCurls).
+ * The curl band of the hairstyle a Result just brought (CurlBands.curl: N * N_POINTS * 3 offsets
+ * at curliness 1, float32, transferred): sent after it whenever its curls are new (not for another
+ * curliness), so the page can move the strands on screen to another curliness at once while the
+ * worker composes them (HairMesh.setCurls).
  */
-export interface CurlsReply extends QuantizedCurls {
+export interface CurlsReply {
   type: 'curls';
   /** The Result's recipe: the page matches the curls to the hairstyle on screen by it. */
   recipe: Recipe;
+  curl: Float32Array;
 }
 
 /** An edit's hairstyle; its arrays arrive as transferred buffers. */

@@ -228,8 +228,9 @@ async function serve(request: Exclude<WorkerRequest, InitRequest>): Promise<void
     send(request.id, gen, request.copy);
     if (gen.dense.bands !== curlsSent) {
       curlsSent = gen.dense.bands;
-      const curls = gen.dense.bands.quantized();
-      reply({ type: 'curls', recipe: gen.recipe, ...curls }, [curls.values.buffer]);
+      // A copy: the bands stay here for the next curliness.
+      const curl = gen.dense.bands.curl.slice();
+      reply({ type: 'curls', recipe: gen.recipe, curl }, [curl.buffer]);
     }
   } catch (error) {
     if (error instanceof Superseded || request.id !== newest) return;
