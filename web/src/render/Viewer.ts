@@ -122,8 +122,10 @@ export class Viewer {
   /** Quick frames in a row since the last slow one. */
   private quickFrames = QUICK_FRAMES_TO_DAMP;
   private waiting: (() => void)[] = [];
-  /** whole()'s promises: resolved by the next frame that completes the picture. */
+  /** whole()'s promises: resolved once the next frame that completes the picture is done on the GPU. */
   private completing: (() => void)[] = [];
+  /** ... and those asked for once it was complete, before the GPU was done: by the next frame done. */
+  private finishing: (() => void)[] = [];
   /** shown()'s promises: resolved once the next frame's commands are done on the GPU. */
   private showing: ((at: number) => void)[] = [];
   private readonly clock: FrameClock;
@@ -321,12 +323,15 @@ export class Viewer {
   }
 
   /**
-   * Resolves once the picture on the canvas is whole (every strand of what is set drawn): at once
-   * if it is, else with the frame that completes it (after the view rests, if it moves).
+   * Resolves once the picture on the canvas is whole (every strand of what is set drawn) and done
+   * on the GPU: at once if it is, else with the frame that completes it (after the view rests, if
+   * it moves).
    */
   whole(): Promise<void> {
-    if (!this.fresh && this.filled >= 1 && this.frame === 0 && !this.deferred) return Promise.resolve();
-    return new Promise((resolve) => this.completing.push(resolve));
+    const drawn = !this.fresh && this.filled >= 1 && this.frame === 0 && !this.deferred;
+    if (drawn && !this.clock.busy) return Promise.resolve();
+    // Drawn, but the GPU is still at it: answered when the frame it is drawing is done.
+    return new Promise((resolve) => (drawn ? this.finishing : this.completing).push(resolve));
   }
 
   /**
@@ -427,13 +432,25 @@ export class Viewer {
     this.filled = to;
     const showing = this.showing;
     this.showing = [];
+    // The frame that completes the picture completes whole()'s promises once it is on screen,
+    // so a page that says ready has nothing left for the GPU to draw.
+    const completing = to >= 1 ? this.completing : [];
+    if (to >= 1) this.completing = [];
+    const shown = (): void => {
+      const at = performance.now();
+      for (const resolve of showing) resolve(at);
+      for (const resolve of completing) resolve();
+      const finishing = this.finishing;
+      this.finishing = [];
+      for (const resolve of finishing) resolve();
+    };
     const timed = this.clock.time((ms) => {
       if (ms !== null) this.timed(ms, wait, fresh, (to - from) * segments);
-      for (const resolve of showing) resolve(performance.now());
+      shown();
       this.resume();
     });
     // Untimed (no fence, or one still pending): the frame is taken as shown once issued.
-    if (!timed) for (const resolve of showing) resolve(performance.now());
+    if (!timed) shown();
     // A frame the clock could not time still counts for damping by how long it waited.
     if (!timed && wait > DAMPING_MAX_FRAME_MS) this.damp(wait);
     const { lightFrames, fillFrames } = this.frameState;
@@ -442,11 +459,6 @@ export class Viewer {
     if (to < 1 && moving) this.restAfter(start);
     else if (to < 1 && !this.previewing) this.schedule();
     if (to >= 1 || moving) this.release();
-    if (to >= 1) {
-      const completing = this.completing;
-      this.completing = [];
-      for (const resolve of completing) resolve();
-    }
     this.onFrame?.(this.frameState);
   }
 
