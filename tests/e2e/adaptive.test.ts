@@ -94,15 +94,27 @@ describe('adaptive drawing on SwiftShader at 10,000 strands', () => {
     const dragged = Date.now() - start;
     await page.mouse.up();
     const released = Date.now();
+    const releasedAt = await page.evaluate(() => performance.now());
     const value = Number(await curliness.locator('input').inputValue());
     expect(value).toBeCloseTo(0.2, 1);
+    // The last value on screen from the mesh's curls (at or before mouse up), then the worker's strands.
+    const shownAt = await page.evaluate(() => new Promise<number>((resolve) => {
+      const check = (): void => {
+        const at = window.__tress.shownAt;
+        if (at === null) setTimeout(check, 5);
+        else resolve(at);
+      };
+      check();
+    }));
     await page.waitForFunction((v) => window.__tress.recipe?.curliness === v, value, { timeout: 120_000, polling: 20 });
     const answered = Date.now() - released;
     const done = await whole(released);
     const status = await pageStatus(page);
     const sent = status.sent.recompose - before.sent.recompose;
-    console.log(`curliness drag of 10 steps at 10,000 strands: ${dragged} ms for the moves, ${sent} recompose requests; `
-      + `the last value on screen ${answered} ms after mouse up, whole ${done} ms after`);
+    console.log(`curliness drag of 10 steps at 10,000 strands: ${dragged} ms for the moves, ${sent} recompose requests, `
+      + `${status.curlPreviews - before.curlPreviews} shown from the mesh's curls; the last value on screen `
+      + `${Math.max(Math.round(shownAt - releasedAt), 0)} ms after mouse up, the worker's strands ${answered} ms, whole ${done} ms after`);
+    expect(status.curlPreviews - before.curlPreviews, 'moves shown at once from the curls').toBeGreaterThanOrEqual(1);
     expect(status.recipe?.curliness).toBe(value);
     expect(status.error).toBeNull();
     expect(sent).toBeGreaterThanOrEqual(1);
