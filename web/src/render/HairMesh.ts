@@ -3,27 +3,30 @@
 // tangent comes from the points themselves: one buffer of points is read three times, at each
 // vertex and one point either side (attribute offsets), so new points (another curliness, a
 // chunk of strands) are one upload with nothing computed per point first. The hairstyle's curls
-// come the same way (setCurls): the shader adds a multiple of them, so another
-// curliness is on screen in the next frame, before the worker's exact strands come.
+// come the same way (setCurls): the shader adds a multiple of them, so another curliness is on
+// screen in the next frame, before the worker's exact strands come.
 import * as THREE from 'three';
 import { HEAD_CENTRE } from './canonicalHead';
 import { spreadOrder } from './spreadOrder';
 
+// The shading is worked out at the vertices and interpolated along each segment: a strand's
+// segments are a hundredth of it and a pixel wide, so per fragment it looked the same, and on a
+// software renderer it was most of a frame's time (a 10,000-strand frame on SwiftShader 0.5-0.7 x
+// as long per vertex; a screenshot differs by 0.08 / 255 a channel).
 const vertexShader = /* glsl */ `
+#include <common>
+#include <lights_pars_begin>
 in vec3 before;       // the point before this one in the buffer, and after it:
 in vec3 after;        // this strand's neighbours, but at its root and its tip
 in float along;       // 0 at the root, 1 at the tip
 in float variation;   // the strand's colour variation in [-1, 1]
 uniform vec3 centre; // the head's: the direction away from it stands in for a normal
+uniform vec3 diffuse;
 in vec3 curlBefore;   // the curl offsets at curliness 1, read as the points are
 in vec3 curl;         // (0 where the mesh has none)
 in vec3 curlAfter;
 uniform float curlShift; // curliness shown - the points' curliness: 0 shows the points as they are
-out vec3 vTangent;
-out vec3 vRadial;
-out vec3 vView;
-out float vAlong;
-out float vVariation;
+out vec3 vColour;
 
 void main() {
   vec3 p = position + curlShift * curl;
@@ -33,33 +36,12 @@ void main() {
   // Central differences inside the strand, one-sided at its ends (along is exactly 0 and 1 there).
   vec3 d = (along < 1.0 ? a : p) - (along > 0.0 ? b : p);
   // A direction, so the linear part of modelView, not the normal matrix.
-  vTangent = mat3(modelViewMatrix) * d;
-  vRadial = mat3(modelViewMatrix) * (p - centre);
-  vView = -mv.xyz;
-  vAlong = along;
-  vVariation = variation;
-  gl_Position = projectionMatrix * mv;
-}
-`;
-
-const fragmentShader = /* glsl */ `
-#include <common>
-#include <lights_pars_begin>
-uniform vec3 diffuse;
-uniform float opacity;
-in vec3 vTangent;
-in vec3 vRadial;
-in vec3 vView;
-in float vAlong;
-in float vVariation;
-
-void main() {
-  vec3 T = normalize(vTangent);
-  vec3 V = normalize(vView);
-  vec3 N = normalize(vRadial);
+  vec3 T = normalize(mat3(modelViewMatrix) * d);
+  vec3 N = normalize(mat3(modelViewMatrix) * (p - centre));
+  vec3 V = normalize(-mv.xyz);
   // Roots sit in the shadow of the hair above them; tips catch more light.
-  float rootToTip = mix(0.45, 1.1, smoothstep(0.0, 0.7, vAlong));
-  vec3 base = diffuse * (1.0 + 0.22 * vVariation) * rootToTip;
+  float rootToTip = mix(0.45, 1.1, smoothstep(0.0, 0.7, along));
+  vec3 base = diffuse * (1.0 + 0.22 * variation) * rootToTip;
   vec3 colour = base * ambientLightColor;
 #if NUM_DIR_LIGHTS > 0
   for (int i = 0; i < NUM_DIR_LIGHTS; i++) {
@@ -75,7 +57,18 @@ void main() {
     colour += directionalLights[i].color * side * (base * kkDiffuse + highlight * rootToTip);
   }
 #endif
-  gl_FragColor = vec4(colour, opacity);
+  vColour = colour;
+  gl_Position = projectionMatrix * mv;
+}
+`;
+
+const fragmentShader = /* glsl */ `
+#include <common>
+uniform float opacity;
+in vec3 vColour;
+
+void main() {
+  gl_FragColor = vec4(vColour, opacity);
   #include <tonemapping_fragment>
   #include <colorspace_fragment>
 }
