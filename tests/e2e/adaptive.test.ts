@@ -98,14 +98,8 @@ describe('adaptive drawing on SwiftShader at 10,000 strands', () => {
     const value = Number(await curliness.locator('input').inputValue());
     expect(value).toBeCloseTo(0.2, 1);
     // The last value on screen from the mesh's curls (at or before mouse up), then the worker's strands.
-    const shownAt = await page.evaluate(() => new Promise<number>((resolve) => {
-      const check = (): void => {
-        const at = window.__tress.shownAt;
-        if (at === null) setTimeout(check, 5);
-        else resolve(at);
-      };
-      check();
-    }));
+    await page.waitForFunction(() => window.__tress.shownAt !== null, null, { timeout: 120_000, polling: 5 });
+    const shownAt = (await pageStatus(page)).shownAt ?? NaN;
     await page.waitForFunction((v) => window.__tress.recipe?.curliness === v, value, { timeout: 120_000, polling: 20 });
     const answered = Date.now() - released;
     const done = await whole(released);

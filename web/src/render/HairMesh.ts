@@ -75,6 +75,8 @@ void main() {
 `;
 
 const OVERLAY_OPACITY = 0.3;
+/** The attributes that read the points, and the curls, before, at and after each vertex's. */
+const POINT_ATTRIBUTES = ['before', 'position', 'after'];
 const CURL_ATTRIBUTES = ['curlBefore', 'curl', 'curlAfter'];
 
 export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.ShaderMaterial> {
@@ -86,6 +88,8 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
   private readonly segmentsBefore: Uint32Array;
   /** The points, padded (strandGeometry): what the three point attributes read. */
   private readonly points: THREE.InterleavedBuffer;
+  /** Points in the hairstyle (the buffer's, less its padding). */
+  private readonly pointCount: number;
   /** The curliness the points were composed at (NaN: not known, so curliness cannot move them). */
   curliness = NaN;
   /** Whether the curl attributes hold the hairstyle's curls (setCurls). */
@@ -113,6 +117,7 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
     this.strandCount = offsets.length - 1;
     this.segmentsBefore = segmentsBefore;
     this.points = buffer;
+    this.pointCount = offsets[this.strandCount];
     this.segments = segmentsBefore[this.strandCount];
     this.setColour(colour);
     // Hair around the head is always in view; culling would cost a pass over every point.
@@ -149,11 +154,8 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
    * as they are, the index and the rest kept.
    */
   setPoints(points: Float32Array, curliness = NaN): void {
-    const padded = this.points.array as Float32Array;
-    if (points.length !== padded.length - 3 * PAD_POINTS) {
-      throw new Error(`setPoints needs ${(padded.length - 3 * PAD_POINTS) / 3} points, got ${points.length / 3}`);
-    }
-    padded.set(points, 3);
+    if (points.length !== 3 * this.pointCount) throw new Error(`setPoints needs ${this.pointCount} points, got ${points.length / 3}`);
+    (this.points.array as Float32Array).set(points, 3);
     this.curliness = curliness;
     this.material.uniforms.curlShift.value = 0;
     forgetBounds(this.geometry);
@@ -166,12 +168,11 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
    * it holds): written into the mesh's points, and only their part uploaded.
    */
   setStrands(first: number, points: Float32Array): void {
-    const padded = this.points.array as Float32Array;
     const from = 3 * this.offsets[first];
-    if (from + points.length > padded.length - 3 * PAD_POINTS) {
-      throw new Error(`setStrands: ${points.length / 3} points from strand ${first} run past the mesh's ${(padded.length - 3 * PAD_POINTS) / 3}`);
+    if (from + points.length > 3 * this.pointCount) {
+      throw new Error(`setStrands: ${points.length / 3} points from strand ${first} run past the mesh's ${this.pointCount}`);
     }
-    padded.set(points, 3 + from);
+    (this.points.array as Float32Array).set(points, 3 + from);
     forgetBounds(this.geometry);
     this.points.addUpdateRange(3 + from, points.length);
     this.points.needsUpdate = true;
@@ -188,12 +189,8 @@ export class HairMesh extends THREE.LineSegments<THREE.BufferGeometry, THREE.Sha
     this.material.uniforms.curlShift.value = 0;
     this.hasCurls = curl !== null;
     if (curl === null) return;
-    const padded = this.points.array.length;
-    if (curl.length !== padded - 3 * PAD_POINTS) throw new Error(`setCurls needs ${(padded - 3 * PAD_POINTS) / 3} points' curls, got ${curl.length / 3}`);
-    const values = new Float32Array(padded);
-    values.set(curl, 3);
-    const buffer = new THREE.InterleavedBuffer(values, 3);
-    CURL_ATTRIBUTES.forEach((name, i) => geometry.setAttribute(name, new THREE.InterleavedBufferAttribute(buffer, 3, 3 * i)));
+    if (curl.length !== 3 * this.pointCount) throw new Error(`setCurls needs ${this.pointCount} points' curls, got ${curl.length / 3}`);
+    setNeighbourAttributes(geometry, CURL_ATTRIBUTES, curl);
   }
 
   /**
@@ -232,9 +229,9 @@ function strandGeometry(points: Float32Array, offsets: Uint32Array):
   { geometry: THREE.BufferGeometry; segmentsBefore: Uint32Array; buffer: THREE.InterleavedBuffer } {
   const n = offsets.length - 1;
   const count = points.length / 3;
-  const padded = new Float32Array(points.length + 3 * PAD_POINTS);
-  padded.set(points, 3);
-  const buffer = new THREE.InterleavedBuffer(padded, 3);
+  const geometry = new THREE.BufferGeometry();
+  const buffer = setNeighbourAttributes(geometry, POINT_ATTRIBUTES, points);
+  const padded = buffer.array as Float32Array;
   // A Uint8 position along the strand and an Int8 colour variation: 14 bytes a point with xyz,
   // which keeps 100,000 strands of 100 points within a browser's buffer budget.
   const along = new Uint8Array(count);
@@ -260,10 +257,6 @@ function strandGeometry(points: Float32Array, offsets: Uint32Array):
     }
     segmentsBefore[j + 1] = k / 2;
   }
-  const geometry = new THREE.BufferGeometry();
-  geometry.setAttribute('before', new THREE.InterleavedBufferAttribute(buffer, 3, 0));
-  geometry.setAttribute('position', new THREE.InterleavedBufferAttribute(buffer, 3, 3));
-  geometry.setAttribute('after', new THREE.InterleavedBufferAttribute(buffer, 3, 6));
   geometry.setAttribute('along', new THREE.BufferAttribute(along, 1, true));
   geometry.setAttribute('variation', new THREE.BufferAttribute(variation, 1, true));
   geometry.setIndex(new THREE.BufferAttribute(index, 1));
@@ -278,6 +271,18 @@ function strandGeometry(points: Float32Array, offsets: Uint32Array):
     geometry.boundingSphere = box.isEmpty() ? new THREE.Sphere() : box.getBoundingSphere(new THREE.Sphere());
   };
   return { geometry, segmentsBefore, buffer };
+}
+
+/**
+ * `values` (P * 3, copied) padded by PAD_POINTS into one buffer that the three attributes
+ * `names` read at the point before, at and after each vertex's.
+ */
+function setNeighbourAttributes(geometry: THREE.BufferGeometry, names: readonly string[], values: Float32Array): THREE.InterleavedBuffer {
+  const padded = new Float32Array(values.length + 3 * PAD_POINTS);
+  padded.set(values, 3);
+  const buffer = new THREE.InterleavedBuffer(padded, 3);
+  names.forEach((name, i) => geometry.setAttribute(name, new THREE.InterleavedBufferAttribute(buffer, 3, 3 * i)));
+  return buffer;
 }
 
 /** The points moved: bounds are worked out again when next asked for. */
