@@ -7,7 +7,7 @@ Generation runs them in this order (docs/export.md has the contract):
     densify       guide grid, guides (uv, features, low curves), dense roots -> dense features, low curves
                   (and the blend of the guides' curves alone, for an artist's guides), and which
                   guides blended them: the K nearest guides' indices and both blends' weights
-    curl_field    z_curl, z -> the hairstyle's curl g (log pitch, log radius, flatness)
+    curl_field    z_curl, z -> the hairstyle's curl g (log pitch, log radius, flatness, log start)
     curl_curves   g, dense roots + low curves + features, guides' uv + curl codes -> curl coefficients
 and, for import and edit, guide_encoder. Encoding curls is a least-squares fit
 (HairModel.hairstyle_curl), in Python only.

@@ -122,9 +122,9 @@ def test_evaluate_with_a_style_prior_reports_recognition_and_the_any_prior(train
     from tress.runtime.style_prior import StylePrior
 
     model, _ = load_model(trained / "checkpoint.pt")
-    z = model.cfg.latent
+    z, k = model.cfg.latent, model.cfg.curl_latent_size
     prior = StylePrior(("a", "b"), np.array([0, 1]), np.ones(2), np.zeros((2, z), np.float32),
-                       np.ones((2, z), np.float32), np.zeros((2, 3), np.float32), np.ones((2, 3), np.float32))
+                       np.ones((2, z), np.float32), np.zeros((2, k), np.float32), np.ones((2, k), np.float32))
     report = evaluate(model, tiny_dataset, EvalConfig(guides=16, dense=64, sample_strands=32, style_samples=2),
                       prior)["styles"]
     assert set(report["recognition"]) == {"a", "b"}

@@ -60,14 +60,17 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
 
     model, _ = load_model(tiny_checkpoint)
     package = ModelPackage(tiny_package)
-    recipe = Recipe(seed=4, strands=300, guides=64, curl_seed=9, curliness=1.3)
+    # A seed whose hair keep-out leaves some strands alone (the tiny model's random curves
+    # reach into the head on many seeds; with all strands moved the last check has nothing to test)
+    seed = 2
+    recipe = Recipe(seed=seed, strands=300, guides=64, curl_seed=9, curliness=1.3)
     gen = generate(package, recipe)
     t = lambda a: torch.from_numpy(np.asarray(a))[None]  # noqa: E731
     with torch.no_grad():
-        z = t(sampler.latent(4, model.cfg.latent))
+        z = t(sampler.latent(seed, model.cfg.latent))
         field, density = model.decode(z)
         probs = root_weights(density)  # what guide_field outputs
-        uv = sampler.roots(probs[0, 1].numpy(), 4, 300, sampler.STREAM_DENSE_ROOTS)
+        uv = sampler.roots(probs[0, 1].numpy(), seed, 300, sampler.STREAM_DENSE_ROOTS)
         np.testing.assert_array_equal(uv, gen.dense_uv)  # same map -> same roots
         guide_roots = model.roots(t(gen.guide_uv), t(gen.guide_root))
         dense_roots = model.roots(t(gen.dense_uv), t(gen.dense_root))

@@ -11,7 +11,8 @@ from dataclasses import dataclass, replace
 
 from tress.models.layers import GROUPS
 
-CURL_LATENT = 3  # a hairstyle's curl: log turns per metre, log radius in millimetres, flatness
+CURL_LATENT = 4  # a hairstyle's curl: log turns per metre, log radius in millimetres, flatness,
+#   log millimetres of path over which curls grow in from the root
 
 
 @dataclass(frozen=True)
@@ -72,7 +73,7 @@ class ModelConfig:
 
     @property
     def curl_latent_size(self) -> int:
-        """Length of z_curl: a hairstyle's curl (log pitch, log radius, flatness), standardised."""
+        """Length of z_curl: a hairstyle's curl (log pitch, log radius, flatness, log start), standardised."""
         return CURL_LATENT
 
     @property

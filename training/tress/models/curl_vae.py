@@ -1,15 +1,16 @@
 """The curl model (paper section 3.3): the high-frequency coefficients l~^H of the dense strands,
 as helices (tress.models.helix) around the low-pass hair, with a two-level latent.
 
-- A hairstyle's curl g = (log pitch, log radius, flatness): pitch in turns per metre of low-pass
-  path (a strand of length L makes pitch x L turns, so one number sets every strand's turns),
-  radius in millimetres (the median round-helix radius of its most curled strands), flatness the
-  median counter-winding part over that radius (0 for ringlets, 1 for planar waves: a wave and a
-  curl of one pitch and radius are told apart by it alone). Its prior is
+- A hairstyle's curl g = (log pitch, log radius, flatness, log start): pitch in turns per metre
+  of low-pass path (a strand of length L makes pitch x L turns, so one number sets every
+  strand's turns), radius in millimetres (the median round-helix radius of its most curled
+  strands), flatness the median counter-winding part over that radius (0 for ringlets, 1 for
+  planar waves: a wave and a curl of one pitch and radius are told apart by it alone), start
+  the millimetres of path over which the curls grow in from the root. Its prior is
   conditioned on the low-frequency model: p(g | z) = N(mu(z), sigma(z)^2), an MLP of the guide
   latent, and z_curl is g standardised, g = mu + sigma z_curl with z_curl ~ N(0, I). Its
-  posterior is a fit, not a network: the pitch whose helices best fit the hairstyle's curls
-  (least squares over a grid of pitches), and their radius.
+  posterior is a fit, not a network: the pitch and start whose helices best fit the
+  hairstyle's curls (least squares over grids of both), and their radius.
 - A strand's curl phase: the per-strand latent. The prior shares a phase by clump: each guide
   draws one (a unit vector from two normals) and each dense strand takes its nearest guide's, as
   the groomer coils a clump together. The posterior of a strand is the phase nearest its own
@@ -48,6 +49,9 @@ MIN_RADIUS_MM = 0.01  # a straight hairstyle's radius is floored here before the
 MIN_TURNS = 1.0  # a fit of fewer turns along the median strand is a bend, not a curl: the
 #   hairstyle counts as straight (short hair's stray strands fitted radii of millimetres)
 MAX_FLATNESS = 1.5  # |counter-winding| / |winding|: 0 a round helix, 1 a planar wave
+START_MM = (1.0, 64.0, 13)  # starts (mm of low-pass path) a hairstyle's fit tries, log-spaced: a
+#   coil's few millimetres of arc are 1-4 mm of its path, a wave's 3-6 cm nearly its own
+FIRST_START_MM = 16.0  # the start the coarse pitch search assumes, before the start's own search
 
 
 class CurlVAE(nn.Module):
@@ -62,13 +66,13 @@ class CurlVAE(nn.Module):
 
     # -- the hairstyle's curl
     def prior_of(self, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(B, Z) guide latent -> mean and log-variance (B, 3) of p(g | z)."""
+        """(B, Z) guide latent -> mean and log-variance (B, 4) of p(g | z)."""
         mu, logvar = self.prior(z).chunk(2, -1)
         return mu, logvar
 
     def hairstyle_curl(self, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor) -> torch.Tensor:
         """The posterior: (B, D, 16, 3) low curves at (B, D, 3) roots (metres) and (B, D, 32, 3)
-        coefficients -> g (B, 3), fitted on the curl_fit_strands most curled strands."""
+        coefficients -> g (B, 4), fitted on the curl_fit_strands most curled strands."""
         energy = (high * high).sum((-1, -2))  # (B, D)
         keep = energy.topk(min(self.cfg.curl_fit_strands, energy.shape[1]), -1).indices
         pick = lambda x: x.gather(1, keep[..., None, None].expand(-1, -1, *x.shape[2:]))  # noqa: E731
@@ -77,23 +81,38 @@ class CurlVAE(nn.Module):
         length = self.helix.length(low)  # (B, S)
         frame = self.helix.frame(low, root)
         coarse = torch.logspace(math.log10(PITCH_RANGE[0]), math.log10(PITCH_RANGE[1]), PITCH_STEPS)
-        pitch = self._best_pitch(frame, high, length, coarse[None].expand(len(low), -1))
+        ramp = self.helix.ramp(length, torch.full_like(length, FIRST_START_MM / 1000))
+        pitch = self._best_pitch(frame, high, length, ramp, coarse[None].expand(len(low), -1))
         for factors in REFINE:
-            pitch = self._best_pitch(frame, high, length, pitch[:, None] * torch.linspace(*factors))
-        shape = canonical(self.helix.fit(low, root, high, pitch[:, None] * length))[0]
+            pitch = self._best_pitch(frame, high, length, ramp, pitch[:, None] * torch.linspace(*factors))
+        # The start at that pitch, then the pitch again under the start's ramp
+        start = self._best_start(frame, high, length, pitch)
+        ramp = self.helix.ramp(length, start[:, None].expand_as(length))
+        for factors in REFINE:
+            pitch = self._best_pitch(frame, high, length, ramp, pitch[:, None] * torch.linspace(*factors))
+        shape = canonical(self.helix.fit(low, root, high, pitch[:, None] * length, ramp))[0]
         radius = shape[..., 0].median(-1).values
         flatness = (shape[..., 1:].norm(dim=-1).median(-1).values / (radius + 1e-9)).clamp(max=MAX_FLATNESS)
         radius_mm = (radius * self.cfg.curl_scale).clamp(min=MIN_RADIUS_MM)
         bend = pitch * length.median(-1).values < MIN_TURNS
         radius_mm = torch.where(bend, torch.full_like(radius_mm, MIN_RADIUS_MM), radius_mm)
-        return torch.stack([pitch.log(), radius_mm.log(), flatness], -1)
+        return torch.stack([pitch.log(), radius_mm.log(), flatness, (start * 1000).log()], -1)
 
-    def _best_pitch(self, frame, high, length, pitches: torch.Tensor) -> torch.Tensor:
-        """Of (B, K) candidate pitches, the one whose helices leave the least squared residual
-        over the (B, S) strands -> (B,)."""
+    def _best_pitch(self, frame, high, length, ramp, pitches: torch.Tensor) -> torch.Tensor:
+        """Of (B, K) candidate pitches, the one whose helices under the (B, S, 100) ramps leave
+        the least squared residual over the (B, S) strands -> (B,)."""
         turns = length[..., None] * pitches[:, None]  # (B, S, K)
-        residual = self.helix.residual(frame, high, turns).sum(1)  # (B, K)
+        residual = self.helix.residual(frame, high, turns, ramp[..., None, :]).sum(1)  # (B, K)
         return pitches.gather(1, residual.argmin(-1, keepdim=True))[:, 0]
+
+    def _best_start(self, frame, high, length, pitch: torch.Tensor) -> torch.Tensor:
+        """Of the START_MM grid, the start (metres, (B,)) whose helices at the (B,) pitch leave
+        the least squared residual over the (B, S) strands."""
+        starts = torch.logspace(math.log10(START_MM[0]), math.log10(START_MM[1]), START_MM[2]) / 1000
+        turns = (length * pitch[:, None])[..., None].expand(-1, -1, len(starts))  # (B, S, K)
+        ramp = self.helix.ramp(length[..., None], starts.expand(*turns.shape))  # (B, S, K, 100)
+        residual = self.helix.residual(frame, high, turns, ramp).sum(1)  # (B, K)
+        return starts[residual.argmin(-1)]
 
     def standardise(self, g: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
         """g -> z_curl under the prior of z."""
@@ -101,20 +120,25 @@ class CurlVAE(nn.Module):
         return (g - mu) * torch.exp(-0.5 * logvar)
 
     def curl_of(self, z_curl: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
-        """(B, 3) z_curl ~ N(0, I) and (B, Z) guide latent -> g = mu + sigma z_curl."""
+        """(B, 4) z_curl ~ N(0, I) and (B, Z) guide latent -> g = mu + sigma z_curl."""
         mu, logvar = self.prior_of(z)
         return mu + torch.exp(0.5 * logvar) * z_curl
 
     # -- the strands
     def turns(self, g: torch.Tensor, low: torch.Tensor, factor: torch.Tensor | None = None) -> torch.Tensor:
-        """(B, 3) g and (B, N, 16, 3) low curves -> (B, N) turns: the pitch times each path's
+        """(B, 4) g and (B, N, 16, 3) low curves -> (B, N) turns: the pitch times each path's
         length, times a strand's (B, N) factor where given."""
         turns = torch.exp(g[:, :1]) * self.helix.length(low)
         return turns if factor is None else turns * factor
 
+    def ramp(self, g: torch.Tensor, low: torch.Tensor) -> torch.Tensor:
+        """(B, 4) g and (B, N, 16, 3) low curves -> the (B, N, 100) ramp of the hairstyle's start."""
+        length = self.helix.length(low)
+        return self.helix.ramp(length, (torch.exp(g[:, 3:4]) * 0.001).expand_as(length))
+
     def strand_curl(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor,
                     local: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(B, 3) g, (B, N, 16, 3) low curves and (B, N, 3) roots (metres), (B, N, F)
+        """(B, 4) g, (B, N, 16, 3) low curves and (B, N, 3) roots (metres), (B, N, F)
         local features -> the (B, N) turns factor in 1 +- TURNS_RANGE and the (B, N, 3)
         phase-free shape in metres (round radius >= 0, the counter-winding part). The roots
         tell the network where on the head a strand grows, which a planar wave's direction in
@@ -137,20 +161,20 @@ class CurlVAE(nn.Module):
                phase: torch.Tensor) -> torch.Tensor:
         """-> (B, N, 32, 3) coefficients at (B, N, 2) unit phases."""
         factor, shape = self.strand_curl(g, low, root, local)
-        return self.helix(low, root, self.turns(g, low, factor), shape, phase)
+        return self.helix(low, root, self.turns(g, low, factor), self.ramp(g, low), shape, phase)
 
     def targets(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor
                 ) -> tuple[torch.Tensor, torch.Tensor]:
         """What each strand's curl asks for at its hairstyle's pitch: the (B, N) turns factor
         whose helix fits it best (two grid passes) and the (B, N, 3) shape there, metres."""
-        base = self.turns(g, low)
+        base, ramp = self.turns(g, low), self.ramp(g, low)
         factor = torch.ones_like(base)
         frame = self.helix.frame(low, root)
         for lo, hi, steps in TURNS_SEARCH:
             candidates = factor[..., None] * torch.linspace(lo, hi, steps)  # (B, N, K)
-            residual = self.helix.residual(frame, high, base[..., None] * candidates)
+            residual = self.helix.residual(frame, high, base[..., None] * candidates, ramp[..., None, :])
             factor = candidates.gather(-1, residual.argmin(-1, keepdim=True))[..., 0]
-        return factor, canonical(self.helix.fit(low, root, high, base * factor))[0]
+        return factor, canonical(self.helix.fit(low, root, high, base * factor, ramp))[0]
 
 
 def clump_phases(dense_uv: torch.Tensor, guide_uv: torch.Tensor, codes: torch.Tensor) -> torch.Tensor:

@@ -42,7 +42,7 @@ class Reconstruction:
     density: torch.Tensor  # (B, 2, H, W) logits: guides, dense strands
     mu: torch.Tensor  # (B, Z) guide posterior
     logvar: torch.Tensor
-    curl: torch.Tensor  # (B, 3) the hairstyle's curl g (its posterior: a fit)
+    curl: torch.Tensor  # (B, 4) the hairstyle's curl g (its posterior: a fit)
 
 
 class Dense(NamedTuple):
@@ -141,17 +141,17 @@ class HairModel(nn.Module):
     def hairstyle_curl(self, dense_low: torch.Tensor, dense_root: torch.Tensor,
                        dense_high: torch.Tensor) -> torch.Tensor:
         """(B, D, 16, 3) low curves at (B, D, 3) roots and (B, D, 32, 3) coefficients (dataset
-        units) -> the hairstyle's curl g (B, 3), its posterior."""
+        units) -> the hairstyle's curl g (B, 4), its posterior."""
         return self.curls.hairstyle_curl(dense_low, dense_root, dense_high)
 
     def curl_of(self, z_curl: torch.Tensor, z: torch.Tensor) -> torch.Tensor:
-        """(B, 3) z_curl and (B, Z) guide latent -> the hairstyle's curl g under p(g | z)."""
+        """(B, 4) z_curl and (B, Z) guide latent -> the hairstyle's curl g under p(g | z)."""
         return self.curls.curl_of(z_curl, z)
 
     def curl_curves(self, g: torch.Tensor, dense_uv: torch.Tensor, dense_root: torch.Tensor,
                     dense_low: torch.Tensor, dense_features: torch.Tensor, guide_uv: torch.Tensor,
                     codes: torch.Tensor) -> torch.Tensor:
-        """The prior's curls: (B, 3) curl g; each dense strand at (B, D, 2) uv and (B, D, 3)
+        """The prior's curls: (B, 4) curl g; each dense strand at (B, D, 2) uv and (B, D, 3)
         metres with its (B, D, 16, 3) low curve and (B, D, F) features curls at the phase of
         its nearest guide's of the (B, G, 2) curl codes -> (B, D, 32, 3) coefficients."""
         return self.curls.curves(g, dense_low, dense_root, dense_features,
@@ -219,9 +219,9 @@ class HairModel(nn.Module):
         factor, shape = curls.strand_curl(g, dense_low, root, dense_features)
         mu, logvar = curls.prior_of(z)
         with torch.no_grad():  # Table 5's reconstruction: the network's shape, the posterior's rest
-            turns = curls.turns(g, true_low, target_factor)
-            phase = curls.helix.phase_fit(true_low, root, true_high, turns, shape)
-            dense_high = curls.helix(true_low, root, turns, shape, phase)
+            turns, ramp = curls.turns(g, true_low, target_factor), curls.ramp(g, true_low)
+            phase = curls.helix.phase_fit(true_low, root, true_high, turns, ramp, shape)
+            dense_high = curls.helix(true_low, root, turns, ramp, shape, phase)
         # A straight strand's turns mean nothing: the factor's term is weighted by curl energy.
         weight = energy / (energy.mean() + 1e-12)
         terms = dict(curl_shape=(shape - target_shape).abs().mean() * self.cfg.curl_scale

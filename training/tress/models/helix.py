@@ -4,7 +4,13 @@ A strand's curl is the offset
 
     o(t) = ramp(t) [(p0 cos a + p1 sin a) N(t) + (p2 cos a + p3 sin a) B(t)],   a = 2 pi n t,
 
-t = i / 99, in a frame (N, B) normal to the low-pass path, n the turns along the strand. In
+t = i / 99, in a frame (N, B) normal to the low-pass path, n the turns along the strand, and
+ramp a smoothstep from 0 at the root to 1 at `start` metres along the path: curls and waves
+grow in from the root over a length that differs by style (a wave's few centimetres, a coil's
+millimetres), and a ramp of the wrong length puts its edge's broad spectrum into every
+coefficient (measured on groomed hair, the best fit of one fixed 4-point linear ramp against a
+smoothstep of the hairstyle's own length: wavy 0.44 / 0.64 -> 0.34 / 0.56 x the error of
+predicting zero, curly 0.27 -> 0.18). In
 complex form c_N = p0 - i p1, c_B = p2 - i p3 and a phase shift phi multiplies both by e^(i phi).
 The part w = (c_N + i c_B) / 2 winds one way (a round helix of radius |w|), m = (c_N - i c_B) / 2
 the other; a planar wave has |w| = |m|. So a curl is its turns, its phase arg w and a shape that
@@ -36,7 +42,6 @@ from torch import nn
 from tress.core.spectral import DEFAULT, operators
 from tress.head.sdf import CANONICAL_HEAD
 
-RAMP_POINTS = 4.0  # the radius grows from 0 over the first points (a curl starts at the root)
 FALLBACK = 0.05  # weight of the chord-based reference beside T(0) x n (|T(0) x n| <= 1)
 EPS = 1e-12
 
@@ -110,8 +115,6 @@ class Helix(nn.Module):
         self.register_buffer("crown", torch.tensor(CANONICAL_HEAD.crown_centre, dtype=torch.float32),
                              persistent=False)
         self.register_buffer("t", torch.arange(points, dtype=torch.float32) / (points - 1), persistent=False)
-        self.register_buffer("ramp", (torch.arange(points, dtype=torch.float32) / RAMP_POINTS).clamp(max=1.0),
-                             persistent=False)
 
     def path(self, low: torch.Tensor) -> torch.Tensor:
         """(..., 16, 3) -> the (..., 100, 3) low-pass path."""
@@ -137,13 +140,20 @@ class Helix(nn.Module):
         normal = unit(reference - dot(reference, tangent) * tangent)
         return normal, torch.cross(tangent, normal, dim=-1)
 
-    def basis(self, low: torch.Tensor, root: torch.Tensor, turns: torch.Tensor,
+    def ramp(self, length: torch.Tensor, start: torch.Tensor) -> torch.Tensor:
+        """(...,) path lengths and (...,) ramp lengths (metres) -> the (..., 100) ramp: a
+        smoothstep reaching 1 at `start` metres of path."""
+        x = torch.clamp(self.t * (length / start)[..., None], max=1.0)
+        return x * x * (3.0 - 2.0 * x)
+
+    def basis(self, low: torch.Tensor, root: torch.Tensor, turns: torch.Tensor, ramp: torch.Tensor,
               frame: tuple[torch.Tensor, torch.Tensor] | None = None) -> list[torch.Tensor]:
         """The curl coefficients (..., 32, 3) of the four unit offsets cos N, sin N, cos B, sin B
-        at (...,) turns (`frame`: the low curves' frame where already computed)."""
+        at (...,) turns under the (..., 100) ramp (`frame`: the low curves' frame where already
+        computed)."""
         normal, binormal = self.frame(low, root) if frame is None else frame
         cos, sin = cos_sin_turns(turns[..., None] * self.t)  # (..., 100): of 2 pi n t
-        c, s = (cos * self.ramp)[..., None], (sin * self.ramp)[..., None]
+        c, s = (cos * ramp)[..., None], (sin * ramp)[..., None]
         band = lambda offset: torch.matmul(offset.transpose(-1, -2), self.to_high_t).transpose(-1, -2)  # noqa: E731
         return [band(c * normal), band(s * normal), band(c * binormal), band(s * binormal)]
 
@@ -162,37 +172,40 @@ class Helix(nn.Module):
         # c_N = w + m, c_B = -i (w - m); p = (Re c_N, -Im c_N, Re c_B, -Im c_B)
         return torch.stack([w_re + m_re, -(w_im + m_im), w_im - m_im, w_re - m_re], -1)
 
-    def forward(self, low: torch.Tensor, root: torch.Tensor, turns: torch.Tensor, shape: torch.Tensor,
-                phase: torch.Tensor) -> torch.Tensor:
-        """Coefficients of the curls of (...,) turns, (..., 3) shape (metres) and (..., 2) phase."""
-        return self.combine(self.basis(low, root, turns), self.weights(shape, phase))
+    def forward(self, low: torch.Tensor, root: torch.Tensor, turns: torch.Tensor, ramp: torch.Tensor,
+                shape: torch.Tensor, phase: torch.Tensor) -> torch.Tensor:
+        """Coefficients of the curls of (...,) turns and (..., 100) ramp, (..., 3) shape (metres)
+        and (..., 2) phase."""
+        return self.combine(self.basis(low, root, turns, ramp), self.weights(shape, phase))
 
     def fit(self, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor, turns: torch.Tensor,
-            basis: list[torch.Tensor] | None = None) -> torch.Tensor:
-        """The curl of `turns` nearest (..., 32, 3) coefficients, by least squares in the basis
-        (given, or made here): (..., 4) p."""
-        basis = self.basis(low, root, turns) if basis is None else basis
+            ramp: torch.Tensor, basis: list[torch.Tensor] | None = None) -> torch.Tensor:
+        """The curl of `turns` and `ramp` nearest (..., 32, 3) coefficients, by least squares in
+        the basis (given, or made here): (..., 4) p."""
+        basis = self.basis(low, root, turns, ramp) if basis is None else basis
         gram = torch.stack([torch.stack([_inner(a, b) for b in basis], -1) for a in basis], -2)
         rhs = torch.stack([_inner(a, high) for a in basis], -1)
         gram = gram + 1e-9 * gram.diagonal(dim1=-2, dim2=-1).mean(-1)[..., None, None] * torch.eye(4)
         return torch.linalg.solve(gram, rhs)
 
     def residual(self, frame: tuple[torch.Tensor, torch.Tensor], high: torch.Tensor,
-                 turns: torch.Tensor) -> torch.Tensor:
+                 turns: torch.Tensor, ramp: torch.Tensor) -> torch.Tensor:
         """For curves of `frame` (N, B: (..., 100, 3)) and (..., 32, 3) coefficients, (..., K)
-        candidate turns -> (..., K) squared residual of each candidate's best fit."""
+        candidate turns under ramps broadcastable to (..., K, 100) -> (..., K) squared residual of
+        each candidate's best fit."""
         k = turns.shape[-1]
         grow = lambda x: x.unsqueeze(-3).expand(*x.shape[:-2], k, *x.shape[-2:])  # noqa: E731
-        basis = self.basis(None, None, turns, tuple(grow(f) for f in frame))
+        basis = self.basis(None, None, turns, ramp.expand(*turns.shape, ramp.shape[-1]),
+                           tuple(grow(f) for f in frame))
         high_k = grow(high)
-        fitted = self.combine(basis, self.fit(None, None, high_k, turns, basis))
+        fitted = self.combine(basis, self.fit(None, None, high_k, turns, None, basis))
         return ((fitted - high_k) ** 2).sum((-1, -2))
 
     def phase_fit(self, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor, turns: torch.Tensor,
-                  shape: torch.Tensor) -> torch.Tensor:
-        """The (..., 2) unit phase that brings the curl of `turns` and `shape` nearest `high`:
-        the coefficients are linear in (cos phi, sin phi), a 2 x 2 least-squares solve."""
-        basis = self.basis(low, root, turns)
+                  ramp: torch.Tensor, shape: torch.Tensor) -> torch.Tensor:
+        """The (..., 2) unit phase that brings the curl of `turns`, `ramp` and `shape` nearest
+        `high`: the coefficients are linear in (cos phi, sin phi), a 2 x 2 least-squares solve."""
+        basis = self.basis(low, root, turns, ramp)
         one = torch.zeros(*shape.shape[:-1], 2, dtype=shape.dtype, device=shape.device)
         h0 = self.combine(basis, self.weights(shape, one + torch.tensor([1.0, 0.0])))
         h1 = self.combine(basis, self.weights(shape, one + torch.tensor([0.0, 1.0])))

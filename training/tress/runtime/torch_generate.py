@@ -10,7 +10,7 @@ package with onnxruntime.
 Randomness comes only from the arguments: a torch.Generator, or explicit uniforms for the roots
 and an explicit curl latent and codes, so a specified PRNG (the one the browser shares) can drive
 it. With a generator, draws happen in this order: guide-root uniforms (B, n_guides, 3), dense-root
-uniforms (B, n_dense, 3), then the curl latent (B, 3) and the guides' curl codes (B, n_guides, 2),
+uniforms (B, n_dense, 3), then the curl latent (B, 4) and the guides' curl codes (B, n_guides, 2),
 each only if none is given.
 """
 from __future__ import annotations
@@ -95,8 +95,8 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
              curl: torch.Tensor | None = None, scalp=None) -> Generated:
     """Hairstyles from (B, Z) guide latents (z ~ N(0, I) for new ones).
 
-    guide_uniform (B, n_guides, 3), dense_uniform (B, n_dense, 3), z_curl (B, 3) and codes
-    (B, n_guides, 2) replace the generator's draws where given; curl (B, 3), the hairstyle's curl g
+    guide_uniform (B, n_guides, 3), dense_uniform (B, n_dense, 3), z_curl (B, 4) and codes
+    (B, n_guides, 2) replace the generator's draws where given; curl (B, 4), the hairstyle's curl g
     drawn elsewhere (a style's, tress.runtime.style_prior), replaces p(g | z z_curl).
     """
     field, density = model.decode(z)
