@@ -83,13 +83,11 @@ class CurlVAE(nn.Module):
         coarse = torch.logspace(math.log10(PITCH_RANGE[0]), math.log10(PITCH_RANGE[1]), PITCH_STEPS)
         ramp = self.helix.ramp(length, torch.full_like(length, FIRST_START_MM / 1000))
         pitch = self._best_pitch(frame, high, length, ramp, coarse[None].expand(len(low), -1))
-        for factors in REFINE:
-            pitch = self._best_pitch(frame, high, length, ramp, pitch[:, None] * torch.linspace(*factors))
+        pitch = self._refined_pitch(frame, high, length, ramp, pitch)
         # The start at that pitch, then the pitch again under the start's ramp
         start = self._best_start(frame, high, length, pitch)
         ramp = self.helix.ramp(length, start[:, None].expand_as(length))
-        for factors in REFINE:
-            pitch = self._best_pitch(frame, high, length, ramp, pitch[:, None] * torch.linspace(*factors))
+        pitch = self._refined_pitch(frame, high, length, ramp, pitch)
         shape = canonical(self.helix.fit(low, root, high, pitch[:, None] * length, ramp))[0]
         radius = shape[..., 0].median(-1).values
         flatness = (shape[..., 1:].norm(dim=-1).median(-1).values / (radius + 1e-9)).clamp(max=MAX_FLATNESS)
@@ -104,6 +102,12 @@ class CurlVAE(nn.Module):
         turns = length[..., None] * pitches[:, None]  # (B, S, K)
         residual = self.helix.residual(frame, high, turns, ramp[..., None, :]).sum(1)  # (B, K)
         return pitches.gather(1, residual.argmin(-1, keepdim=True))[:, 0]
+
+    def _refined_pitch(self, frame, high, length, ramp, pitch: torch.Tensor) -> torch.Tensor:
+        """The (B,) pitch narrowed by the REFINE passes of candidate factors around it."""
+        for factors in REFINE:
+            pitch = self._best_pitch(frame, high, length, ramp, pitch[:, None] * torch.linspace(*factors))
+        return pitch
 
     def _best_start(self, frame, high, length, pitch: torch.Tensor) -> torch.Tensor:
         """Of the START_MM grid, the start (metres, (B,)) whose helices at the (B,) pitch leave
@@ -125,16 +129,15 @@ class CurlVAE(nn.Module):
         return mu + torch.exp(0.5 * logvar) * z_curl
 
     # -- the strands
-    def turns(self, g: torch.Tensor, low: torch.Tensor, factor: torch.Tensor | None = None) -> torch.Tensor:
-        """(B, 4) g and (B, N, 16, 3) low curves -> (B, N) turns: the pitch times each path's
-        length, times a strand's (B, N) factor where given."""
-        turns = torch.exp(g[:, :1]) * self.helix.length(low)
-        return turns if factor is None else turns * factor
-
-    def ramp(self, g: torch.Tensor, low: torch.Tensor) -> torch.Tensor:
-        """(B, 4) g and (B, N, 16, 3) low curves -> the (B, N, 100) ramp of the hairstyle's start."""
+    def turns_and_ramp(self, g: torch.Tensor, low: torch.Tensor, factor: torch.Tensor | None = None
+                       ) -> tuple[torch.Tensor, torch.Tensor]:
+        """(B, 4) g and (B, N, 16, 3) low curves -> the (B, N) turns, the pitch times each path's
+        length (times a strand's (B, N) factor where given), and the (B, N, 100) ramp of the
+        hairstyle's start; both from one length a path."""
         length = self.helix.length(low)
-        return self.helix.ramp(length, (torch.exp(g[:, 3:4]) * 0.001).expand_as(length))
+        turns = torch.exp(g[:, :1]) * length
+        ramp = self.helix.ramp(length, (torch.exp(g[:, 3:4]) * 0.001).expand_as(length))
+        return (turns if factor is None else turns * factor), ramp
 
     def strand_curl(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor,
                     local: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -161,13 +164,13 @@ class CurlVAE(nn.Module):
                phase: torch.Tensor) -> torch.Tensor:
         """-> (B, N, 32, 3) coefficients at (B, N, 2) unit phases."""
         factor, shape = self.strand_curl(g, low, root, local)
-        return self.helix(low, root, self.turns(g, low, factor), self.ramp(g, low), shape, phase)
+        return self.helix(low, root, *self.turns_and_ramp(g, low, factor), shape, phase)
 
     def targets(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor
                 ) -> tuple[torch.Tensor, torch.Tensor]:
         """What each strand's curl asks for at its hairstyle's pitch: the (B, N) turns factor
         whose helix fits it best (two grid passes) and the (B, N, 3) shape there, metres."""
-        base, ramp = self.turns(g, low), self.ramp(g, low)
+        base, ramp = self.turns_and_ramp(g, low)
         factor = torch.ones_like(base)
         frame = self.helix.frame(low, root)
         for lo, hi, steps in TURNS_SEARCH:

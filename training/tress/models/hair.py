@@ -219,7 +219,7 @@ class HairModel(nn.Module):
         factor, shape = curls.strand_curl(g, dense_low, root, dense_features)
         mu, logvar = curls.prior_of(z)
         with torch.no_grad():  # Table 5's reconstruction: the network's shape, the posterior's rest
-            turns, ramp = curls.turns(g, true_low, target_factor), curls.ramp(g, true_low)
+            turns, ramp = curls.turns_and_ramp(g, true_low, target_factor)
             phase = curls.helix.phase_fit(true_low, root, true_high, turns, ramp, shape)
             dense_high = curls.helix(true_low, root, turns, ramp, shape, phase)
         # A straight strand's turns mean nothing: the factor's term is weighted by curl energy.
