@@ -6,7 +6,8 @@
                    whole recipe (its strands and closest guides), for onnxruntime-web (Node,
                    WASM) to match within 1e-4
     keep_out.json  the package's head grid at points around the head, and the keep-out stage on
-                   composed strands that reach into the head
+                   composed strands that reach into the head, and with the face's keep-out on
+                   strands that enter the face's box
     files/         one small hairstyle in every format Python writes (sample.hair, .data, .obj,
                    .ply, .usda) and its strands (sample.json), for the web writers and readers
     closest_guides.json  hairstyles' closest guides and weights (tress.core.closest_guides), with ties,
@@ -39,6 +40,7 @@ from tress.runtime.style_prior import StylePrior, latents
 SEEDS = (0, 1, 42, sampler.MAX_SEED)
 COUNT = 1000
 GOLDEN_GUIDES, GOLDEN_STRANDS = 16, 6
+FACE_ENTERING = 32  # face keep-out vector strands entering the face's box
 KEEP_OUT_INSIDE, KEEP_OUT_OUTSIDE = 48, 8  # keep-out vector strands reaching into the head, not
 
 
@@ -82,12 +84,12 @@ def sampler_vectors() -> dict:
 
 
 def example_styles() -> StylePrior:
-    """Three styles over five components (one of weight 0) of an 8-number latent."""
+    """Three styles over five components (one of weight 0) of an 8-number latent, one with a fringe."""
     rng = np.random.default_rng(11)
     f32 = lambda *shape: rng.standard_normal(shape).astype(np.float32)  # noqa: E731
     return StylePrior(("bob", "curly", "wavy"), np.array([0, 0, 1, 2, 2]),
                       np.array([0.25, 0.75, 1.0, 0.0, 1.0]), f32(5, 8), np.abs(f32(5, 8)), f32(5, 3),
-                      np.abs(f32(5, 3)))
+                      np.abs(f32(5, 3)), ("curly",))
 
 
 STYLE_CURL_SEED = 7
@@ -101,9 +103,10 @@ def style_vectors() -> dict:
         for style in prior.choices():
             for temperature in (1.0, 0.7):
                 e = sampler.latent(seed, 8) * np.float32(temperature)
-                z, curl = latents(prior, style, seed, e, sampler.latent(STYLE_CURL_SEED, 3, sampler.STREAM_CURL))
+                z, curl, drawn = latents(prior, style, seed, e, sampler.latent(STYLE_CURL_SEED, 3, sampler.STREAM_CURL))
                 cases.append({"seed": seed, "curl_seed": STYLE_CURL_SEED, "style": style, "temperature": temperature,
-                              "z": encode(z), "curl": None if curl is None else encode(curl)})
+                              "z": encode(z), "curl": None if curl is None else encode(curl), "drawn": drawn,
+                              "clears_face": prior.clears_face(drawn)})
     return {"prior": {"manifest": prior.manifest("style_prior.bin"), "rows": encode(prior.rows())},
             "cases": cases}
 
@@ -189,7 +192,29 @@ def keep_out_vectors(package: ModelPackage) -> dict:
     return {"spec": "tress.runtime.keepout, docs/generation.md", "tolerance": 1e-6,
             "points": encode(points.astype(np.float32)), "distance": encode(distance),
             "normal": encode(normal), "strands": encode(strands),
-            "kept_out": encode(package_keep_out(package, strands).astype(np.float32))}
+            "kept_out": encode(package_keep_out(package, strands).astype(np.float32)),
+            "face": face_vectors(package)}
+
+
+def face_vectors(package: ModelPackage) -> dict:
+    """The face's keep-out on composed strands of side-parted hairstyles: those that enter the
+    face's box (the first FACE_ENTERING found over seeds 0, 1, ...) and a few that do not."""
+    from tress.core.spectral import compose
+    from tress.runtime.generate import package_keep_out
+
+    face = package.manifest.head_grid.face
+    entering, clear = [], []
+    for seed in range(16):
+        gen = generate(package, Recipe(seed=seed, strands=4000, style="side_part", model_id=package.model_id))
+        composed = compose(gen.dense_root, gen.dense_low, gen.dense_high, curliness=1.0).astype(np.float32)
+        rows = face.entering(composed)
+        entering.append(composed[rows])
+        clear.append(composed[np.setdiff1d(np.arange(len(composed)), rows)[:KEEP_OUT_OUTSIDE]])
+        if sum(map(len, entering)) >= FACE_ENTERING:
+            break
+    strands = np.concatenate([np.concatenate(entering)[:FACE_ENTERING], clear[0]])  # clear ones last
+    return {"strands": encode(strands), "entering": min(FACE_ENTERING, sum(map(len, entering))),
+            "kept_out": encode(package_keep_out(package, strands, clear_face=True).astype(np.float32))}
 
 
 FILE_FORMATS = (".hair", ".data", ".obj", ".ply", ".usda")

@@ -49,3 +49,48 @@ def test_strands_all_outside_or_none_come_back_as_they_are():
     strands = strands_through_the_head()[1::2]  # all growing away from the head
     np.testing.assert_array_equal(keep_out(strands, head_grid()), strands)
     assert keep_out(np.zeros((0, 100, 3), np.float32), head_grid()).shape == (0, 100, 3)
+
+
+def strands_over_the_face(n: int = 12, points: int = 100) -> np.ndarray:
+    """Strands from the front of the crown, either side of the midline, that go forward past the
+    brow and hang straight down in front of the eyes (a parting's blurred front strands)."""
+    x = np.linspace(-0.02, 0.02, n)
+    roots = CANONICAL_HEAD.project(np.stack([x, np.full(n, 1.84), np.full(n, 0.08)], 1))
+    t = np.linspace(0, 1, points)[None, :, None]
+    bend = np.array([0.0, 0.0, 0.06])  # forward first, clear of the brow
+    fall = np.array([0.0, -0.3, 0.0])
+    path = np.where(t < 0.2, (t / 0.2) * bend, bend + ((t - 0.2) / 0.8) * fall)
+    return (roots[:, None] + path).astype(np.float32)
+
+
+def test_the_face_keep_out_turns_strands_aside_keeping_roots_lengths_and_sides():
+    from tress.head.sdf import FACE_BOX
+    from tress.runtime.keepout import Face
+
+    over = strands_over_the_face()
+    away = strands_through_the_head()[1::2]
+    strands = np.concatenate([over, away])
+    lo, hi = (np.array(c) for c in FACE_BOX)
+    crossing = lambda s: ((s[:, 1:] > lo) & (s[:, 1:] < hi)).all(-1).any(1)  # noqa: E731
+    grid = head_grid()
+    assert crossing(keep_out(strands, grid))[:len(over)].all()  # the head's keep-out alone leaves them
+    kept = keep_out(strands, grid, face=Face())
+    assert not crossing(kept).any()
+    np.testing.assert_array_equal(kept[:, 0], strands[:, 0])
+    lengths = lambda x: np.linalg.norm(np.diff(np.asarray(x, np.float64), axis=1), axis=2)  # noqa: E731
+    np.testing.assert_allclose(lengths(kept), lengths(strands), atol=1e-6)
+    np.testing.assert_array_equal(kept[len(over):], strands[len(over):])
+    # Each goes to the side its first point in the box is nearer, and stays there.
+    tips = kept[:len(over), -1, 0]
+    assert (np.sign(tips) == np.sign(over[:, 0, 0])).all() and (np.abs(tips) > 0.06).all()
+    # Below the box the strand hangs as it did: its own segments, moved aside.
+    np.testing.assert_allclose(np.diff(kept[:len(over), -10:], axis=1), np.diff(over[:, -10:], axis=1), atol=1e-6)
+
+
+def test_the_face_keep_out_leaves_a_strand_rooted_in_its_box():
+    from tress.runtime.keepout import Face
+
+    strand = np.zeros((1, 100, 3), np.float32)
+    strand[0, :, 1] = np.linspace(1.75, 1.65, 100)
+    strand[0, :, 2] = 0.2  # in front of the face from the root on: nothing to turn it from
+    np.testing.assert_array_equal(keep_out(strand, head_grid(), face=Face()), strand)

@@ -17,15 +17,16 @@ def test_shipped_manifest_writes_back_byte_for_byte():
     assert manifest.to_text() == text
     assert manifest.model.curl_code == manifest.document["model"]["curl_code"]
     assert manifest.head_grid.rounds == manifest.document["head_grid"]["rounds"]
+    assert manifest.head_grid.face.spec() == manifest.document["head_grid"]["face"]
     assert {"guide_field", "guide_curves", "densify", "curl_field", "curl_curves"} <= set(manifest.graphs)
 
 
 def test_incomplete_or_other_manifests_are_package_errors():
     document = json.loads(_shipped_text())
     del document["model"]["latent"]
-    with pytest.raises(PackageError, match="not a complete version 4 manifest.*latent"):
+    with pytest.raises(PackageError, match="not a complete version 5 manifest.*latent"):
         Manifest.from_json(document)
-    with pytest.raises(PackageError, match="manifest version 3"):
-        Manifest.from_json({**document, "version": 3})
+    with pytest.raises(PackageError, match="manifest version 4"):
+        Manifest.from_json({**document, "version": 4})
     with pytest.raises(PackageError, match="not a Tress model manifest"):
         Manifest.from_json([])

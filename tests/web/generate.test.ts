@@ -412,7 +412,7 @@ describe('parseManifest', () => {
 
   it('refuses other formats, versions and missing fields, naming them', () => {
     expect(() => parseManifest({ ...json, format: 'tress-recipe' })).toThrow('not a Tress model manifest');
-    expect(() => parseManifest({ ...json, version: 3 })).toThrow('manifest version 3; this Tress reads version 4');
+    expect(() => parseManifest({ ...json, version: 4 })).toThrow('manifest version 4; this Tress reads version 5');
     expect(() => parseManifest({ ...json, model: { ...json.model, latent: '256' } })).toThrow('model.latent must be a non-negative integer');
     const { densify: _, ...graphs } = json.graphs;
     expect(() => parseManifest({ ...json, graphs })).toThrow('manifest.json has no graph densify');
@@ -421,6 +421,10 @@ describe('parseManifest', () => {
     const components = [...json.styles.components, { style: 'mohawk', weight: 1 }];
     expect(() => parseManifest({ ...json, styles: { ...json.styles, components } })).toThrow(`styles.components[${components.length - 1}].style "mohawk" is not in styles.names`);
     expect(() => parseManifest({ ...json, styles: { ...json.styles, components: [{ style: 'bob', weight: -1 }] } })).toThrow('must not be negative');
+    expect(() => parseManifest({ ...json, styles: { ...json.styles, fringe: 'bangs' } })).toThrow('styles.fringe');
+    const { face: _face, ...grid } = json.head_grid;
+    expect(() => parseManifest({ ...json, head_grid: grid })).toThrow('head_grid.face');
+    expect(manifest.head_grid.face.turns).toBe(json.head_grid.face.turns);
     const { styles: _styles, ...without } = json;
     expect(parseManifest(without).styles).toBeUndefined();
     expect(manifest.styles?.names).toEqual(json.styles.names);

@@ -16,6 +16,7 @@ interface KeepOutVectors {
   normal: Encoded;
   strands: Encoded;
   kept_out: Encoded;
+  face: { strands: Encoded; entering: number; kept_out: Encoded };
 }
 
 const MODELS = `${ROOT}web/public/models/`;
@@ -105,5 +106,35 @@ describe('keepOut', () => {
     const ragged = keepOut(Float32Array.from([...first, ...strands.subarray(size, size + 40 * 3)]), [0, 60, 100], grid);
     expect(ragged.subarray(0, 180)).toEqual(keepOut(first, [0, 60], grid));
     expect(() => keepOut(new Float32Array(9), [0, 2], grid)).toThrow('keepOut needs offsets from 0 to the 3 points, got 2 offsets ending at 2');
+  });
+});
+
+describe('keepOut with the face', () => {
+  const strands = f32(vectors.face.strands);
+  const n = strands.length / (3 * N_POINTS);
+  const kept = keepOut(strands, evenOffsets(n, N_POINTS), grid, true);
+  const { lo, hi } = manifest.head_grid.face;
+  const crossing = (p: Float32Array, s: number): boolean => {
+    for (let i = 1; i < N_POINTS; i++) {
+      const a = 3 * (s * N_POINTS + i);
+      if ([0, 1, 2].every((c) => p[a + c] > lo[c] && p[a + c] < hi[c])) return true;
+    }
+    return false;
+  };
+
+  it('gives the strands Python gives', () => {
+    expect(maxAbsDiff(kept, f32(vectors.face.kept_out))).toBeLessThanOrEqual(vectors.tolerance);
+  });
+
+  it('takes every strand out of the face, roots kept, and leaves it alone without the face', () => {
+    const entering = vectors.face.entering;
+    expect(entering).toBeGreaterThanOrEqual(8);
+    expect(Array.from({ length: entering }, (_, s) => crossing(keepOut(strands, evenOffsets(n, N_POINTS), grid), s))
+      .filter(Boolean).length).toBeGreaterThanOrEqual(entering / 2);
+    for (let s = 0; s < n; s++) {
+      expect(crossing(kept, s)).toBe(false);
+      const o = 3 * s * N_POINTS;
+      expect([kept[o], kept[o + 1], kept[o + 2]]).toEqual([strands[o], strands[o + 1], strands[o + 2]]);
+    }
   });
 });

@@ -1,5 +1,6 @@
 // The TypeScript style prior against the vectors Python wrote (tests/vectors/sampler.json
-// "styles", docs/sampler.md "Style priors"): z and the style's curl g bit for bit.
+// "styles", docs/sampler.md "Style priors"): z and the style's curl g bit for bit, the style
+// drawn and whether its hairstyle gets the face's keep-out.
 import { describe, expect, it } from 'vitest';
 import { latent, STREAM_CURL } from '../../web/src/hair/sampler';
 import { StylePrior, styleLatents, type StyleSpec } from '../../web/src/hair/styles';
@@ -8,7 +9,10 @@ import { decode, readVectors, type Encoded } from './vectors';
 interface StyleVectors {
   styles: {
     prior: { manifest: StyleSpec; rows: Encoded };
-    cases: { seed: number; curl_seed: number; style: string; temperature: number; z: Encoded; curl: Encoded | null }[];
+    cases: {
+      seed: number; curl_seed: number; style: string; temperature: number; z: Encoded; curl: Encoded | null;
+      drawn: string | null; clears_face: boolean;
+    }[];
   };
 }
 
@@ -33,8 +37,10 @@ describe('styleLatents', () => {
   });
 
   for (const c of cases) {
-    it(`seed ${c.seed}, style ${c.style}, temperature ${c.temperature}: z and the curl equal Python exactly`, () => {
-      const { z, curl } = styleLatents(prior, c.style, c.seed, draw(c.seed, c.temperature), latent(c.curl_seed, CURL, STREAM_CURL));
+    it(`seed ${c.seed}, style ${c.style}, temperature ${c.temperature}: z, the curl and the style drawn equal Python's`, () => {
+      const { z, curl, drawn } = styleLatents(prior, c.style, c.seed, draw(c.seed, c.temperature), latent(c.curl_seed, CURL, STREAM_CURL));
+      expect(drawn).toBe(c.drawn);
+      expect(prior.clearsFace(drawn)).toBe(c.clears_face);
       expect(Array.from(z)).toEqual(Array.from(decode(c.z)));
       expect(curl === null ? null : Array.from(curl)).toEqual(c.curl === null ? null : Array.from(decode(c.curl)));
     });

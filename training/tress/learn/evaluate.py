@@ -256,14 +256,26 @@ def face_crossing(strands: np.ndarray) -> float:
 
 @torch.no_grad()
 def style_samples(model: HairModel, prior, style: str, count: int, cfg: EvalConfig, g: torch.Generator):
-    """`count` hairstyles of a style ("any": of a style drawn per hairstyle) from a StylePrior."""
+    """`count` hairstyles of a style ("any": of a style drawn per hairstyle) from a StylePrior,
+    and the style each was drawn as."""
     candidates = prior.candidates(style)
     weights = torch.from_numpy(prior.weight[candidates])
     c = candidates[torch.multinomial(weights, count, replacement=True, generator=g).numpy()]
     t = lambda a: torch.from_numpy(np.ascontiguousarray(a[c]))  # noqa: E731
     z = t(prior.z_mean) + t(prior.z_scale) * torch.randn(count, model.cfg.latent, generator=g) * cfg.temperature
     curl = t(prior.curl_mean) + t(prior.curl_scale) * torch.randn(count, prior.curl_mean.shape[1], generator=g)
-    return generate(model, z, cfg.guides, cfg.sample_strands, g, curl=curl)
+    return generate(model, z, cfg.guides, cfg.sample_strands, g, curl=curl), [prior.names[prior.style[i]] for i in c]
+
+
+def kept_face_crossing(strands: np.ndarray, prior, drawn: list[str]) -> float:
+    """The mean face_crossing of (B, N, P, 3) strands drawn as the styles `drawn` once kept out
+    as generation keeps them (the face too, for a style without a fringe)."""
+    from tress.head.grid import head_grid
+    from tress.runtime.keepout import Face, keep_out
+
+    grid = head_grid()
+    return float(np.mean([face_crossing(keep_out(s, grid, face=Face() if prior.clears_face(d) else None))
+                          for s, d in zip(strands, drawn)]))
 
 
 def style_report(model: HairModel, prior, data, cfg: EvalConfig, references: list[np.ndarray]) -> dict:
@@ -273,24 +285,24 @@ def style_report(model: HairModel, prior, data, cfg: EvalConfig, references: lis
     g = torch.Generator().manual_seed(cfg.seed + 1)
     recognised = {}
     for style in prior.names:
-        gen = style_samples(model, prior, style, cfg.style_samples, cfg, g)
+        gen, drawn = style_samples(model, prior, style, cfg.style_samples, cfg, g)
         strands = composed(gen)
         names = recognise(gen, strands)
-        face = float(np.mean([face_crossing(s) for s in strands]))
+        face = kept_face_crossing(strands, prior, drawn)
         recognised[style] = {"recognised": names.count(style) / len(names), "as": names,
                              "face_crossing": face,
                              "face_crossing_data": recognise.face_of(style)}
-    gen = style_samples(model, prior, "any", 4 * len(prior.names), cfg, g)
+    gen, drawn = style_samples(model, prior, "any", 4 * len(prior.names), cfg, g)
     strands = composed(gen)
     reached = recognise(gen, strands)
 
     def any_set() -> list[np.ndarray]:
-        drawn = style_samples(model, prior, "any", len(references), cfg, g)
-        return list(world(drawn.dense_root, drawn.dense_low).reshape(len(references), -1, 16, 3))
+        sample = style_samples(model, prior, "any", len(references), cfg, g)[0]
+        return list(world(sample.dense_root, sample.dense_low).reshape(len(references), -1, 16, 3))
 
     return {"recognition": recognised,
             "recognised_min": min(r["recognised"] for r in recognised.values()),
-            "face_crossing": float(np.mean([face_crossing(s) for s in strands])),
+            "face_crossing": kept_face_crossing(strands, prior, drawn),
             "face_crossing_data": float(recognise.face.mean()),
             "any_styles_reached": len(set(reached)), "any_draws": len(reached),
             "any": drawn_scores(any_set, references, cfg.draws)}

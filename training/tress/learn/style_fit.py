@@ -3,7 +3,7 @@
 Each style's training hairstyles are encoded with the trained model; their posterior means are
 split into clusters (k-means), each a diagonal Gaussian shrunk towards the mean spread of all
 clusters, and their fitted curls become a diagonal Gaussian per style (docs/model.md, "Style
-priors").
+priors"). A style has a fringe when its training hairstyles hang hair in front of the face.
 """
 from __future__ import annotations
 
@@ -13,13 +13,16 @@ from tress.runtime.style_prior import StylePrior
 
 SHRINK = 4.0  # a cluster's variance counts as this many hairstyles at the mean cluster variance
 MIN_SCALE = 1e-3  # floor of a fitted standard deviation (z and curls alike)
+FRINGE_SHARE = 0.01  # a style has a fringe if its hairstyles have this share of strands over the
+#   face (tress.learn.evaluate.face_crossing), as a mean: the groomer's bangs 0.10, the rest <= 0.001
 
 
-def fit(mu: np.ndarray, style: np.ndarray, curl: np.ndarray, names, components: int = 2,
+def fit(mu: np.ndarray, style: np.ndarray, curl: np.ndarray, face: np.ndarray, names, components: int = 2,
         seed: int = 0) -> StylePrior:
-    """A StylePrior from the training hairstyles' (N, Z) posterior means, (N,) style indices
-    and (N, K) fitted curls g. A style gets as many components as it has pairs of hairstyles, up
-    to `components`; one with fewer than 2 hairstyles is left out, with a warning."""
+    """A StylePrior from the training hairstyles' (N, Z) posterior means, (N,) style indices,
+    (N, K) fitted curls g and (N,) shares of strands over the face. A style gets as many
+    components as it has pairs of hairstyles, up to `components`; one with fewer than 2
+    hairstyles is left out, with a warning."""
     import warnings
 
     from scipy.cluster.vq import kmeans2
@@ -48,7 +51,8 @@ def fit(mu: np.ndarray, style: np.ndarray, curl: np.ndarray, names, components: 
         np.stack([mu[m].mean(0) for _, m in clusters]).astype(np.float32),
         np.maximum(np.stack(z_scale), MIN_SCALE).astype(np.float32),
         np.stack([curl[style == s].mean(0) for s, _ in clusters]).astype(np.float32),
-        np.stack([curl_scale[s] for s, _ in clusters]).astype(np.float32))
+        np.stack([curl_scale[s] for s, _ in clusters]).astype(np.float32),
+        tuple(names[s] for s in kept if face[style == s].mean() >= FRINGE_SHARE))
 
 
 def fit_model(model, data, *, guides: int = 512, components: int = 2, dense: int = 2048) -> StylePrior:
@@ -57,10 +61,12 @@ def fit_model(model, data, *, guides: int = 512, components: int = 2, dense: int
     import torch
     from tqdm import tqdm
 
+    from tress.core.spectral import compose
     from tress.data.loader import HairDataset
+    from tress.learn.evaluate import face_crossing
 
     train = HairDataset(data, "train", n_guides=guides, n_dense=dense, augment=False)
-    mu, style, curl = [], [], []
+    mu, style, curl, face = [], [], [], []
     model.eval()
     with torch.no_grad():
         for i in tqdm(range(len(train)), desc="encoding training hairstyles", unit="hairstyle", disable=None):
@@ -68,4 +74,5 @@ def fit_model(model, data, *, guides: int = 512, components: int = 2, dense: int
             mu.append(model.encode(item)[0][0].numpy())
             curl.append(model.curls.hairstyle_curl(item["dense_low"], item["dense_root"], item["dense_high"])[0].numpy())
             style.append(int(item["style"]))
-    return fit(np.stack(mu), np.array(style), np.stack(curl), train.styles, components)
+            face.append(face_crossing(compose(*(item[k][0].numpy() for k in ("dense_root", "dense_low", "dense_high")))))
+    return fit(np.stack(mu), np.array(style), np.stack(curl), np.array(face), train.styles, components)

@@ -114,7 +114,7 @@ def _strands(package: ModelPackage, enc: Encoded, dense_uv: np.ndarray, dense_ro
     curl in its place, but for "prior")."""
     spec = package.manifest.model
     z_curl = sampler.latent(curl_seed, spec.curl_latent, sampler.STREAM_CURL)
-    _, styled = latents(package.style_prior, style, curl_seed, enc.z[0], z_curl)
+    _, styled, _ = latents(package.style_prior, style, curl_seed, enc.z[0], z_curl)
     curl = package.run("curl_field", z_curl=z_curl[None], z=enc.z)["curl"] if styled is None else styled[None]
     codes = sampler.guide_codes(curl_seed, len(enc.guides), spec.curl_code)[None]
     guides = {"guide_features": enc.guide_features, "guide_low": enc.guides.low[None]}

@@ -9,7 +9,7 @@ The path of docs/generation.md, the one the browser runs:
          -> z_curl (curl seed, stream 4) -> curl_field -> curl (a style's: from its curls)
          -> guide curl codes (curl seed, stream 5), curl -> curl_curves    (in chunks)
          -> compose(curliness)                                             (in chunks)
-         -> keep-out (head grid) -> 100-point polylines
+         -> keep-out (head grid; the face too, for a style without a fringe) -> 100-point polylines
 
 A Recipe holds everything that decides the result; with the same model package it gives the
 same hairstyle here and in the browser.
@@ -202,10 +202,12 @@ def dense_and_guides(strands: np.ndarray, dense_uv: np.ndarray, guides=None) -> 
     return Hairstyle.from_dense(points, root_uv=np.concatenate(uv).astype(np.float32), guide=flags)
 
 
-def package_keep_out(package: ModelPackage, strands: np.ndarray) -> np.ndarray:
-    """tress.runtime.keepout with the package's head grid and settings."""
+def package_keep_out(package: ModelPackage, strands: np.ndarray, clear_face: bool = False) -> np.ndarray:
+    """tress.runtime.keepout with the package's head grid and settings, and its face's keep-out
+    if clear_face."""
     spec = package.manifest.head_grid
-    return keep_out(strands, package.head_grid, margin=spec.margin, ramp=spec.ramp, rounds=spec.rounds)
+    return keep_out(strands, package.head_grid, margin=spec.margin, ramp=spec.ramp, rounds=spec.rounds,
+                    face=spec.face if clear_face else None)
 
 
 def model_notice(recipe: Recipe, package: ModelPackage) -> str:
@@ -223,17 +225,19 @@ def generate(package: ModelPackage, recipe: Recipe) -> Generation:
     spec = package.manifest.model
     z_curl = sampler.latent(recipe.curl_seed, spec.curl_latent, sampler.STREAM_CURL)
     try:
-        z, curl = latents(package.style_prior, recipe.style, recipe.seed,
-                          sampler.latent(recipe.seed, spec.latent) * np.float32(recipe.temperature), z_curl)
+        z, curl, drawn = latents(package.style_prior, recipe.style, recipe.seed,
+                                 sampler.latent(recipe.seed, spec.latent) * np.float32(recipe.temperature), z_curl)
     except ValueError as exc:
         raise RecipeError(str(exc)) from None
-    return generate_from(package, recipe, z[None], curl)
+    return generate_from(package, recipe, z[None], curl, package.style_prior is not None
+                         and package.style_prior.clears_face(drawn))
 
 
 def generate_from(package: ModelPackage, recipe: Recipe, z: np.ndarray,
-                  curl: np.ndarray | None = None) -> Generation:
+                  curl: np.ndarray | None = None, clear_face: bool = False) -> Generation:
     """The recipe's hairstyle from a given (1, Z) guide latent: roots, curls and curliness as the
-    recipe says; curl (3,), the hairstyle's curl g (a style's), replaces curl_field's."""
+    recipe says; curl (K,), the hairstyle's curl g (a style's), replaces curl_field's; clear_face:
+    the face's keep-out too (a style without a fringe)."""
     spec = package.manifest.model
     timings: dict[str, float] = {}
     clock = time.perf_counter()
@@ -262,7 +266,7 @@ def generate_from(package: ModelPackage, recipe: Recipe, z: np.ndarray,
     codes = sampler.guide_codes(recipe.curl_seed, recipe.guides, spec.curl_code)[None]
     lap("curl_field")
     dense = strand_stages(package, field["grid"], guide_uv, guides, dense_uv, dense_root, curl, codes,
-                          recipe.curliness)
+                          recipe.curliness, clear_face=clear_face)
     timings["total"] = sum(timings.values()) + dense.timings["strands"] + dense.timings["keep_out"]
     timings.update(dense.timings)
     return Generation(replace(recipe, model_id=package.model_id), guide_uv, guide_root,
@@ -284,13 +288,15 @@ class Strands:
 
 def strand_stages(package: ModelPackage, grid: np.ndarray, guide_uv: np.ndarray, guides: dict,
                   dense_uv: np.ndarray, dense_root: np.ndarray, curl: np.ndarray, codes: np.ndarray,
-                  curliness: float, low: np.ndarray | None = None, exact: bool = False) -> Strands:
+                  curliness: float, low: np.ndarray | None = None, exact: bool = False,
+                  clear_face: bool = False) -> Strands:
     """The per-strand stages of docs/generation.md, in chunks on the package's workers: densify
     from the (G, 2) guide uv and `guides` (guide_features and guide_low, (1, G, ...): guide_curves'
     outputs, or a user's curves in place of its guide_low), curl_curves with the (1, 3) curl and
     (1, G, 2) codes, compose at `curliness`; then keep-out over all strands. `low` (N, 16, 3): the
     strands' own low curves, kept in place of densify's (re-curling a hairstyle). exact: the
-    guide curves are a user's, so the dense curves are their blend alone (densify's dense_blend)."""
+    guide curves are a user's, so the dense curves are their blend alone (densify's dense_blend).
+    clear_face: keep-out of the face too."""
     from tress.core.spectral import compose
 
     busy_stages = ("densify", "curl_curves", "compose")
@@ -324,7 +330,7 @@ def strand_stages(package: ModelPackage, grid: np.ndarray, guide_uv: np.ndarray,
     dense_low, dense_high, composed, near, weights = (np.concatenate([r[k] for r in results]) for k in range(5))
     # Once over all strands: its numpy calls are many and small, so chunks in threads would
     # queue on the GIL and take longer than one pass.
-    strands = package_keep_out(package, composed).astype(np.float32)
+    strands = package_keep_out(package, composed, clear_face).astype(np.float32)
     timings = {"strands": middle - clock, "keep_out": time.perf_counter() - middle}
     # Summed over the parallel chunks: busy time, not wall time.
     timings.update({stage: sum(r[5][k] for r in results) for k, stage in enumerate(busy_stages)})

@@ -11,11 +11,13 @@ import json
 from dataclasses import dataclass, field
 from typing import Any
 
+from tress.runtime.keepout import Face
+
 MANIFEST = "manifest.json"
 FORMAT = "tress-models"
-VERSION = 4  # 2: head_grid.bin, the head the keep-out stage pushes strands out of; 3: curls as
+VERSION = 5  # 2: head_grid.bin, the head the keep-out stage pushes strands out of; 3: curls as
 #   helices (curl_field gives the curl g, curl_curves takes the guides' curl codes), no curl_encoder;
-#   4: style priors (styles, style_prior.bin)
+#   4: style priors (styles, style_prior.bin); 5: the face's keep-out (head_grid.face, styles.fringe)
 
 
 class PackageError(ValueError):
@@ -80,6 +82,7 @@ class HeadGridSpec:
     margin: float
     ramp: float
     rounds: int
+    face: Face  # the face's keep-out, for styles without a fringe
 
 
 @dataclass(frozen=True)
@@ -133,7 +136,8 @@ class Manifest:
             head_file=d["head"]["file"],
             head_grid=HeadGridSpec(grid["file"], tuple(int(n) for n in grid["shape"]),
                                    tuple(float(x) for x in grid["lo"]), float(grid["step"]),
-                                   float(grid["margin"]), float(grid["ramp"]), int(grid["rounds"])),
+                                   float(grid["margin"]), float(grid["ramp"]), int(grid["rounds"]),
+                                   Face.from_spec(grid["face"])),
             styles=d.get("styles"),
             graphs={name: GraphSpec(g["file"], tensors(g["inputs"]), tensors(g["outputs"]))
                     for name, g in d["graphs"].items()},

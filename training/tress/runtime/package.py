@@ -74,6 +74,7 @@ def write_manifest(out: Path, model, ckpt: dict, graphs, *, weights: str, uv_siz
                    "map": "equal-area scalp map of the canonical head (docs/head.md)"},
         "head": {"file": "head.obj", "units": "metres", "frame": "+Y up, face toward +Z"},
         "head_grid": {**head_grid, "margin": SKIN_CLEARANCE, "ramp": keepout.RAMP, "rounds": keepout.ROUNDS,
+                      "face": keepout.Face().spec(),
                       "use": "keep-out stage after compose (docs/generation.md)"},
         **({"styles": styles} if styles else {}),
         "graphs": {g.name: {"file": f"{g.name}.onnx", "inputs": [tensor(t) for t in g.inputs],

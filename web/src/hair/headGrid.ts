@@ -18,6 +18,18 @@ export interface HeadGridSpec {
   margin: number;
   ramp: number;
   rounds: number;
+  /** The face's keep-out (keepOut.ts), for styles without a fringe. */
+  face: FaceSpec;
+}
+
+/** The box in front of the face (metres, grown by `margin` on every side) and the turns of its walk. */
+export interface FaceSpec {
+  lo: [number, number, number];
+  hi: [number, number, number];
+  margin: number;
+  /** A segment may turn toward the side by tan = turn_step x 1 .. turns, then straight sideways. */
+  turn_step: number;
+  turns: number;
 }
 
 export class HeadGrid {

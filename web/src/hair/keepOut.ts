@@ -4,14 +4,19 @@
 // strand slides along the skin. Roots never move; segment lengths are kept. A point d inside
 // goes to min(margin, ramp d) above the skin. The arithmetic is Python's, in its order and
 // precisions (headGrid.ts), so the strands are Python's to rounding.
-import type { HeadGrid } from './headGrid';
+//
+// The face's keep-out (Python's keepout.Face), for a style without a fringe: a strand that enters
+// the box in front of the face is walked again from the root with its own segments, each that
+// would end in the box turned toward the strand's side by the least of the manifest's turns that
+// keeps it out; the head's keep-out runs before it and again after, on the strands it turned.
+import type { FaceSpec, HeadGrid } from './headGrid';
 
 /**
  * @param points xyz of every strand's points back to back, root first (not modified).
  * @param offsets (N + 1) strand i is points offsets[i] .. offsets[i + 1] - 1.
  * @returns the strands out of the head, a new array.
  */
-export function keepOut(points: Float32Array, offsets: ArrayLike<number>, grid: HeadGrid): Float32Array {
+export function keepOut(points: Float32Array, offsets: ArrayLike<number>, grid: HeadGrid, clearFace = false): Float32Array {
   const n = offsets.length - 1;
   if (n < 0 || offsets[0] !== 0 || 3 * offsets[n] !== points.length) {
     throw new Error(`keepOut needs offsets from 0 to the ${points.length / 3} points, got ${offsets.length} offsets ending at ${offsets[n]}`);
@@ -19,27 +24,41 @@ export function keepOut(points: Float32Array, offsets: ArrayLike<number>, grid: 
   const out = new Float32Array(points);
   let longest = 0;
   for (let s = 0; s < n; s++) longest = Math.max(longest, offsets[s + 1] - offsets[s]);
-  const stage = new KeepOut(grid, longest);
+  const stage = new KeepOut(grid, longest, clearFace);
   for (let s = 0; s < n; s++) stage.strand(out, 3 * offsets[s], offsets[s + 1] - offsets[s]);
   return out;
 }
 
-/** The stage one strand at a time, in place, with its room for a strand of up to `longest` points. */
+/**
+ * The stage one strand at a time, in place, with its room for a strand of up to `longest` points;
+ * clearFace: the face's keep-out too.
+ */
 export class KeepOut {
   private readonly x: Float64Array;
   private readonly rest: Float64Array;
   private readonly work = new Workspace();
+  private readonly face: FaceBox | null;
 
-  constructor(private readonly grid: HeadGrid, longest: number) {
+  constructor(private readonly grid: HeadGrid, longest: number, clearFace = false) {
     this.x = new Float64Array(3 * longest);
     this.rest = new Float64Array(Math.max(longest - 1, 0));
+    this.face = clearFace ? new FaceBox(grid.spec.face) : null;
   }
 
-  /** Re-places the strand of `count` points at points[offset..] when it reaches into the head. */
+  /** Keeps the strand of `count` points at points[offset..] out of the head (and the face). */
   strand(points: Float32Array, offset: number, count: number): void {
+    if (3 * count > this.x.length) throw new Error(`KeepOut has room for ${this.x.length / 3} points a strand, got ${count}`);
+    this.outOfHead(points, offset, count);
+    if (this.face !== null && this.face.entered(points, offset, count)) {
+      this.face.turnAside(points, offset, count, this.x, this.rest);
+      this.outOfHead(points, offset, count);
+    }
+  }
+
+  /** Re-places the strand when it reaches into the head. */
+  private outOfHead(points: Float32Array, offset: number, count: number): void {
     const { x, rest, grid, work } = this;
     if (count < 2 || !reachesIn(points, offset, count, grid)) return;
-    if (3 * count > x.length) throw new Error(`KeepOut has room for ${x.length / 3} points a strand, got ${count}`);
     for (let k = 0; k < 3 * count; k++) x[k] = points[offset + k];
     for (let i = 1; i < count; i++) {
       const a = 3 * i;
@@ -117,4 +136,89 @@ function toward(x: Float64Array, p: number, tx: number, ty: number, tz: number, 
   out[0] = x[p] + r * (dx / length);
   out[1] = x[p + 1] + r * (dy / length);
   out[2] = x[p + 2] + r * (dz / length);
+}
+
+/** The face's keep-out box, grown by its margin, and its turns (Python's keepout.Face). */
+class FaceBox {
+  private readonly lo: number[];
+  private readonly hi: number[];
+  private readonly centre: number;
+
+  constructor(private readonly spec: FaceSpec) {
+    this.lo = spec.lo.map((v) => v - spec.margin);
+    this.hi = spec.hi.map((v) => v + spec.margin);
+    this.centre = (this.lo[0] + this.hi[0]) / 2;
+  }
+
+  private inside(x: number, y: number, z: number): boolean {
+    const { lo, hi } = this;
+    return x > lo[0] && x < hi[0] && y > lo[1] && y < hi[1] && z > lo[2] && z < hi[2];
+  }
+
+  /** Whether a point past the root is in the box while the root is not (a root never moves). */
+  entered(points: ArrayLike<number>, offset: number, count: number): boolean {
+    if (this.inside(points[offset], points[offset + 1], points[offset + 2])) return false;
+    for (let i = 1; i < count; i++) {
+      const a = offset + 3 * i;
+      if (this.inside(points[a], points[a + 1], points[a + 2])) return true;
+    }
+    return false;
+  }
+
+  /**
+   * Walks the strand from the root with its own segments, each that would end in the box turned
+   * toward the strand's side (the nearer side where it first would; the side the point before is
+   * past, once it is) by the least turn that ends outside. x and rest: room for the strand.
+   */
+  turnAside(points: Float32Array, offset: number, count: number, x: Float64Array, rest: Float64Array): void {
+    const { lo, hi, spec } = this;
+    for (let k = 0; k < 3 * count; k++) x[k] = points[offset + k];
+    const step = new Float64Array(3 * count); // the strand's own segments, before the walk moves it
+    for (let i = 1; i < count; i++) {
+      const a = 3 * i;
+      step[a - 3] = x[a] - x[a - 3];
+      step[a - 2] = x[a + 1] - x[a - 2];
+      step[a - 1] = x[a + 2] - x[a - 1];
+      rest[i - 1] = Math.sqrt(step[a - 3] * step[a - 3] + step[a - 2] * step[a - 2] + step[a - 1] * step[a - 1]);
+    }
+    let side = 0; // until the strand first meets the box
+    for (let i = 1; i < count; i++) {
+      const p = 3 * (i - 1);
+      const px = x[p];
+      const py = x[p + 1];
+      const pz = x[p + 2];
+      const dx = step[p];
+      const dy = step[p + 1];
+      const dz = step[p + 2];
+      let qx = px + dx;
+      let qy = py + dy;
+      let qz = pz + dz;
+      if (this.inside(qx, qy, qz)) {
+        if (side === 0) side = qx > this.centre ? 1 : -1;
+        const s = px >= hi[0] ? 1 : px <= lo[0] ? -1 : side;
+        const r = rest[i - 1];
+        // Straight sideways, which always ends outside (the point before is), unless a turn does first.
+        qx = px + s * r;
+        qy = py;
+        qz = pz;
+        for (let k = 1; k <= spec.turns; k++) {
+          const wx = dx + s * ((k * spec.turn_step) * r);
+          const norm = Math.sqrt(wx * wx + dy * dy + dz * dz);
+          const tx = px + r * (wx / norm);
+          const ty = py + r * (dy / norm);
+          const tz = pz + r * (dz / norm);
+          if (!this.inside(tx, ty, tz)) {
+            qx = tx;
+            qy = ty;
+            qz = tz;
+            break;
+          }
+        }
+      }
+      x[p + 3] = qx;
+      x[p + 4] = qy;
+      x[p + 5] = qz;
+    }
+    for (let k = 0; k < 3 * count; k++) points[offset + k] = x[k];
+  }
 }

@@ -12,6 +12,8 @@ export interface StyleSpec {
   file: string;
   names: string[];
   components: { style: string; weight: number }[];
+  /** The styles with hair over the face; a hairstyle of any other gets the face's keep-out. */
+  fringe: string[];
 }
 
 /** A style's error: the package has no such style. */
@@ -52,8 +54,17 @@ export class StylePrior {
     return all.filter((i) => this.spec.components[i].style === style);
   }
 
+  componentStyle(component: number): string {
+    return this.spec.components[component].style;
+  }
+
   weight(component: number): number {
     return this.spec.components[component].weight;
+  }
+
+  /** Whether a hairstyle drawn as `style` (null: from N(0, I)) gets the face's keep-out: every style but a fringe's. */
+  clearsFace(style: string | null): boolean {
+    return style !== null && !this.spec.fringe.includes(style);
   }
 
   /** Component c's z_mean, z_scale, curl_mean and curl_scale (views of the file). */
@@ -69,24 +80,25 @@ export class StylePrior {
 }
 
 /**
- * The guide latent z and the hairstyle's curl g of `seed` under `style`, from the prior draw `e`
- * (normals x temperature, float32) and the curl latent `zCurl`; g is null for `prior`, whose curl
- * comes from p(g | z) (curl_field). As Python's style_prior.latents: a package without a prior
- * runs `any` as `prior`.
+ * The guide latent z, the hairstyle's curl g and the style drawn (`any`'s component's) of `seed`
+ * under `style`, from the prior draw `e` (normals x temperature, float32) and the curl latent
+ * `zCurl`; g and the style are null for `prior`, whose curl comes from p(g | z) (curl_field). As
+ * Python's style_prior.latents: a package without a prior runs `any` as `prior`.
  */
 export function styleLatents(
   prior: StylePrior | null, style: string, seed: number, e: Float32Array, zCurl: Float32Array,
-): { z: Float32Array; curl: Float32Array | null } {
-  if (style === PRIOR || (prior === null && style === ANY)) return { z: e, curl: null };
+): { z: Float32Array; curl: Float32Array | null; drawn: string | null } {
+  if (style === PRIOR || (prior === null && style === ANY)) return { z: e, curl: null, drawn: null };
   if (prior === null) {
     throw new StyleError(`Unknown style '${style}'; these models have no style prior, only '${PRIOR}'`);
   }
   if (e.length !== prior.latent) throw new Error(`Expected a latent of ${prior.latent} values, got ${e.length}`);
   const candidates = prior.candidates(style);
   const pick = picker(candidates.map((c) => prior.weight(c)), 'Style', 'candidate');
-  const { zMean, zScale, curlMean, curlScale } = prior.component(candidates[pick(new PCG32(seed, STREAM_STYLE).uniforms(1)[0])]);
+  const c = candidates[pick(new PCG32(seed, STREAM_STYLE).uniforms(1)[0])];
+  const { zMean, zScale, curlMean, curlScale } = prior.component(c);
   // Two float32 operations, each rounded once: numpy's float32 mean + scale * draw.
   const affine = (mean: Float32Array, scale: Float32Array, x: Float32Array): Float32Array =>
     Float32Array.from(x, (value, i) => Math.fround(mean[i] + Math.fround(scale[i] * value)));
-  return { z: affine(zMean, zScale, e), curl: affine(curlMean, curlScale, zCurl) };
+  return { z: affine(zMean, zScale, e), curl: affine(curlMean, curlScale, zCurl), drawn: prior.componentStyle(c) };
 }

@@ -5,7 +5,7 @@ import { compose, HIGH_COEFFS, LOW_POINTS, N_POINTS } from '../hair/compose';
 import { LINK_MODEL_DIGITS, makeRecipe, RecipeError, type Recipe } from '../hair/recipe';
 import { guideCurlCodes, latent, roots, STREAM_CURL, STREAM_DENSE_ROOTS, STREAM_GUIDE_ROOTS } from '../hair/sampler';
 import { StyleError, styleLatents, type StylePrior, type StyleSpec } from '../hair/styles';
-import type { HeadGrid, HeadGridSpec } from '../hair/headGrid';
+import type { FaceSpec, HeadGrid, HeadGridSpec } from '../hair/headGrid';
 import { CurlBands } from '../hair/curlBands';
 import { KeepOut } from '../hair/keepOut';
 import type { UVTable } from '../hair/uvtable';
@@ -13,7 +13,7 @@ import { type ClosestGuides, fromBlend } from '../io/closestGuides';
 import { CHUNK } from '../settings';
 
 export const MANIFEST_FORMAT = 'tress-models';
-export const MANIFEST_VERSION = 4;
+export const MANIFEST_VERSION = 5;
 
 /** A float32 tensor: row-major data and its shape. */
 export interface Float32Tensor {
@@ -119,6 +119,7 @@ export function parseManifest(json: unknown): Manifest {
       margin: finite(headGrid.margin, 'head_grid.margin'),
       ramp: finite(headGrid.ramp, 'head_grid.ramp'),
       rounds: count(headGrid.rounds, 'head_grid.rounds'),
+      face: faceSpec(headGrid.face),
     },
     graphs,
     files,
@@ -146,7 +147,18 @@ function styleSpec(value: unknown): StyleSpec {
     if (weight < 0) throw new Error(`manifest.json: ${where}.weight must not be negative, got ${weight}`);
     return { style, weight };
   });
-  return { file: string(styles.file, 'styles.file'), names, components };
+  const fringe = array(styles.fringe, 'styles.fringe').map((name, i) => string(name, `styles.fringe[${i}]`));
+  return { file: string(styles.file, 'styles.file'), names, components, fringe };
+}
+
+/** The manifest's head_grid.face: the box in front of the face and the turns of its keep-out. */
+function faceSpec(value: unknown): FaceSpec {
+  const face = object(value, 'head_grid.face');
+  return {
+    lo: triple(face.lo, 'head_grid.face.lo', finite), hi: triple(face.hi, 'head_grid.face.hi', finite),
+    margin: finite(face.margin, 'head_grid.face.margin'), turn_step: finite(face.turn_step, 'head_grid.face.turn_step'),
+    turns: count(face.turns, 'head_grid.face.turns'),
+  };
 }
 
 function object(value: unknown, where: string): Record<string, unknown> {
@@ -239,19 +251,24 @@ export async function generate(
   options: GenerateOptions = {},
 ): Promise<Generation> {
   const checked = makeRecipe(recipe);
-  const { z, curl } = recipeLatents(manifest, styles, checked);
-  return generateFrom(runner, manifest, uv, head, checked, z, curl, options);
+  const { z, curl, clearFace } = recipeLatents(manifest, styles, checked);
+  return generateFrom(runner, manifest, uv, head, checked, z, curl, options, clearFace);
 }
 
-/** The recipe's guide latent z and, for a style, its curl latent (else null: curl_field draws it). */
-function recipeLatents(manifest: Manifest, styles: StylePrior | null, recipe: Recipe): { z: Float32Array; curl: Float32Array | null } {
+/**
+ * The recipe's guide latent z, for a style its curl latent (else null: curl_field draws it), and
+ * whether its hairstyle gets the face's keep-out (drawn as a style without a fringe).
+ */
+function recipeLatents(manifest: Manifest, styles: StylePrior | null, recipe: Recipe,
+): { z: Float32Array; curl: Float32Array | null; clearFace: boolean } {
   const { latent: latentSize, curl_latent: curlLatentSize } = manifest.model;
   // float32 latent times float32 temperature, rounded to float32: numpy's float32 product.
   const e = latent(recipe.seed, latentSize);
   const temperature = Math.fround(recipe.temperature);
   for (let i = 0; i < e.length; i++) e[i] = Math.fround(e[i] * temperature);
   const zCurl = latent(recipe.curl_seed, curlLatentSize, STREAM_CURL);
-  return asRecipeError(() => styleLatents(styles, recipe.style, recipe.seed, e, zCurl));
+  const { z, curl, drawn } = asRecipeError(() => styleLatents(styles, recipe.style, recipe.seed, e, zCurl));
+  return { z, curl, clearFace: styles !== null && styles.clearsFace(drawn) };
 }
 
 /**
@@ -271,6 +288,7 @@ export async function recurlGeneration(
   options.onProgress?.('curl_field', 1);
   const dense = await recurlStages(runner, head, gen.dense, {
     guideUv: gen.guideUv, denseUv: gen.denseUv, denseRoot: gen.denseRoot, curl, guideCodes, curliness: checked.curliness,
+    clearFace: gen.dense.clearFace,
   }, options);
   return {
     ...gen, recipe: makeRecipe({ ...checked, model_id: manifest.model_id }), denseHigh: dense.high, strands: dense.strands, dense,
@@ -293,11 +311,11 @@ async function curls(runner: GraphRunner, manifest: Manifest, recipe: Recipe, z:
 /**
  * The recipe's hairstyle from a given guide latent z (Z values), as Python's generate_from: roots,
  * curls and curliness as the recipe says; `curl` (curl_latent values, a style's) replaces
- * curl_field's draw from p(g | z).
+ * curl_field's draw from p(g | z); clearFace: the face's keep-out too (a style without a fringe).
  */
 export async function generateFrom(
   runner: GraphRunner, manifest: Manifest, uv: UVTable, head: HeadGrid, recipe: Recipe, z: Float32Array,
-  styleCurl: Float32Array | null, options: GenerateOptions = {},
+  styleCurl: Float32Array | null, options: GenerateOptions = {}, clearFace = false,
 ): Promise<Generation> {
   const checked = makeRecipe(recipe);
   const { latent: latentSize, min_guides: minGuides } = manifest.model;
@@ -342,6 +360,7 @@ export async function generateFrom(
 
   const dense = await strandStages(runner, head, {
     grid, guideUv, guideFeatures, guideLow: guideLowTensor, denseUv, denseRoot, curl, guideCodes, curliness: checked.curliness,
+    clearFace,
   }, options);
   // The chunks are composed and kept out of the head within the strands' wall time.
   timings.total = Object.values(timings).reduce((a, b) => a + b, 0) + dense.timings.strands;
@@ -379,6 +398,8 @@ export interface StrandInputs {
   low?: Float32Array;
   /** The guide curves are a user's, exact: the dense curves are their blend (densify's dense_blend). */
   exact?: boolean;
+  /** Keep the strands out of the face too (a style without a fringe). */
+  clearFace?: boolean;
 }
 
 /**
@@ -409,6 +430,8 @@ export interface Strands {
   features: Float32Tensor[];
   /** Strands a chunk. */
   chunk: number;
+  /** Whether the strands are kept out of the face too (and so at another curliness). */
+  clearFace: boolean;
   timings: Record<string, number>;
 }
 
@@ -465,7 +488,7 @@ export async function recurlStages(runner: GraphRunner, head: HeadGrid, before: 
 }
 
 /** What curl_curves and compose take besides a chunk's own inputs. */
-type CurlInputs = Pick<StrandInputs, 'guideUv' | 'denseUv' | 'denseRoot' | 'curl' | 'guideCodes' | 'curliness'>;
+type CurlInputs = Pick<StrandInputs, 'guideUv' | 'denseUv' | 'denseRoot' | 'curl' | 'guideCodes' | 'curliness' | 'clearFace'>;
 
 /** One chunk of the strands, as its lane runs it. */
 interface Chunk {
@@ -487,7 +510,7 @@ async function inChunks(
   runner: GraphRunner, head: HeadGrid, inputs: CurlInputs, bands: CurlBands, denseLow: Float32Array, features: Float32Tensor[],
   options: GenerateOptions, first: (part: Chunk, busy: Record<string, number>) => Promise<boolean>,
 ): Promise<Omit<Strands, 'blend'>> {
-  const { guideUv, denseUv, denseRoot, curl, guideCodes, curliness } = inputs;
+  const { guideUv, denseUv, denseRoot, curl, guideCodes, curliness, clearFace = false } = inputs;
   const G = guideUv.length / 2;
   const N = denseUv.length / 2;
   const lanes = Math.max(1, runner.lanes ?? 1);
@@ -497,7 +520,7 @@ async function inChunks(
   const guideUvTensor = tensor(guideUv, [1, G, 2]);
   const denseHigh = new Float32Array(N * HIGH_COEFFS * 3);
   const strands = new Float32Array(N * N_POINTS * 3);
-  const stage = new KeepOut(head, N_POINTS);
+  const stage = new KeepOut(head, N_POINTS, clearFace);
   const timings = { strands: 0, compose: 0, keep_out: 0, densify: 0, curl_curves: 0 };
   let done = 0;
   const began = performance.now();
@@ -543,7 +566,7 @@ async function inChunks(
   timings.strands = performance.now() - began;
   options.onProgress?.('compose', 1);
   options.onProgress?.('keep_out', 1);
-  return { low: denseLow, high: denseHigh, strands, bands, features, chunk, timings };
+  return { low: denseLow, high: denseHigh, strands, bands, features, chunk, clearFace, timings };
 }
 
 /**
@@ -568,7 +591,7 @@ export function recompose(gen: Generation, curliness: number, head: HeadGrid): G
   const start = performance.now();
   const strands = new Float32Array(gen.dense.bands.count * N_POINTS * 3);
   const times = { compose: 0, keep_out: 0 };
-  gen.dense.bands.compose(curliness, new KeepOut(head, N_POINTS), strands, 0, gen.dense.bands.count, times);
+  gen.dense.bands.compose(curliness, new KeepOut(head, N_POINTS, gen.dense.clearFace), strands, 0, gen.dense.bands.count, times);
   return { ...gen, recipe, strands, timings: { ...times, total: performance.now() - start } };
 }
 
