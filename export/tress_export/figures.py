@@ -7,6 +7,8 @@
                                       nearest-guide copying (the paper's Fig. 7)
     docs/figures/recurl_styles.png    a long straight sample re-curled (tress recurl) with the
                                       curls its encoding asks for and with curly's and wavy's
+    docs/figures/face_keep_out.png    a side-parted sample with the head's keep-out alone and with
+                                      the face's, and the strands the face's turns, from the front
     docs/figures/curls_STYLE.png      one low-frequency hairstyle (a curly or coily test
                                       hairstyle's, as the model reconstructs it) with three curl
                                       draws, and at curliness 0, 1, 2 (the paper's Fig. 8); needs
@@ -23,7 +25,7 @@ import torch
 from tress.core.hairstyle import Hairstyle
 from tress.core.spectral import compose
 from tress.runtime.edit import recurl
-from tress.runtime.generate import Recipe, generate, nearest_guide_low
+from tress.runtime.generate import Recipe, generate, nearest_guide_low, package_keep_out
 from tress.runtime.package import ModelPackage
 from tress.tools.render import contact_sheet, render_hairstyle
 
@@ -54,6 +56,15 @@ def main(out: str = "docs/figures") -> int:
     contact_sheet([("long_straight, seed 0", straight)]
                   + [(f"recurl --style {style}", recurl(package, straight, curl_seed=1, style=style))
                      for style in ("prior", "curly", "wavy")], out / "recurl_styles.png", columns=4, cell=300)
+
+    parted = generate(package, Recipe(seed=1, style="side_part"))
+    head_only = package_keep_out(package, compose(parted.dense_root, parted.dense_low, parted.dense_high))
+    turned = np.flatnonzero(np.abs(head_only - parted.strands).max((1, 2)) > 0)
+    contact_sheet([("side_part, seed 1: the head's keep-out", Hairstyle.from_dense(head_only)),
+                   ("... and the face's", parted.hairstyle()),
+                   ("the strands it turns, before", Hairstyle.from_dense(head_only[turned])),
+                   ("... and after", Hairstyle.from_dense(parted.strands[turned]))],
+                  out / "face_keep_out.png", columns=4, view="front", cell=300)
 
     for style in CURLY if DATA.exists() else ():
         contact_sheet(curl_draws(style), out / f"curls_{style}.png", columns=3, cell=360)
