@@ -212,7 +212,11 @@ def face_vectors(package: ModelPackage) -> dict:
         clear.append(composed[np.setdiff1d(np.arange(len(composed)), rows)[:KEEP_OUT_OUTSIDE]])
         if sum(map(len, entering)) >= FACE_ENTERING:
             break
-    strands = np.concatenate([np.concatenate(entering)[:FACE_ENTERING], clear[0]])  # clear ones last
+    # One more rooted in the box's margin, above FACE_BOX, going down across it: its walk starts
+    # inside the grown box, where no turn gets out and it goes sideways.
+    margin = (np.array([0.048, 1.7815, 0.10]) + np.linspace(0, 0.2, 100)[:, None] * np.array([0.6, -0.8, 0.0]))
+    strands = np.concatenate([np.concatenate(entering)[:FACE_ENTERING], margin[None].astype(np.float32),
+                              clear[0]])  # clear ones last
     return {"strands": encode(strands), "entering": min(FACE_ENTERING, sum(map(len, entering))),
             "kept_out": encode(package_keep_out(package, strands, clear_face=True).astype(np.float32))}
 

@@ -94,3 +94,18 @@ def test_the_face_keep_out_leaves_a_strand_rooted_in_its_box():
     strand[0, :, 1] = np.linspace(1.75, 1.65, 100)
     strand[0, :, 2] = 0.2  # in front of the face from the root on: nothing to turn it from
     np.testing.assert_array_equal(keep_out(strand, head_grid(), face=Face()), strand)
+
+
+def test_the_face_keep_out_walks_a_strand_rooted_in_its_margin_out_of_the_face():
+    # Rooted above FACE_BOX but within the keep-out box's margin, going down across the face: no
+    # turn of its first segments leaves the grown box, so it goes sideways until past its side.
+    from tress.head.sdf import FACE_BOX
+    from tress.runtime.keepout import Face
+
+    strand = (np.array([0.048, 1.7815, 0.10]) + np.linspace(0, 0.2, 100)[:, None] * np.array([0.6, -0.8, 0.0]))
+    strand = strand[None].astype(np.float32)
+    lo, hi = (np.array(c) for c in FACE_BOX)
+    assert ((strand > lo) & (strand < hi)).all(-1).any()
+    kept = keep_out(strand, head_grid(), face=Face())
+    assert not ((kept > lo) & (kept < hi)).all(-1).any()
+    assert kept[0, 0].tolist() == strand[0, 0].tolist()

@@ -18,7 +18,9 @@ from the root with its own segments, each turned toward the strand's side of the
 least of a fixed set of turns that keeps it out: it sweeps aside at the box's edge and goes on
 as it was, its segment lengths kept. The head's keep-out runs before and again after, on the
 strands the face turned (the first can push a strand off the forehead into the box; the turn can
-graze a cheek).
+graze a cheek or the brow), and the face's once more on any of them that the head's slid back
+into the box: the face's walk is the last word, as hair over the eyes is worse than a point a
+fraction of a millimetre into the brow.
 """
 from __future__ import annotations
 
@@ -34,7 +36,7 @@ RAMP = 10.0  # a point 0.1 mm inside goes 1 mm out; shallower ones go 10x their 
 ROUNDS = 1  # passes over the strands (a second took seed 0 from 0.124 % to 0.116 % inside)
 FACE_MARGIN = 0.002  # metres the face's keep-out box is grown by on every side past FACE_BOX
 TURN_STEP = 0.125  # the turns a segment may take toward the side: tan = TURN_STEP x 1 .. TURNS,
-TURNS = 32  # then straight sideways (which always clears the box: the point before is out of it)
+TURNS = 32  # then straight sideways
 
 
 @dataclass(frozen=True)
@@ -63,16 +65,18 @@ class Face:
 
     def entering(self, x: np.ndarray) -> np.ndarray:
         """Indices of the (N, P, 3) strands with a point past the root inside the grown box and
-        the root outside it (a root is never moved)."""
+        the root outside FACE_BOX itself (a root is never moved; one in the margin is walked
+        out of it)."""
         lo, hi = self.box()
         x = x.astype(np.float64)
-        return np.flatnonzero(_inside(x[:, 1:], lo, hi).any(1) & ~_inside(x[:, 0], lo, hi))
+        return np.flatnonzero(_inside(x[:, 1:], lo, hi).any(1) & ~_inside(x[:, 0], np.array(self.lo), np.array(self.hi)))
 
     def turn_aside(self, strands: np.ndarray) -> np.ndarray:
-        """(R, P, 3) strands (their roots outside the box) -> float32 strands walked from the root
-        with their own segments, each that would end inside the box turned toward the strand's
-        side (the nearer side where it first would; the side the point before is past, once it is)
-        by the least turn that ends outside."""
+        """(R, P, 3) strands (their roots outside FACE_BOX) -> float32 strands walked from the
+        root with their own segments, each that would end inside the grown box turned toward the
+        strand's side (the nearer side where it first would; the side of FACE_BOX the point
+        before is past, once it is) by the least turn that ends outside; straight sideways if
+        none does, which keeps a point out of FACE_BOX where the one before is."""
         lo, hi = self.box()
         x = strands.astype(np.float64)
         step = np.diff(x, axis=1)
@@ -87,7 +91,7 @@ class Face:
             if len(hit):
                 side[hit] = np.where(side[hit] == 0, np.where(q[hit, 0] > centre, 1.0, -1.0), side[hit])
                 p, dh, r = prev[hit], d[hit], rest[hit, i - 1, None]  # (H, 3), (H, 3), (H, 1)
-                s = np.where(p[:, 0] >= hi[0], 1.0, np.where(p[:, 0] <= lo[0], -1.0, side[hit]))[:, None]
+                s = np.where(p[:, 0] >= self.hi[0], 1.0, np.where(p[:, 0] <= self.lo[0], -1.0, side[hit]))[:, None]
                 wx = dh[:, :1] + s * (tangents * r)  # (H, K): the segment turned toward the side
                 wy, wz = dh[:, 1:2], dh[:, 2:3]
                 norm = np.sqrt(wx * wx + wy * wy + wz * wz)
@@ -95,7 +99,10 @@ class Face:
                                    np.broadcast_to(p[:, 2:3] + r * (wz / norm), wx.shape)], -1)  # (H, K, 3)
                 sideways = np.concatenate([p[:, :1] + s * r, p[:, 1:]], 1)[:, None]
                 turned = np.concatenate([turned, sideways], 1)
-                least = (~_inside(turned, lo, hi)).argmax(1)
+                out = ~_inside(turned, lo, hi)
+                # the least turn out of the box; sideways (the last) where none is, the point before
+                # being in the margin
+                least = np.where(out.any(1), out.argmax(1), self.turns)
                 q[hit] = turned[np.arange(len(hit)), least]
             x[:, i] = q
         return x.astype(np.float32)
@@ -116,6 +123,9 @@ def keep_out(strands: np.ndarray, grid: HeadGrid, *, margin: float = SKIN_CLEARA
         rows = face.entering(out)
         if len(rows):
             out[rows] = _out_of_head(face.turn_aside(out[rows]), grid, margin, ramp, rounds)
+            again = rows[face.entering(out[rows])]  # the head's walk can slide a strand back in
+            if len(again):
+                out[again] = face.turn_aside(out[again])
     return out
 
 

@@ -8,7 +8,8 @@
 // The face's keep-out (Python's keepout.Face), for a style without a fringe: a strand that enters
 // the box in front of the face is walked again from the root with its own segments, each that
 // would end in the box turned toward the strand's side by the least of the manifest's turns that
-// keeps it out; the head's keep-out runs before it and again after, on the strands it turned.
+// keeps it out; the head's keep-out runs before it and again after, on the strands it turned, and
+// the face's once more on those the head's slid back in.
 import type { FaceSpec, HeadGrid } from './headGrid';
 
 /**
@@ -52,6 +53,8 @@ export class KeepOut {
     if (this.face !== null && this.face.entered(points, offset, count)) {
       this.face.turnAside(points, offset, count, this.x, this.rest);
       this.outOfHead(points, offset, count);
+      // The head's walk can slide a strand back into the box: the face's walk has the last word.
+      if (this.face.entered(points, offset, count)) this.face.turnAside(points, offset, count, this.x, this.rest);
     }
   }
 
@@ -155,9 +158,11 @@ class FaceBox {
     return x > lo[0] && x < hi[0] && y > lo[1] && y < hi[1] && z > lo[2] && z < hi[2];
   }
 
-  /** Whether a point past the root is in the box while the root is not (a root never moves). */
+  /** Whether a point past the root is in the grown box while the root is outside the face's own (a root never moves). */
   entered(points: ArrayLike<number>, offset: number, count: number): boolean {
-    if (this.inside(points[offset], points[offset + 1], points[offset + 2])) return false;
+    const { lo, hi } = this.spec;
+    const [x, y, z] = [points[offset], points[offset + 1], points[offset + 2]];
+    if (x > lo[0] && x < hi[0] && y > lo[1] && y < hi[1] && z > lo[2] && z < hi[2]) return false;
     for (let i = 1; i < count; i++) {
       const a = offset + 3 * i;
       if (this.inside(points[a], points[a + 1], points[a + 2])) return true;
@@ -166,9 +171,10 @@ class FaceBox {
   }
 
   /**
-   * Walks the strand from the root with its own segments, each that would end in the box turned
-   * toward the strand's side (the nearer side where it first would; the side the point before is
-   * past, once it is) by the least turn that ends outside. x and rest: room for the strand.
+   * Walks the strand from the root with its own segments, each that would end in the grown box
+   * turned toward the strand's side (the nearer side where it first would; the side of the face's
+   * own box the point before is past, once it is) by the least turn that ends outside; straight
+   * sideways if none does. x and rest: room for the strand.
    */
   turnAside(points: Float32Array, offset: number, count: number, x: Float64Array, rest: Float64Array): void {
     const { lo, hi, spec } = this;
@@ -195,9 +201,9 @@ class FaceBox {
       let qz = pz + dz;
       if (this.inside(qx, qy, qz)) {
         if (side === 0) side = qx > this.centre ? 1 : -1;
-        const s = px >= hi[0] ? 1 : px <= lo[0] ? -1 : side;
+        const s = px >= spec.hi[0] ? 1 : px <= spec.lo[0] ? -1 : side;
         const r = rest[i - 1];
-        // Straight sideways, which always ends outside (the point before is), unless a turn does first.
+        // Straight sideways (out of the face's own box where the point before is) unless a turn ends outside first.
         qx = px + s * r;
         qy = py;
         qz = pz;
