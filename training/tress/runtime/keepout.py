@@ -67,8 +67,7 @@ class Face:
         """Indices of the (N, P, 3) strands with a point past the root inside the grown box and
         the root outside FACE_BOX itself (a root is never moved; one in the margin is walked
         out of it)."""
-        lo, hi = self.box()
-        x = x.astype(np.float64)
+        lo, hi = self.box()  # float64: float32 points compare exactly against them, without a copy
         return np.flatnonzero(_inside(x[:, 1:], lo, hi).any(1) & ~_inside(x[:, 0], np.array(self.lo), np.array(self.hi)))
 
     def turn_aside(self, strands: np.ndarray) -> np.ndarray:

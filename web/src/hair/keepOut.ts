@@ -43,7 +43,7 @@ export class KeepOut {
   constructor(private readonly grid: HeadGrid, longest: number, clearFace = false) {
     this.x = new Float64Array(3 * longest);
     this.rest = new Float64Array(Math.max(longest - 1, 0));
-    this.face = clearFace ? new FaceBox(grid.spec.face) : null;
+    this.face = clearFace ? new FaceBox(grid.spec.face, longest) : null;
   }
 
   /** Keeps the strand of `count` points at points[offset..] out of the head (and the face). */
@@ -141,28 +141,35 @@ function toward(x: Float64Array, p: number, tx: number, ty: number, tz: number, 
   out[2] = x[p + 2] + r * (dz / length);
 }
 
-/** The face's keep-out box, grown by its margin, and its turns (Python's keepout.Face). */
+/** Whether (x, y, z) is strictly inside the box of corners lo and hi. */
+function inBox(x: number, y: number, z: number, lo: readonly number[], hi: readonly number[]): boolean {
+  return x > lo[0] && x < hi[0] && y > lo[1] && y < hi[1] && z > lo[2] && z < hi[2];
+}
+
+/**
+ * The face's keep-out box, grown by its margin, and its turns (Python's keepout.Face), with room
+ * for the segments of a strand of up to `longest` points.
+ */
 class FaceBox {
   private readonly lo: number[];
   private readonly hi: number[];
   private readonly centre: number;
+  private readonly step: Float64Array;
 
-  constructor(private readonly spec: FaceSpec) {
+  constructor(private readonly spec: FaceSpec, longest: number) {
     this.lo = spec.lo.map((v) => v - spec.margin);
     this.hi = spec.hi.map((v) => v + spec.margin);
     this.centre = (this.lo[0] + this.hi[0]) / 2;
+    this.step = new Float64Array(3 * longest);
   }
 
   private inside(x: number, y: number, z: number): boolean {
-    const { lo, hi } = this;
-    return x > lo[0] && x < hi[0] && y > lo[1] && y < hi[1] && z > lo[2] && z < hi[2];
+    return inBox(x, y, z, this.lo, this.hi);
   }
 
   /** Whether a point past the root is in the grown box while the root is outside the face's own (a root never moves). */
   entered(points: ArrayLike<number>, offset: number, count: number): boolean {
-    const { lo, hi } = this.spec;
-    const [x, y, z] = [points[offset], points[offset + 1], points[offset + 2]];
-    if (x > lo[0] && x < hi[0] && y > lo[1] && y < hi[1] && z > lo[2] && z < hi[2]) return false;
+    if (inBox(points[offset], points[offset + 1], points[offset + 2], this.spec.lo, this.spec.hi)) return false;
     for (let i = 1; i < count; i++) {
       const a = offset + 3 * i;
       if (this.inside(points[a], points[a + 1], points[a + 2])) return true;
@@ -177,9 +184,8 @@ class FaceBox {
    * sideways if none does. x and rest: room for the strand.
    */
   turnAside(points: Float32Array, offset: number, count: number, x: Float64Array, rest: Float64Array): void {
-    const { lo, hi, spec } = this;
+    const { spec, step } = this; // step: the strand's own segments, before the walk moves it
     for (let k = 0; k < 3 * count; k++) x[k] = points[offset + k];
-    const step = new Float64Array(3 * count); // the strand's own segments, before the walk moves it
     for (let i = 1; i < count; i++) {
       const a = 3 * i;
       step[a - 3] = x[a] - x[a - 3];
