@@ -88,6 +88,26 @@ def test_eval_command_writes_json_and_markdown(trained, tiny_dataset, tmp_path, 
     assert "No checkpoint" in capsys.readouterr().err
 
 
+def test_eval_curls_reports_table_5_by_style_over_every_split_asked(trained, tiny_dataset, capsys):
+    """The tiny dataset's coily and curly hairstyles, wherever the split put them: each style's
+    Table 5 ratio is its mean MAE over its mean zero-MAE (one hairstyle: its own ratio)."""
+    from tress.data.build import load_card
+
+    card = load_card(tiny_dataset)
+    curly = {name.split("_", 1)[1] for split in ("train", "val", "test")
+             for name in card["splits"][split]["names"]} & {"curly", "coily"}
+    assert main(["eval-curls", "--checkpoint", str(trained / "checkpoint.pt"), "--data", str(tiny_dataset),
+                 "--splits", "train,val,test", "--dense", "64", "--json"]) == 0
+    table = json.loads(capsys.readouterr().out)
+    assert set(table) == curly == {"curly", "coily"}
+    for row in table.values():
+        assert len(row["hairstyles"]) == len(row["per_hairstyle"]) == 1
+        assert row["mae_over_zero"] == pytest.approx(row["per_hairstyle"][0]) and row["amplitude"] > 0
+    assert main(["eval-curls", "--checkpoint", str(trained / "checkpoint.pt"), "--data", str(tiny_dataset),
+                 "--splits", "val", "--dense", "64", "--json"]) == 0
+    assert set(json.loads(capsys.readouterr().out)) <= curly
+
+
 def test_sample_command_writes_dense_strands_and_flagged_guides(trained, tmp_path, capsys):
     from tress import formats
 

@@ -7,7 +7,7 @@ from tress.models import CONFIGS, HairModel, ModelConfig, count_parameters, get_
 from tress.models.curl_vae import CURL_CODE, CurlVAE, clump_phases
 from tress.models.densify import Densifier, GuideBlend, nearest_guide_copy, nearest_guides
 from tress.models.guide_vae import GuideVAE
-from tress.models.helix import Helix, canonical, cos_sin_turns, unit
+from tress.models.helix import OVERTONES, Helix, canonical, cos_sin_turns, unit
 from tress.models.layers import DepthToSpace, cell_index, sample_grid, scatter_mean
 from tress.models.losses import density_loss, kl_divergence, root_histogram
 from tress.models.strand import StrandDecoder, StrandEncoder
@@ -139,23 +139,58 @@ def test_the_curl_fit_finds_a_hairstyles_pitch_radius_and_each_strands_phase(bat
     turns, ramp = pitch * length, curls.helix.ramp(length, start.expand_as(length))
     shape = torch.zeros(2, D, 3)
     shape[..., 0] = radius[:, None]
-    high = curls.helix(low, root, turns, ramp, shape, phase)
+    none = torch.zeros(2, D, OVERTONES)
+    high = curls.helix(low, root, turns, ramp, shape, none, phase)
     g = curls.hairstyle_curl(low, root, high)
     torch.testing.assert_close(g[:, [0, 1, 3]].exp(), torch.stack([pitch[:, 0], radius * 1e3, start[:, 0] * 1e3], -1),
                                rtol=0.03, atol=0)
     assert (g[:, 2] < 0.05).all()  # round helices: no counter-winding part
     wave = shape.clone()
     wave[..., 1] = shape[..., 0]  # counter-winding as much as winding: a planar wave
-    flat = curls.hairstyle_curl(low, root, curls.helix(low, root, turns, ramp, wave, phase))
+    flat = curls.hairstyle_curl(low, root, curls.helix(low, root, turns, ramp, wave, none, phase))
     torch.testing.assert_close(flat[:, 2], torch.ones(2), atol=0.05, rtol=0)
     found = curls.helix.phase_fit(low, root, high, turns, ramp, shape)
-    assert ((found * phase).sum(-1) > 0.999).all()
-    factor, fitted = curls.targets(g, low, root, high)
+    assert ((unit(found) * phase).sum(-1) > 0.999).all()  # the phase, and amplitude 1: the shape's own
+    torch.testing.assert_close(found.norm(dim=-1), torch.ones(2, D), atol=0.01, rtol=0)
+    factor, fitted, overtones = curls.targets(g, low, root, high)
     torch.testing.assert_close(factor, torch.ones_like(factor), rtol=0.011, atol=0)
     # The turns grid's last step is 1.25 %: a long strand's phase can drift by a tenth of a turn
     # at the tip, so a few radii come back less exactly than the rest.
     error = (fitted[..., 0] - shape[..., 0]).abs() / shape[..., 0]
     assert (error < 0.05).float().mean() > 0.9 and (error < 0.15).all()
+
+
+def test_overtones_turn_with_the_phase_and_come_back_from_the_fit(batch, model):
+    """A curl's overtones are numbers of its own phase frame: turned into the world by a phase
+    and back by its inverse they stay; the one-product forward equals the fits' bases weighted;
+    and the targets find the overtones of known helices at random phases."""
+    curls: CurlVAE = model.curls
+    low, root = batch["dense_low"], batch["dense_root"]
+    gen = torch.Generator().manual_seed(5)
+    phase = unit(torch.randn(2, D, 2, generator=gen))
+    overtones = torch.randn(2, D, OVERTONES, generator=gen) * 1e-3
+    world = Helix.overtone_weights(overtones, phase)
+    torch.testing.assert_close(Helix.overtone_weights(world, phase * torch.tensor([1.0, -1.0])), overtones,
+                               atol=1e-8, rtol=0)
+    # Waves of 4-8 turns a strand, where the band holds harmonics 2 and 3; ramps on the fit's grid
+    pitch, start = torch.tensor([[16.0], [25.0]]), torch.tensor([[0.032], [0.008]])
+    length = curls.helix.length(low)
+    turns, ramp = pitch * length, curls.helix.ramp(length, start.expand_as(length))
+    shape = torch.zeros(2, D, 3)
+    shape[..., 0], shape[..., 1] = 0.008, 0.008  # a planar wave
+    high = curls.helix(low, root, turns, ramp, shape, overtones, phase)
+    frame = curls.helix.frame(low, root)
+    weighted = (Helix.combine(curls.helix.basis(low, root, turns, ramp), Helix.weights(shape, phase))
+                + Helix.combine(curls.helix.overtone_basis(frame, turns, ramp), world))
+    torch.testing.assert_close(high, weighted, atol=1e-6, rtol=0)
+    g = curls.hairstyle_curl(low, root, high)
+    factor, fitted, found = curls.targets(g, low, root, high)
+    fitted_turns, fitted_ramp = curls.turns_and_ramp(g, low, factor)
+    fitted_phase = unit(curls.helix.phase_fit(low, root, high, fitted_turns, fitted_ramp, fitted))
+    error = lambda o: (curls.helix(low, root, fitted_turns, fitted_ramp, fitted, o, fitted_phase)  # noqa: E731
+                       - high).abs().mean((-1, -2))
+    # The overtones found take most of what the helix alone leaves
+    assert (error(found) < 0.5 * error(torch.zeros_like(found))).float().mean() > 0.9
 
 
 def test_strands_take_the_curl_phase_of_their_nearest_guide():

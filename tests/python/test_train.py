@@ -171,6 +171,24 @@ def test_init_copies_matching_weights_and_keeps_new_parts_fresh(tiny_dataset, tm
     assert not any(k.startswith("guides.") for k in fresh)
 
 
+def test_init_grows_an_output_layer_with_zero_rows(tiny_dataset, tmp_path):
+    """A checkpoint from before the curls' overtones: its curl shape network gave 4 numbers a
+    strand. Its rows come across and the new ones start at zero, so the curls start as its own."""
+    source = Trainer(tiny_dataset, tmp_path / "source", replace(QUICK, steps=1), progress=False)
+    source.run()
+    old = source.model.state_dict()
+    last = max((k for k in old if k.startswith("curls.shape.layers.") and k.endswith(".weight")),
+               key=lambda k: int(k.split(".")[3]))
+    bias = last.replace("weight", "bias")
+    trimmed = {**old, last: old[last][:4].clone(), bias: old[bias][:4].clone()}
+    torch.save({**load_checkpoint(tmp_path / "source" / CHECKPOINT), "model": trimmed}, tmp_path / "old.pt")
+    tuned = Trainer(tiny_dataset, tmp_path / "tuned", replace(QUICK, seed=1), progress=False)
+    assert set(tuned.initialise(tmp_path / "old.pt")) == {last, bias}
+    mine = tuned.model.state_dict()
+    for k in (last, bias):
+        assert torch.equal(mine[k][:4], trimmed[k]) and not mine[k][4:].any()
+
+
 def test_a_checkpoint_of_the_earlier_curl_vae_is_refused_by_name(tiny_dataset, tmp_path):
     trainer = Trainer(tiny_dataset, tmp_path / "run", replace(QUICK, steps=1), progress=False)
     trainer.run()

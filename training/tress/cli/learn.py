@@ -94,6 +94,23 @@ def _add_eval(sub) -> None:
                    help="sets of `any` samples, and of training hairstyles, whose MMD / COV / 1-NNA are averaged")
     p.add_argument("--temperature", type=float, default=e.temperature)
     p.add_argument("--seed", type=int, default=e.seed)
+    p = command(sub, "eval-curls", _eval_curls, "Table 5 by curly style over held-out hairstyles of "
+                "several splits (synth450's test split has no wavy hairstyle)")
+    p.add_argument("--checkpoint", type=Path, required=True)
+    p.add_argument("--data", type=Path, required=True)
+    p.add_argument("--splits", default="val,test", help="comma-separated splits")
+    p.add_argument("--dense", type=int, default=2048, help="dense strands per hairstyle")
+
+
+def _eval_curls(args):
+    from tress.learn.evaluate import curl_table
+    from tress.learn.train import load_model
+
+    table = curl_table(load_model(args.checkpoint)[0], args.data, tuple(args.splits.split(",")), args.dense)
+    lines = [f"{style}: {len(r['hairstyles'])} hairstyles, curl MAE {r['mae_over_zero']:.3f} x predicting zero "
+             f"(hairstyles {min(r['per_hairstyle']):.2f}-{max(r['per_hairstyle']):.2f}), amplitude {r['amplitude']:.2f}"
+             for style, r in table.items()]
+    return table, "\n".join(lines)
 
 
 def _train(args):

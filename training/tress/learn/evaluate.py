@@ -82,21 +82,52 @@ def reconstruction(model: HairModel, data: HairDataset, shards_low) -> dict:
         add("dense_from_true_guides",
             chamfer(world(item["dense_root"], exact_from_guides(model, item)), true_dense) / UNIT)
 
-        scale = model.cfg.high_scale
-        style = data.styles[int(item["style"])]
-        for key in ("", f"_{style}") if style in CURLY_STYLES else ("",):
-            add(f"curl_mae{key}", float((recon.dense_high - item["dense_high"]).abs().mean()) * scale)
-            add(f"curl_mae_zero{key}", float(item["dense_high"].abs().mean()) * scale)
-            # How much curl survives: 1 reproduces the data's amplitude, 0 is the low-pass hair.
-            add(f"curl_amplitude_ratio{key}",
-                float(recon.dense_high.abs().mean() / item["dense_high"].abs().mean()))
-            add(f"curl_amplitude{key}", float(recon.dense_high.abs().mean()) * scale)
+        curl_rows(add, model, item, recon.dense_high, data.styles[int(item["style"])])
     report = {k: _summary(v) for k, v in rows.items()}
     # Over the split's strands together (predicting zero's error is the true amplitude): the
     # per-hairstyle ratio above is dominated by straight hairstyles, whose high band is a
     # hundredth of a curly one's.
     report["curl_amplitude_pooled"] = report["curl_amplitude"]["mean"] / report["curl_mae_zero"]["mean"]
     return report
+
+
+def curl_rows(add, model: HairModel, item: dict, high: torch.Tensor, style: str) -> None:
+    """Table 5's figures of one hairstyle's reconstructed curls `high`, overall and, for a curly
+    style, under its style's name."""
+    scale, true = model.cfg.high_scale, item["dense_high"]
+    for key in ("", f"_{style}") if style in CURLY_STYLES else ("",):
+        add(f"curl_mae{key}", float((high - true).abs().mean()) * scale)
+        add(f"curl_mae_zero{key}", float(true.abs().mean()) * scale)
+        # How much curl survives: 1 reproduces the data's amplitude, 0 is the low-pass hair.
+        add(f"curl_amplitude_ratio{key}", float(high.abs().mean() / true.abs().mean()))
+        add(f"curl_amplitude{key}", float(high.abs().mean()) * scale)
+
+
+@torch.no_grad()
+def curl_table(model: HairModel, data, splits=("val", "test"), dense: int = 2048, seed: int = 0) -> dict:
+    """Table 5 by style over the curly hairstyles of other splits of `data`: for a dataset whose
+    test split lacks a style (synth450's has no wavy hairstyle), its held-out hairstyles of the
+    validation split too. For each style: the ratio of mean MAE to mean zero-MAE (Table 5's), the
+    hairstyles' own ratios, and the amplitude reconstructed / true."""
+    rows: dict[str, list[float]] = {}
+    names: dict[str, list[str]] = {}
+
+    def add(key: str, value: float) -> None:
+        rows.setdefault(key, []).append(value)
+
+    for split in splits:
+        part = HairDataset(data, split, n_guides=512, n_dense=dense, augment=False, seed=seed)
+        for i in range(len(part)):
+            style = part.styles[int(part[i]["style"])]
+            if style in CURLY_STYLES:
+                item = {k: v[None] for k, v in part[i].items()}
+                curl_rows(add, model, item, model(item).recon.dense_high, style)
+                names.setdefault(style, []).append(part.names[i])
+    return {style: {"hairstyles": names[style],
+                    "mae_over_zero": float(np.mean(rows[f"curl_mae_{style}"]) / np.mean(rows[f"curl_mae_zero_{style}"])),
+                    "per_hairstyle": [a / b for a, b in zip(rows[f"curl_mae_{style}"], rows[f"curl_mae_zero_{style}"])],
+                    "amplitude": float(np.mean(rows[f"curl_amplitude_{style}"]) / np.mean(rows[f"curl_mae_zero_{style}"]))}
+            for style in names}
 
 
 CURLY_STYLES = ("wavy", "curly", "coily")  # the groomer's styles with a high band (Table 5 by style)

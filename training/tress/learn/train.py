@@ -123,6 +123,11 @@ def weights_only(ckpt: dict) -> dict:
     return {k: ckpt[k] for k in keep if k in ckpt}
 
 
+def _grown(old: torch.Tensor, new: torch.Tensor) -> bool:
+    """Whether `new` is `old` with more rows (dim 0), the rest of its shape the same."""
+    return old.dim() == new.dim() >= 1 and len(new) > len(old) and old.shape[1:] == new.shape[1:]
+
+
 def collate(items: list[dict[str, torch.Tensor]], device: torch.device) -> dict[str, torch.Tensor]:
     return {k: torch.stack([item[k] for item in items]).to(device) for k in items[0]}
 
@@ -320,16 +325,23 @@ class Trainer:
 
     def initialise(self, path) -> list[str]:
         """Copy a checkpoint's weights of matching name and shape into the model; returns the
-        names left at their initialisation (also printed, so a fine-tune says what is new)."""
+        names left at their initialisation (also printed, so a fine-tune says what is new).
+        An output layer that has grown (more rows, the rest of its shape the same) keeps the
+        checkpoint's rows and starts its new ones at zero: new outputs that add to what the
+        model gives (the curls' overtones) then start as the checkpoint's model."""
         source = load_checkpoint(path, self.dist.device)["model"]
         own = self.model.state_dict()
         prefixes = tuple(f"{m.strip()}." for m in self.cfg.init_fresh.split(",") if m.strip())
         fresh = [k for k, v in own.items() if k not in source or source[k].shape != v.shape
                  or k.startswith(prefixes)]
+        grown = [k for k in fresh if k in source and not k.startswith(prefixes) and _grown(source[k], own[k])]
         own.update({k: v for k, v in source.items() if k in own and k not in fresh})
+        for k in grown:
+            own[k] = torch.cat([source[k], own[k].new_zeros(len(own[k]) - len(source[k]), *own[k].shape[1:])])
         self.model.load_state_dict(own)
         if self.dist.main and fresh:
-            print(f"initialised from {path}; new: {', '.join(fresh)}", file=sys.stderr)
+            print(f"initialised from {path}; new: {', '.join(k for k in fresh if k not in grown)}"
+                  + (f"; grown, new rows zero: {', '.join(grown)}" if grown else ""), file=sys.stderr)
         return fresh
 
     def _restore(self, ckpt: dict) -> None:

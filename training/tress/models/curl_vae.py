@@ -13,11 +13,16 @@ as helices (tress.models.helix) around the low-pass hair, with a two-level laten
   hairstyle's curls (least squares over grids of both), and their radius.
 - A strand's curl phase: the per-strand latent. The prior shares a phase by clump: each guide
   draws one (a unit vector from two normals) and each dense strand takes its nearest guide's, as
-  the groomer coils a clump together. The posterior of a strand is the phase nearest its own
-  curl (a 2 x 2 least-squares solve, Helix.phase_fit).
+  the groomer coils a clump together. The posterior of a strand is the phase and amplitude
+  nearest its own curl (a 2 x 2 least-squares solve, Helix.phase_fit: its direction the phase,
+  its length how much more than the decoder's shape the strand curls, held within 1 +-
+  AMPLITUDE_RANGE, as a straight strand's noise asks for any amplitude). The prior's amplitude is 1,
+  the decoder's shape itself: the data's strands of one clump differ in amplitude (the groomer's
+  +-20 %), which no condition tells, and generation leaves that spread out.
 - The decoder: an MLP of the strand's local feature from the low-frequency model, its root, its
   low curve and g gives the phase-free shape (round radius and the counter-winding part: a
-  planar wave has both) and a factor on its turns; Helix turns them and the phase into l~^H.
+  planar wave has both), the overtones (harmonics 2 and 3 of its turns along N, B and T, in the
+  same phase frame) and a factor on its turns; Helix turns them and the phase into l~^H.
 
 Why not the paper's dual-branch VAE on the coefficients: measured here, it and every network
 that had to find a curl's phase, frequency and frame in coefficient space learnt to predict
@@ -32,7 +37,7 @@ import torch
 from torch import nn
 
 from tress.models.config import CURL_LATENT, ModelConfig
-from tress.models.helix import Helix, canonical, smooth_relu, unit
+from tress.models.helix import OVERTONES, Helix, canonical, least_squares, smooth_relu, unit
 from tress.models.densify import gather, nearest_guides
 from tress.models.layers import MLP
 
@@ -43,6 +48,8 @@ REFINE = ((0.9, 1.1, 11), (0.98, 1.02, 9))  # finer passes: factors of the best 
 CURL_CODE = 2  # numbers a guide's curl code has: a phase, from two normals
 TURNS_RANGE = 0.15  # a strand's turns within +-15 % of its pitch times its length (tight coils
 #   wind more per metre of low-pass path than loose ones, and cut strands differ)
+AMPLITUDE_RANGE = 0.2  # a strand's posterior amplitude within 1 +- this of the decoder's shape
+#   (the groomer draws each strand's amplitude in 1 +- 0.2)
 TURNS_SEARCH = ((1 - TURNS_RANGE, 1 + TURNS_RANGE, 13), (0.975, 1.025, 5))  # the targets' grid
 TURNS_WEIGHT = 10.0  # L1 weight of the turns factor against the shape's millimetres: 1 % ~ 0.1 mm
 MIN_RADIUS_MM = 0.01  # a straight hairstyle's radius is floored here before the log
@@ -51,6 +58,7 @@ MIN_TURNS = 1.0  # a fit of fewer turns along the median strand is a bend, not a
 MAX_FLATNESS = 1.5  # |counter-winding| / |winding|: 0 a round helix, 1 a planar wave
 START_MM = (1.0, 64.0, 13)  # starts (mm of low-pass path) a hairstyle's fit tries, log-spaced: a
 #   coil's few millimetres of arc are 1-4 mm of its path, a wave's 3-6 cm nearly its own
+OVERTONE_RIDGE = 1e-3  # the targets' ridge, x the bases' mean square (tress.models.helix.least_squares)
 FIRST_START_MM = 16.0  # the start the coarse pitch search assumes, before the start's own search
 
 
@@ -61,7 +69,8 @@ class CurlVAE(nn.Module):
         self.helix = Helix()
         width = cfg.curl_width
         self.prior = MLP([cfg.latent, width, width, 2 * CURL_LATENT])
-        self.shape = MLP([cfg.local_features + 3 + 3 * cfg.low_points + CURL_LATENT, width, width, 4])
+        self.shape = MLP([cfg.local_features + 3 + 3 * cfg.low_points + CURL_LATENT, width, width,
+                          4 + OVERTONES])
         self.register_buffer("root_centre", torch.tensor(cfg.root_centre), persistent=False)
 
     # -- the hairstyle's curl
@@ -140,10 +149,11 @@ class CurlVAE(nn.Module):
         return (turns if factor is None else turns * factor), ramp
 
     def strand_curl(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor,
-                    local: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+                    local: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """(B, 4) g, (B, N, 16, 3) low curves and (B, N, 3) roots (metres), (B, N, F)
-        local features -> the (B, N) turns factor in 1 +- TURNS_RANGE and the (B, N, 3)
-        phase-free shape in metres (round radius >= 0, the counter-winding part). The roots
+        local features -> the (B, N) turns factor in 1 +- TURNS_RANGE, the (B, N, 3)
+        phase-free shape in metres (round radius >= 0, the counter-winding part) and the
+        (B, N, OVERTONES) overtones in metres, in the same phase frame. The roots
         tell the network where on the head a strand grows, which a planar wave's direction in
         the strand's frame depends on."""
         c = self.cfg
@@ -158,18 +168,19 @@ class CurlVAE(nn.Module):
         # target at step 400).
         radius = smooth_relu(out[..., :1])
         counter = g[:, None, 2:3] * radius * torch.cat([1.0 + out[..., 1:2], out[..., 2:3]], -1)
-        return factor, torch.cat([radius, counter], -1) / c.curl_scale
+        return factor, torch.cat([radius, counter], -1) / c.curl_scale, out[..., 4:] / c.curl_scale
 
     def curves(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor, local: torch.Tensor,
                phase: torch.Tensor) -> torch.Tensor:
         """-> (B, N, 32, 3) coefficients at (B, N, 2) unit phases."""
-        factor, shape = self.strand_curl(g, low, root, local)
-        return self.helix(low, root, *self.turns_and_ramp(g, low, factor), shape, phase)
+        factor, shape, overtones = self.strand_curl(g, low, root, local)
+        return self.helix(low, root, *self.turns_and_ramp(g, low, factor), shape, overtones, phase)
 
     def targets(self, g: torch.Tensor, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor
-                ) -> tuple[torch.Tensor, torch.Tensor]:
+                ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """What each strand's curl asks for at its hairstyle's pitch: the (B, N) turns factor
-        whose helix fits it best (two grid passes) and the (B, N, 3) shape there, metres."""
+        whose helix fits it best (two grid passes), the (B, N, 3) shape there and the
+        (B, N, OVERTONES) overtones that fit what the helix leaves, in its phase frame; metres."""
         base, ramp = self.turns_and_ramp(g, low)
         factor = torch.ones_like(base)
         frame = self.helix.frame(low, root)
@@ -177,7 +188,23 @@ class CurlVAE(nn.Module):
             candidates = factor[..., None] * torch.linspace(lo, hi, steps)  # (B, N, K)
             residual = self.helix.residual(frame, high, base[..., None] * candidates, ramp[..., None, :])
             factor = candidates.gather(-1, residual.argmin(-1, keepdim=True))[..., 0]
-        return factor, canonical(self.helix.fit(low, root, high, base * factor, ramp))[0]
+        # The overtones fit what the helix leaves, so the helix's targets stay those of a helix
+        # alone (fitted together, they bent coils' radii by up to 14 % where the turns grid
+        # misses a little); one the band barely holds (a coil's harmonics lie past coefficient
+        # 40) is held near 0 by a ridge on the helix's own scale instead of fitting noise.
+        turns = base * factor
+        basis = self.helix.basis(None, None, turns, ramp, frame)
+        p = least_squares(basis, high)
+        shape, phase = canonical(p)
+        scale = sum(_square(b) for b in basis) / len(basis)
+        rest = least_squares(self.helix.overtone_basis(frame, turns, ramp), high - Helix.combine(basis, p),
+                             OVERTONE_RIDGE, scale)
+        return factor, shape, Helix.overtone_weights(rest, phase * torch.tensor([1.0, -1.0]))
+
+
+def _square(coefficients: torch.Tensor) -> torch.Tensor:
+    """(..., 32, 3) -> (...,) their sum of squares."""
+    return (coefficients * coefficients).sum((-1, -2))
 
 
 def clump_phases(dense_uv: torch.Tensor, guide_uv: torch.Tensor, codes: torch.Tensor) -> torch.Tensor:

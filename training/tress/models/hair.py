@@ -23,10 +23,11 @@ import torch
 from torch import nn
 
 from tress.models.config import CURL_LATENT, ModelConfig, get_config
-from tress.models.curl_vae import TURNS_WEIGHT, CurlVAE, clump_phases
+from tress.models.curl_vae import AMPLITUDE_RANGE, TURNS_WEIGHT, CurlVAE, clump_phases
 from tress.models.densify import Densifier, GuideBlend, nearest_guides
 from tress.models.dual import Field
 from tress.models.guide_vae import GuideVAE
+from tress.models.helix import unit
 from tress.models.layers import sample_grid
 from tress.models.losses import (Losses, curve_losses, density_loss, face_loss, gaussian_nll,
                                  kl_divergence, weighted_total)
@@ -214,17 +215,21 @@ class HairModel(nn.Module):
         root = batch["dense_root"]
         with torch.no_grad():
             g = curls.hairstyle_curl(true_low, root, true_high)
-            target_factor, target_shape = curls.targets(g, true_low, root, true_high)
+            target_factor, target_shape, target_overtones = curls.targets(g, true_low, root, true_high)
             energy = (true_high * true_high).sum((-1, -2))
-        factor, shape = curls.strand_curl(g, dense_low, root, dense_features)
+        factor, shape, overtones = curls.strand_curl(g, dense_low, root, dense_features)
         mu, logvar = curls.prior_of(z)
         with torch.no_grad():  # Table 5's reconstruction: the network's shape, the posterior's rest
             turns, ramp = curls.turns_and_ramp(g, true_low, target_factor)
-            phase = curls.helix.phase_fit(true_low, root, true_high, turns, ramp, shape)
-            dense_high = curls.helix(true_low, root, turns, ramp, shape, phase)
+            posterior = curls.helix.phase_fit(true_low, root, true_high, turns, ramp, shape)
+            amplitude = torch.sqrt((posterior * posterior).sum(-1, keepdim=True))
+            amplitude = amplitude.clamp(1 - AMPLITUDE_RANGE, 1 + AMPLITUDE_RANGE)
+            dense_high = curls.helix(true_low, root, turns, ramp, shape * amplitude, overtones * amplitude,
+                                     unit(posterior))
         # A straight strand's turns mean nothing: the factor's term is weighted by curl energy.
         weight = energy / (energy.mean() + 1e-12)
-        terms = dict(curl_shape=(shape - target_shape).abs().mean() * self.cfg.curl_scale
+        terms = dict(curl_shape=((shape - target_shape).abs().mean()
+                                 + (overtones - target_overtones).abs().mean()) * self.cfg.curl_scale
                      + TURNS_WEIGHT * (weight * (factor - target_factor).abs()).mean(),
                      curl_prior=gaussian_nll(g, mu, logvar))
         return dense_high, terms, g

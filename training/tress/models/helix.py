@@ -30,6 +30,17 @@ here, 0.03-0.3 with a reference from the chord alone), which a network can learn
 runs along n, R falls back on chord x (the world axis least aligned with the chord). It has no
 sequential transport, so it exports to ONNX as a handful of vector operations (measured against a
 rotation-minimising frame: the same fit to 0.01 of the coefficient error).
+
+Overtones: a wave of the groomer's slopes (up to 1.3) is no sine in the strand's own arc length,
+which the resampled points follow: the arc bunches where the wave is steep, which puts its second
+harmonic along the strand (T) and its third across it. So a curl adds, under the same ramp,
+
+    sum over h = 2, 3 of (q_hc cos ha' + q_hs sin ha') along each of N, B and T,   a' = a + phi,
+
+12 numbers a strand in the curl's own phase frame: a phase shift phi turns harmonic h by h phi,
+and the numbers stay (Helix.overtone_weights). Measured on 6 unseen wavy hairstyles, each
+strand's best fit at its own turns leaves 0.54 x the error of predicting zero with the helix
+alone and 0.38 x with the overtones beside it.
 """
 from __future__ import annotations
 
@@ -44,6 +55,9 @@ from tress.head.sdf import CANONICAL_HEAD
 
 FALLBACK = 0.05  # weight of the chord-based reference beside T(0) x n (|T(0) x n| <= 1)
 EPS = 1e-12
+TINY = 1e-37  # keeps a fit of an all-zero shape finite (0 / TINY = 0)
+HARMONICS = (2, 3)  # the overtones a curl adds to its turns
+OVERTONES = 2 * 3 * len(HARMONICS)  # numbers a strand's overtones take: harmonic x (N, B, T) x (cos, sin)
 
 
 # Sums along the last axis are written out, component by component: onnxruntime's ReduceSum
@@ -127,8 +141,9 @@ class Helix(nn.Module):
         step = path[..., 1:, :] - path[..., :-1, :]
         return torch.matmul(torch.sqrt(dot(step, step))[..., 0], self.ones)[..., 0]
 
-    def frame(self, low: torch.Tensor, root: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(..., 16, 3) low curves at (..., 3) roots (metres) -> N, B (..., 100, 3) of the
+    def frame(self, low: torch.Tensor, root: torch.Tensor
+              ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """(..., 16, 3) low curves at (..., 3) roots (metres) -> N, B, T (..., 100, 3) of the
         low-pass path."""
         path = self.path(low)
         step = path[..., 1:, :] - path[..., :-1, :]
@@ -138,7 +153,7 @@ class Helix(nn.Module):
         across = torch.cross(tangent[..., 0, :], unit(root - self.crown), dim=-1)
         reference = unit(across + FALLBACK * unit(torch.cross(chord, axis, dim=-1)))[..., None, :]
         normal = unit(reference - dot(reference, tangent) * tangent)
-        return normal, torch.cross(tangent, normal, dim=-1)
+        return normal, torch.cross(tangent, normal, dim=-1), tangent
 
     def ramp(self, length: torch.Tensor, start: torch.Tensor) -> torch.Tensor:
         """(...,) path lengths and (...,) ramp lengths (metres) -> the (..., 100) ramp: a
@@ -146,20 +161,35 @@ class Helix(nn.Module):
         x = torch.clamp(self.t * (length / start)[..., None], max=1.0)
         return x * x * (3.0 - 2.0 * x)
 
+    def band(self, offset: torch.Tensor) -> torch.Tensor:
+        """(..., 100, 3) offsets from the low-pass path -> their (..., 32, 3) curl coefficients."""
+        return torch.matmul(offset.transpose(-1, -2), self.to_high_t).transpose(-1, -2)
+
     def basis(self, low: torch.Tensor, root: torch.Tensor, turns: torch.Tensor, ramp: torch.Tensor,
-              frame: tuple[torch.Tensor, torch.Tensor] | None = None) -> list[torch.Tensor]:
+              frame: tuple[torch.Tensor, ...] | None = None) -> list[torch.Tensor]:
         """The curl coefficients (..., 32, 3) of the four unit offsets cos N, sin N, cos B, sin B
         at (...,) turns under the (..., 100) ramp (`frame`: the low curves' frame where already
         computed)."""
-        normal, binormal = self.frame(low, root) if frame is None else frame
+        normal, binormal = (self.frame(low, root) if frame is None else frame)[:2]
         cos, sin = cos_sin_turns(turns[..., None] * self.t)  # (..., 100): of 2 pi n t
         c, s = (cos * ramp)[..., None], (sin * ramp)[..., None]
-        band = lambda offset: torch.matmul(offset.transpose(-1, -2), self.to_high_t).transpose(-1, -2)  # noqa: E731
-        return [band(c * normal), band(s * normal), band(c * binormal), band(s * binormal)]
+        return [self.band(c * normal), self.band(s * normal), self.band(c * binormal), self.band(s * binormal)]
+
+    def overtone_basis(self, frame: tuple[torch.Tensor, ...], turns: torch.Tensor, ramp: torch.Tensor
+                       ) -> list[torch.Tensor]:
+        """The OVERTONES unit offsets' (..., 32, 3) coefficients, in Helix.overtone_weights' order:
+        harmonic, then N, B, T, then cos, sin."""
+        cos, sin = cos_sin_turns(turns[..., None] * self.t)
+        basis = []
+        for c, s in harmonics(cos, sin):
+            c, s = (c * ramp)[..., None], (s * ramp)[..., None]
+            for direction in frame:
+                basis += [self.band(c * direction), self.band(s * direction)]
+        return basis
 
     @staticmethod
     def combine(basis: list[torch.Tensor], p: torch.Tensor) -> torch.Tensor:
-        """The four basis coefficients weighted by (..., 4) p -> (..., 32, 3)."""
+        """The basis coefficients weighted by (..., K) p -> (..., 32, 3)."""
         return sum(b * p[..., i, None, None] for i, b in enumerate(basis))
 
     @staticmethod
@@ -172,23 +202,40 @@ class Helix(nn.Module):
         # c_N = w + m, c_B = -i (w - m); p = (Re c_N, -Im c_N, Re c_B, -Im c_B)
         return torch.stack([w_re + m_re, -(w_im + m_im), w_im - m_im, w_re - m_re], -1)
 
+    @staticmethod
+    def overtone_weights(overtones: torch.Tensor, phase: torch.Tensor) -> torch.Tensor:
+        """(..., OVERTONES) overtones in the curl's phase frame and its (..., 2) unit phase ->
+        the (..., OVERTONES) weights of overtone_basis: harmonic h turned by h phi (by
+        (cos, -sin), the frame's numbers of given weights)."""
+        turned = []
+        for i, (cos, sin) in enumerate(harmonics(phase[..., 0:1], phase[..., 1:2])):
+            own = overtones[..., 6 * i:6 * i + 6]
+            c, s = own[..., 0::2], own[..., 1::2]  # (..., 3): along N, B, T
+            turned.append(torch.stack([c * cos + s * sin, s * cos - c * sin], -1).flatten(-2))
+        return torch.cat(turned, -1)
+
     def forward(self, low: torch.Tensor, root: torch.Tensor, turns: torch.Tensor, ramp: torch.Tensor,
-                shape: torch.Tensor, phase: torch.Tensor) -> torch.Tensor:
-        """Coefficients of the curls of (...,) turns and (..., 100) ramp, (..., 3) shape (metres)
-        and (..., 2) phase."""
-        return self.combine(self.basis(low, root, turns, ramp), self.weights(shape, phase))
+                shape: torch.Tensor, overtones: torch.Tensor, phase: torch.Tensor) -> torch.Tensor:
+        """Coefficients of the curls of (...,) turns and (..., 100) ramp, (..., 3) shape and
+        (..., OVERTONES) overtones (metres) at (..., 2) phases. The offsets along N, B and T are
+        summed first and taken to coefficients once: one product with the band's operator."""
+        normal, binormal, tangent = self.frame(low, root)
+        cos, sin = cos_sin_turns(turns[..., None] * self.t)  # (..., 100)
+        p, q = self.weights(shape, phase), self.overtone_weights(overtones, phase)
+        w = lambda x, i: x[..., i:i + 1]  # noqa: E731  (..., 1): one weight, along the path
+        along = [w(p, 0) * cos + w(p, 1) * sin, w(p, 2) * cos + w(p, 3) * sin, 0.0]
+        for i, (c, s) in enumerate(harmonics(cos, sin)):
+            along = [a + w(q, 6 * i + 2 * d) * c + w(q, 6 * i + 2 * d + 1) * s for d, a in enumerate(along)]
+        offset = along[0][..., None] * normal + along[1][..., None] * binormal + along[2][..., None] * tangent
+        return self.band(ramp[..., None] * offset)
 
     def fit(self, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor, turns: torch.Tensor,
             ramp: torch.Tensor, basis: list[torch.Tensor] | None = None) -> torch.Tensor:
         """The curl of `turns` and `ramp` nearest (..., 32, 3) coefficients, by least squares in
         the basis (given, or made here): (..., 4) p."""
-        basis = self.basis(low, root, turns, ramp) if basis is None else basis
-        gram = torch.stack([torch.stack([_inner(a, b) for b in basis], -1) for a in basis], -2)
-        rhs = torch.stack([_inner(a, high) for a in basis], -1)
-        gram = gram + 1e-9 * gram.diagonal(dim1=-2, dim2=-1).mean(-1)[..., None, None] * torch.eye(4)
-        return torch.linalg.solve(gram, rhs)
+        return least_squares(self.basis(low, root, turns, ramp) if basis is None else basis, high)
 
-    def residual(self, frame: tuple[torch.Tensor, torch.Tensor], high: torch.Tensor,
+    def residual(self, frame: tuple[torch.Tensor, ...], high: torch.Tensor,
                  turns: torch.Tensor, ramp: torch.Tensor) -> torch.Tensor:
         """For curves of `frame` (N, B: (..., 100, 3)) and (..., 32, 3) coefficients, (..., K)
         candidate turns under ramps broadcastable to (..., K, 100) -> (..., K) squared residual of
@@ -196,23 +243,51 @@ class Helix(nn.Module):
         k = turns.shape[-1]
         grow = lambda x: x.unsqueeze(-3).expand(*x.shape[:-2], k, *x.shape[-2:])  # noqa: E731
         basis = self.basis(None, None, turns, ramp.expand(*turns.shape, ramp.shape[-1]),
-                           tuple(grow(f) for f in frame))
+                           tuple(grow(f) for f in frame[:2]))
         high_k = grow(high)
-        fitted = self.combine(basis, self.fit(None, None, high_k, turns, None, basis))
+        fitted = self.combine(basis, least_squares(basis, high_k))
         return ((fitted - high_k) ** 2).sum((-1, -2))
 
     def phase_fit(self, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor, turns: torch.Tensor,
                   ramp: torch.Tensor, shape: torch.Tensor) -> torch.Tensor:
-        """The (..., 2) unit phase that brings the curl of `turns`, `ramp` and `shape` nearest
-        `high`: the coefficients are linear in (cos phi, sin phi), a 2 x 2 least-squares solve."""
+        """The (..., 2) phase, times an amplitude, that brings the curl of `turns`, `ramp` and
+        `shape` nearest `high`: the coefficients are linear in a (cos phi, sin phi), a 2 x 2
+        least-squares solve. Its direction is the strand's phase, its length how much larger
+        than `shape` the strand curls."""
         basis = self.basis(low, root, turns, ramp)
         one = torch.zeros(*shape.shape[:-1], 2, dtype=shape.dtype, device=shape.device)
         h0 = self.combine(basis, self.weights(shape, one + torch.tensor([1.0, 0.0])))
         h1 = self.combine(basis, self.weights(shape, one + torch.tensor([0.0, 1.0])))
         a00, a01, a11 = _inner(h0, h0), _inner(h0, h1), _inner(h1, h1)
         b0, b1 = _inner(h0, high), _inner(h1, high)
-        det = a00 * a11 - a01 * a01 + EPS
-        return unit(torch.stack([(a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det], -1))
+        # Regularised relative to the shape's own size: a straight strand's shape is tiny, and
+        # an absolute floor would take its amplitude to 0 where the fit asks for more.
+        det = a00 * a11 - a01 * a01 + 1e-9 * (a00 + a11) ** 2 + TINY
+        return torch.stack([(a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det], -1)
+
+
+def harmonics(cos: torch.Tensor, sin: torch.Tensor) -> list[tuple[torch.Tensor, torch.Tensor]]:
+    """cos a, sin a -> (cos ha, sin ha) for each h of HARMONICS, by the angle sum's products
+    (+ - * only, as cos_sin_turns)."""
+    out, c, s = [], cos, sin
+    for h in range(2, max(HARMONICS) + 1):
+        c, s = c * cos - s * sin, s * cos + c * sin
+        if h in HARMONICS:
+            out.append((c, s))
+    return out
+
+
+def least_squares(basis: list[torch.Tensor], target: torch.Tensor, ridge: float = 1e-9,
+                  scale: torch.Tensor | None = None) -> torch.Tensor:
+    """The (..., K) weights of K (..., 32, 3) basis coefficient sets nearest (..., 32, 3)
+    `target`, each weight's square costing `ridge` x `scale` (...,) (default: the basis' own
+    mean square); for the fits, which no exported graph runs."""
+    a = torch.stack([b.flatten(-2) for b in basis], -2)  # (..., K, 96)
+    gram = torch.matmul(a, a.transpose(-1, -2))
+    rhs = torch.matmul(a, target.flatten(-2)[..., None])[..., 0]
+    scale = gram.diagonal(dim1=-2, dim2=-1).mean(-1) if scale is None else scale
+    ridge = ridge * scale[..., None, None]
+    return torch.linalg.solve(gram + ridge * torch.eye(len(basis), dtype=gram.dtype, device=gram.device), rhs)
 
 
 def canonical(p: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:

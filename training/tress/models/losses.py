@@ -4,7 +4,7 @@ Guides: MSE on the low-pass curve and on its derivative along the P points, the 
 and the KL of the guide latent. Densification, weighted 0.1: the same curve, derivative and density
 terms for the dense strands. Beyond the paper, for both: points hung in front of the face where
 the data's strand has none (face_loss). Curls (tress.models.curl_vae): L1 of each strand's helix shape
-against the one its true curl asks for (millimetres), and the negative log-likelihood of the
+and overtones against those its true curl asks for (millimetres), and the negative log-likelihood of the
 hairstyle's fitted curl under the prior the guide latent gives it.
 
 The density term compares the softmax over the H x W cells of a density map with the normalised
