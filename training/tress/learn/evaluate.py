@@ -118,9 +118,9 @@ def curl_table(model: HairModel, data, splits=("val", "test"), dense: int = 2048
     for split in splits:
         part = HairDataset(data, split, n_guides=512, n_dense=dense, augment=False, seed=seed)
         for i in range(len(part)):
-            style = part.styles[int(part[i]["style"])]
+            item = {k: v[None] for k, v in part[i].items()}
+            style = part.styles[int(item["style"])]
             if style in CURLY_STYLES:
-                item = {k: v[None] for k, v in part[i].items()}
                 curl_rows(add, model, item, model(item).recon.dense_high, style)
                 names.setdefault(style, []).append(part.names[i])
     return {style: {"hairstyles": names[style],

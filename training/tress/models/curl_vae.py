@@ -37,7 +37,7 @@ import torch
 from torch import nn
 
 from tress.models.config import CURL_LATENT, ModelConfig
-from tress.models.helix import OVERTONES, Helix, canonical, least_squares, smooth_relu, unit
+from tress.models.helix import OVERTONES, Helix, canonical, inner, least_squares, smooth_relu, unit
 from tress.models.densify import gather, nearest_guides
 from tress.models.layers import MLP
 
@@ -196,15 +196,10 @@ class CurlVAE(nn.Module):
         basis = self.helix.basis(None, None, turns, ramp, frame)
         p = least_squares(basis, high)
         shape, phase = canonical(p)
-        scale = sum(_square(b) for b in basis) / len(basis)
+        scale = sum(inner(b, b) for b in basis) / len(basis)
         rest = least_squares(self.helix.overtone_basis(frame, turns, ramp), high - Helix.combine(basis, p),
                              OVERTONE_RIDGE, scale)
         return factor, shape, Helix.overtone_weights(rest, phase * torch.tensor([1.0, -1.0]))
-
-
-def _square(coefficients: torch.Tensor) -> torch.Tensor:
-    """(..., 32, 3) -> (...,) their sum of squares."""
-    return (coefficients * coefficients).sum((-1, -2))
 
 
 def clump_phases(dense_uv: torch.Tensor, guide_uv: torch.Tensor, codes: torch.Tensor) -> torch.Tensor:

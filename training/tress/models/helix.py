@@ -107,7 +107,7 @@ def smooth_relu(x: torch.Tensor) -> torch.Tensor:
     return (x + torch.sqrt(x * x + 1.0)) * 0.5
 
 
-def _inner(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+def inner(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """The inner product of two (..., 32, 3) coefficient sets -> (...,); for the fits, which
     no exported graph runs."""
     return (a * b).sum((-1, -2))
@@ -230,10 +230,10 @@ class Helix(nn.Module):
         return self.band(ramp[..., None] * offset)
 
     def fit(self, low: torch.Tensor, root: torch.Tensor, high: torch.Tensor, turns: torch.Tensor,
-            ramp: torch.Tensor, basis: list[torch.Tensor] | None = None) -> torch.Tensor:
+            ramp: torch.Tensor) -> torch.Tensor:
         """The curl of `turns` and `ramp` nearest (..., 32, 3) coefficients, by least squares in
-        the basis (given, or made here): (..., 4) p."""
-        return least_squares(self.basis(low, root, turns, ramp) if basis is None else basis, high)
+        the basis: (..., 4) p."""
+        return least_squares(self.basis(low, root, turns, ramp), high)
 
     def residual(self, frame: tuple[torch.Tensor, ...], high: torch.Tensor,
                  turns: torch.Tensor, ramp: torch.Tensor) -> torch.Tensor:
@@ -258,8 +258,8 @@ class Helix(nn.Module):
         one = torch.zeros(*shape.shape[:-1], 2, dtype=shape.dtype, device=shape.device)
         h0 = self.combine(basis, self.weights(shape, one + torch.tensor([1.0, 0.0])))
         h1 = self.combine(basis, self.weights(shape, one + torch.tensor([0.0, 1.0])))
-        a00, a01, a11 = _inner(h0, h0), _inner(h0, h1), _inner(h1, h1)
-        b0, b1 = _inner(h0, high), _inner(h1, high)
+        a00, a01, a11 = inner(h0, h0), inner(h0, h1), inner(h1, h1)
+        b0, b1 = inner(h0, high), inner(h1, high)
         # Regularised relative to the shape's own size: a straight strand's shape is tiny, and
         # an absolute floor would take its amplitude to 0 where the fit asks for more.
         det = a00 * a11 - a01 * a01 + 1e-9 * (a00 + a11) ** 2 + TINY
