@@ -9,6 +9,7 @@ Generation runs them in this order (docs/export.md has the contract):
                   guides blended them: the K nearest guides' indices and both blends' weights
     curl_field    z_curl, z -> the hairstyle's curl g (log pitch, log radius, flatness, log start)
     curl_curves   g, dense roots + low curves + features, guides' uv + curl codes -> curl coefficients
+                  (and the offsets they add at the strands' points, what the page composes from)
 and, for import and edit, guide_encoder. Encoding curls is a least-squares fit
 (HairModel.hairstyle_curl), in Python only.
 
@@ -20,8 +21,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+import torch
 from torch import nn
 
+from tress.core.spectral import DEFAULT, operators
 from tress.models.curl_vae import CURL_CODE
 from tress.models.dual import Field
 from tress.models.hair import HairModel
@@ -75,13 +79,24 @@ class CurlField(nn.Module):
 
 
 class CurlCurves(nn.Module):
+    """The curl coefficients, and the offsets they add at the strand's points at curliness 1:
+    compose's operator (tress.core.spectral) on them, in float32. The page composes a strand as
+    root + its low band + curliness x band_curl (web/src/hair/curlBands.ts); as one matrix
+    product here this costs a quarter of what the same sums take in JavaScript. The low band,
+    metres where the curls are millimetres, stays a float64 sum on the page: in float32 its
+    operator's cancellations cost up to 2e-6 m."""
+
     def __init__(self, model: HairModel) -> None:
         super().__init__()
         self.model = model
+        self.register_buffer("from_high", torch.from_numpy(operators(DEFAULT).from_high.T.astype(np.float32)),
+                             persistent=False)
 
     def forward(self, curl, dense_uv, dense_root, dense_low, dense_features, guide_uv, guide_codes):
-        return self.model.curl_curves(curl, dense_uv, dense_root, dense_low, dense_features, guide_uv,
+        high = self.model.curl_curves(curl, dense_uv, dense_root, dense_low, dense_features, guide_uv,
                                       guide_codes)
+        # (B, N, 32, 3) -> (B, N, 100, 3) as one (B N 3, 32) x (32, 100) product
+        return high, (high.transpose(-1, -2) @ self.from_high).transpose(-1, -2)
 
 
 class GuideEncoder(nn.Module):
@@ -137,7 +152,7 @@ def graphs(model: HairModel) -> list[Graph]:
         Graph("curl_curves", CurlCurves,
               (curl, dense_uv, dense_root, t("dense_low", ("B", "N", c.low_points, 3)), dense_features,
                guide_uv, t("guide_codes", ("B", "G", CURL_CODE))),
-              (t("dense_high", ("B", "N", c.high_coeffs, 3)),)),
+              (t("dense_high", ("B", "N", c.high_coeffs, 3)), t("band_curl", ("B", "N", DEFAULT.n_points, 3)))),
         Graph("guide_encoder", GuideEncoder,
               (guide_uv, guide_root, t("guide_low", ("B", "G", c.low_points, 3)), dense_uv,
                t("dense_low", ("B", "N", c.low_points, 3))),

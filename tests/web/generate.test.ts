@@ -176,6 +176,29 @@ describe('generate (shipped models, onnxruntime-web wasm)', () => {
     expect(maxAbsDiff(chunked.strands, gen.strands)).toBeLessThanOrEqual(1e-6);
   });
 
+  it("composes from curl_curves' curl band, and from the coefficients for a package whose curl_curves gives none", async () => {
+    const gaveBands: boolean[] = [];
+    const bandless: GraphRunner = {
+      run: async (graph, feeds) => {
+        const out = await runner.run(graph, feeds);
+        if (graph !== 'curl_curves') return out;
+        gaveBands.push(out.band_curl !== undefined);
+        const { band_curl: _band, ...coefficients } = out;
+        return coefficients;
+      },
+    };
+    const recipe = makeRecipe({ ...goldenRecipe, strands: 40 });
+    const fromBands = await generate(runner, manifest, table, headGrid, styles, recipe);
+    const composedHere = await generate(bandless, manifest, table, headGrid, styles, recipe);
+    expect(gaveBands).toEqual([true]);
+    expect(sameBits(fromBands.denseHigh, composedHere.denseHigh)).toBe(true);
+    // The low band is composed here either way; the curls' float32 product in the graph against
+    // float64 sums here: an ulp or two of a point 1.8 m from the origin (1.2e-7 m each).
+    expect(sameBits(recompose(fromBands, 0, headGrid).strands, recompose(composedHere, 0, headGrid).strands)).toBe(true);
+    expect(maxAbsDiff(fromBands.strands, composedHere.strands)).toBeLessThanOrEqual(5e-7);
+    expect(maxAbsDiff(fromBands.strands, composedHere.strands)).toBeGreaterThan(0);
+  });
+
   it('gives the same strands when chunks run in lanes side by side', async () => {
     // A runner of three lanes (StrandLanes in the browser): every lane gets chunks, and the
     // strands do not depend on which lane ran which chunk.

@@ -37,11 +37,16 @@ export class CurlBands {
   }
 
   /**
-   * Fills strands start.. from their low-pass curves (LOW_POINTS x 3 each; null keeps the low
-   * band there) and curl coefficients (HIGH_COEFFS x 3 each), `strands` of them.
+   * Fills strands start.. from their low-pass curves (LOW_POINTS x 3 each) and curl coefficients
+   * (HIGH_COEFFS x 3 each), `strands` of them; a null keeps that band there.
    */
-  set(start: number, strands: number, low: Float32Array | null, high: Float32Array): void {
+  set(start: number, strands: number, low: Float32Array | null, high: Float32Array | null): void {
     bands(low, high, 0, strands, this.low.subarray(start * N_POINTS * 3), this.curl.subarray(start * N_POINTS * 3));
+  }
+
+  /** Puts strands start.. of a curl band made elsewhere (curl_curves' band_curl, N_POINTS x 3 each). */
+  putCurl(start: number, curl: Float32Array): void {
+    this.curl.set(curl, start * N_POINTS * 3);
   }
 
   /** The same strands with new curls to come (set with a null low band): roots and low band shared. */

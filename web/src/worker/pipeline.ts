@@ -524,8 +524,8 @@ async function inChunks(
   const timings = { strands: 0, compose: 0, keep_out: 0, densify: 0, curl_curves: 0 };
   let done = 0;
   const began = performance.now();
-  /** A chunk's graphs: its curls, and whether its low band is new. */
-  const graphs = async (start: number, index: number): Promise<{ part: Chunk; high: Float32Array; madeLow: boolean }> => {
+  /** A chunk's graphs: its curls, whether its low band is new, and its curl band if curl_curves gives it. */
+  const graphs = async (start: number, index: number): Promise<{ part: Chunk; high: Float32Array; madeLow: boolean; band: Float32Array | null }> => {
     const end = Math.min(start + chunk, N);
     const n = end - start;
     const part: Chunk = {
@@ -540,12 +540,15 @@ async function inChunks(
       dense_features: features[part.index], guide_uv: guideUvTensor, guide_codes: guideCodes,
     }, index);
     timings.curl_curves += performance.now() - middle;
-    return { part, high: sized(output(curls, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3), madeLow };
+    const high = sized(output(curls, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3);
+    // The curl band at the points, where curl_curves gives it (a package from before gives none).
+    const band = curls.band_curl === undefined ? null : sized(curls.band_curl, 'curl_curves', 'band_curl', n * N_POINTS * 3);
+    return { part, high, madeLow, band };
   };
   const lane = async (index: number): Promise<void> => {
     let next = index * chunk < N ? graphs(index * chunk, index) : null;
     while (next !== null) {
-      const { part, high, madeLow } = await next;
+      const { part, high, madeLow, band } = await next;
       const { start, n } = part;
       const end = start + n;
       // The lane's next chunk goes before this one is composed, so the lane never waits for it.
@@ -554,7 +557,8 @@ async function inChunks(
       next?.catch(() => {});
       denseHigh.set(high, start * HIGH_COEFFS * 3);
       const composing = performance.now();
-      bands.set(start, n, madeLow ? denseLow.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3) : null, high);
+      bands.set(start, n, madeLow ? denseLow.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3) : null, band === null ? high : null);
+      if (band !== null) bands.putCurl(start, band);
       timings.compose += performance.now() - composing;
       bands.compose(curliness, stage, strands, start, end, timings);
       options.onStrands?.(start, strands.subarray(start * N_POINTS * 3, end * N_POINTS * 3), N);
