@@ -290,6 +290,7 @@ export class App {
     if (filled) {
       // The mesh the chunks filled in: its strands as they are, whole.
       hair.setPoints(result.strands, r.curliness);
+      this.viewer.quickly();
       this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
       this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
     } else if (this.sameStrands(result.recipe) && hair instanceof HairMesh) {
@@ -306,6 +307,8 @@ export class App {
       const mesh = this.hairMesh(result.strands, hairstyle.offsets);
       mesh.curliness = r.curliness;
       this.viewer.set('hair', mesh);
+      // A new hairstyle: a share of it on screen in a light frame, the rest filling in.
+      this.viewer.quickly();
       this.viewer.set('guides', new GuideLines(result.guides, N_POINTS));
       this.viewer.set('copy', result.copy === null ? null : new HairMesh(result.copy, hairstyle.offsets, colour));
     }

@@ -137,6 +137,8 @@ export class Viewer {
   private filled = 0;
   /** Whether the next frame starts a new picture (something changed) rather than fills one in. */
   private fresh = true;
+  /** Whether the next new picture is a light frame (quickly()). */
+  private quick = false;
   private frameState: FrameState = { share: 0, step: 1, lightFrames: 0, fillFrames: 0 };
   /** Whether what is set is a preview (setPreview): its picture is not filled in. */
   private previewing = false;
@@ -260,6 +262,15 @@ export class Viewer {
     if (this.previewing === on) return;
     this.previewing = on;
     if (!on) this.requestRender();
+  }
+
+  /**
+   * The next new picture is a light frame (the share of the strands LIGHT_FRAME_MS draws), then
+   * filled in at rest as ever: a new hairstyle is on screen sooner than the whole of it could be.
+   */
+  quickly(): void {
+    this.quick = true;
+    this.requestRender();
   }
 
   /** Something on screen changed: a new picture is drawn. */
@@ -426,8 +437,9 @@ export class Viewer {
     const fresh = this.fresh;
     const from = fresh ? 0 : this.filled;
     const segments = this.segments();
-    const to = Math.min(from + this.stepFor(segments, fresh, moving), 1);
+    const to = Math.min(from + this.stepFor(segments, fresh, moving || (fresh && this.quick)), 1);
     this.fresh = false;
+    if (fresh) this.quick = false;
     this.draw(from, to, moving);
     this.filled = to;
     const showing = this.showing;
