@@ -96,8 +96,7 @@ def curl_draws(style: str) -> list[tuple[str, Hairstyle]]:
     g = model.hairstyle_curl(item["dense_low"], item["dense_root"], item["dense_high"])
 
     def hair(codes: torch.Tensor, curliness: float) -> Hairstyle:
-        high = model.curl_curves(g, item["dense_uv"], item["dense_root"], low, features,
-                                 item["guide_uv"], codes)
+        high = model.curl_curves(g, item["dense_root"], low, features, dense.near[..., 0], codes)
         strands = compose(item["dense_root"][0].numpy(), low[0].numpy(), high[0].numpy(), curliness=curliness)
         return Hairstyle.from_dense(keep_out(strands.astype(np.float32), head_grid()))
 

@@ -8,7 +8,8 @@ Generation runs them in this order (docs/export.md has the contract):
                   (and the blend of the guides' curves alone, for an artist's guides), and which
                   guides blended them: the K nearest guides' indices and both blends' weights
     curl_field    z_curl, z -> the hairstyle's curl g (log pitch, log radius, flatness, log start)
-    curl_curves   g, dense roots + low curves + features, guides' uv + curl codes -> curl coefficients
+    curl_curves   g, dense roots + low curves + features + nearest guides (densify's), guides' curl
+                  codes -> curl coefficients
                   (and the offsets they add at the strands' points, what the page composes from)
 and, for import and edit, guide_encoder. Encoding curls is a least-squares fit
 (HairModel.hairstyle_curl), in Python only.
@@ -92,8 +93,9 @@ class CurlCurves(nn.Module):
         self.register_buffer("from_high", torch.from_numpy(operators(DEFAULT).from_high.T.astype(np.float32)),
                              persistent=False)
 
-    def forward(self, curl, dense_uv, dense_root, dense_low, dense_features, guide_uv, guide_codes):
-        high = self.model.curl_curves(curl, dense_uv, dense_root, dense_low, dense_features, guide_uv,
+    def forward(self, curl, dense_root, dense_low, dense_features, dense_near, guide_codes):
+        # densify's neighbours, nearest first (float32 indices, exact below 2^24)
+        high = self.model.curl_curves(curl, dense_root, dense_low, dense_features, dense_near[..., 0].long(),
                                       guide_codes)
         # (B, N, 32, 3) -> (B, N, 100, 3) as one (B N 3, 32) x (32, 100) product
         return high, (high.transpose(-1, -2) @ self.from_high).transpose(-1, -2)
@@ -150,8 +152,8 @@ def graphs(model: HairModel) -> list[Graph]:
                t("dense_blend_weights", ("B", "N", c.neighbours)))),
         Graph("curl_field", CurlField, (z_curl, z), (curl,)),
         Graph("curl_curves", CurlCurves,
-              (curl, dense_uv, dense_root, t("dense_low", ("B", "N", c.low_points, 3)), dense_features,
-               guide_uv, t("guide_codes", ("B", "G", CURL_CODE))),
+              (curl, dense_root, t("dense_low", ("B", "N", c.low_points, 3)), dense_features,
+               t("dense_near", ("B", "N", c.neighbours)), t("guide_codes", ("B", "G", CURL_CODE))),
               (t("dense_high", ("B", "N", c.high_coeffs, 3)), t("band_curl", ("B", "N", DEFAULT.n_points, 3)))),
         Graph("guide_encoder", GuideEncoder,
               (guide_uv, guide_root, t("guide_low", ("B", "G", c.low_points, 3)), dense_uv,

@@ -153,9 +153,8 @@ def onnx_vectors(package: ModelPackage) -> dict:
                     "dense_uv": gen.dense_uv[None],
                     "dense_root": gen.dense_root[None]},
         "curl_field": {"z_curl": z_curl, "z": z},
-        "curl_curves": {"curl": curl, "dense_uv": gen.dense_uv[None], "dense_root": gen.dense_root[None],
-                        "dense_low": dense["dense_low"],
-                        "dense_features": dense["dense_features"], "guide_uv": gen.guide_uv[None],
+        "curl_curves": {"curl": curl, "dense_root": gen.dense_root[None], "dense_low": dense["dense_low"],
+                        "dense_features": dense["dense_features"], "dense_near": dense["dense_near"],
                         "guide_codes": codes},
     }
     graphs = {}

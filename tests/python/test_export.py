@@ -79,8 +79,8 @@ def test_generation_matches_the_pytorch_path(tiny_checkpoint, tiny_package):
         df, dense_low = dense.features, dense.low
         z_curl = t(sampler.latent(9, model.cfg.curl_latent_size, sampler.STREAM_CURL))
         codes = t(sampler.guide_codes(9, 64, CURL_CODE))
-        high = model.curl_curves(model.curl_of(z_curl, z), t(gen.dense_uv), t(gen.dense_root),
-                                 dense_low, df, t(gen.guide_uv), codes)[0].numpy()
+        high = model.curl_curves(model.curl_of(z_curl, z), t(gen.dense_root), dense_low, df,
+                                 dense.near[..., 0], codes)[0].numpy()
         low = dense_low[0].numpy()
     assert np.abs(model.curves(gf)[0].detach().numpy() - gen.guide_low).max() <= TOLERANCE
     assert np.abs(low - gen.dense_low).max() <= TOLERANCE

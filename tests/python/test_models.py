@@ -99,7 +99,8 @@ def test_densifier_and_curl_vae_shapes(batch, model):
     g = curls.hairstyle_curl(batch["dense_low"], batch["dense_root"], batch["dense_high"])
     assert g.shape == (2, cfg.curl_latent_size) and torch.isfinite(g).all()
     assert curls.curl_of(curls.standardise(g, z), z).sub(g).abs().max() < 1e-4
-    phase = clump_phases(batch["dense_uv"], batch["guide_uv"], torch.randn(2, G, CURL_CODE))
+    near = nearest_guides(batch["dense_uv"], batch["guide_uv"], 1)[1][..., 0]
+    phase = clump_phases(near, torch.randn(2, G, CURL_CODE))
     high = curls.curves(g, batch["dense_low"], batch["dense_root"], local, phase)
     assert high.shape == (2, D, 32, 3) and torch.isfinite(high).all()
 
@@ -197,7 +198,7 @@ def test_strands_take_the_curl_phase_of_their_nearest_guide():
     guide_uv = torch.tensor([[[0.2, 0.2], [0.8, 0.8]]])
     codes = torch.tensor([[[3.0, 0.0], [0.0, -0.5]]])
     dense_uv = torch.tensor([[[0.25, 0.1], [0.7, 0.9], [0.1, 0.3]]])
-    phase = clump_phases(dense_uv, guide_uv, codes)
+    phase = clump_phases(nearest_guides(dense_uv, guide_uv, 1)[1][..., 0], codes)
     torch.testing.assert_close(phase, torch.tensor([[[1.0, 0.0], [0.0, -1.0], [1.0, 0.0]]]))
 
 

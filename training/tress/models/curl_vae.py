@@ -38,7 +38,7 @@ from torch import nn
 
 from tress.models.config import CURL_LATENT, ModelConfig
 from tress.models.helix import OVERTONES, Helix, canonical, inner, least_squares, smooth_relu, unit
-from tress.models.densify import gather, nearest_guides
+from tress.models.densify import gather
 from tress.models.layers import MLP
 
 PITCH_RANGE = (4.0, 250.0)  # turns per metre a hairstyle's fit tries (a wave ~10, coils ~150)
@@ -202,8 +202,8 @@ class CurlVAE(nn.Module):
         return factor, shape, Helix.overtone_weights(rest, phase * torch.tensor([1.0, -1.0]))
 
 
-def clump_phases(dense_uv: torch.Tensor, guide_uv: torch.Tensor, codes: torch.Tensor) -> torch.Tensor:
-    """The prior's phases: (B, D, 2) roots take the unit phase of their nearest of the (B, G, 2)
-    guides' (B, G, 2) curl codes (two normals each, so the phase is uniform on the circle)."""
-    _, near = nearest_guides(dense_uv, guide_uv, 1)  # (B, D, 1)
-    return unit(gather(codes, near)[:, :, 0])
+def clump_phases(near: torch.Tensor, codes: torch.Tensor) -> torch.Tensor:
+    """The prior's phases: each of (B, D) strands takes the unit phase of its nearest guide's
+    (`near`, indices into the guides) of the (B, G, 2) curl codes (two normals each, so the
+    phase is uniform on the circle) -> (B, D, 2)."""
+    return unit(gather(codes, near[..., None])[:, :, 0])

@@ -149,14 +149,19 @@ class HairModel(nn.Module):
         """(B, 4) z_curl and (B, Z) guide latent -> the hairstyle's curl g under p(g | z)."""
         return self.curls.curl_of(z_curl, z)
 
-    def curl_curves(self, g: torch.Tensor, dense_uv: torch.Tensor, dense_root: torch.Tensor,
-                    dense_low: torch.Tensor, dense_features: torch.Tensor, guide_uv: torch.Tensor,
-                    codes: torch.Tensor) -> torch.Tensor:
-        """The prior's curls: (B, 4) curl g; each dense strand at (B, D, 2) uv and (B, D, 3)
-        metres with its (B, D, 16, 3) low curve and (B, D, F) features curls at the phase of
-        its nearest guide's of the (B, G, 2) curl codes -> (B, D, 32, 3) coefficients."""
-        return self.curls.curves(g, dense_low, dense_root, dense_features,
-                                 clump_phases(dense_uv, guide_uv, codes))
+    def curl_curves(self, g: torch.Tensor, dense_root: torch.Tensor, dense_low: torch.Tensor,
+                    dense_features: torch.Tensor, near: torch.Tensor, codes: torch.Tensor) -> torch.Tensor:
+        """The prior's curls: (B, 4) curl g; each dense strand at (B, D, 3) metres with its
+        (B, D, 16, 3) low curve and (B, D, F) features curls at the phase of its nearest guide's
+        of the (B, G, 2) curl codes, `near` (B, D) indexing that guide (densify's first
+        neighbour, Dense.near[..., 0]) -> (B, D, 32, 3) coefficients."""
+        return self.curls.curves(g, dense_low, dense_root, dense_features, clump_phases(near, codes))
+
+    @staticmethod
+    def nearest(dense: Dense, dense_uv: torch.Tensor, guide_uv: torch.Tensor) -> torch.Tensor:
+        """Each strand's nearest guide (B, D): densify's first neighbour, or found here for a
+        model without densification (the grid baseline)."""
+        return dense.near[..., 0] if dense.near is not None else nearest_guides(dense_uv, guide_uv, 1)[1][..., 0]
 
     # -- training
     def forward(self, batch: dict[str, torch.Tensor], curls: bool = True) -> Output:

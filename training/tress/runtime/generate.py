@@ -312,9 +312,8 @@ def strand_stages(package: ModelPackage, grid: np.ndarray, guide_uv: np.ndarray,
         own = dense["dense_blend" if exact else "dense_low"][0] if low is None else low[part]
         weights = dense["dense_blend_weights" if exact else "dense_low_weights"][0]
         times.append(time.perf_counter())
-        high = package.run("curl_curves", curl=curl, dense_uv=dense_uv[None, part],
-                           dense_root=dense_root[None, part], dense_low=own[None],
-                           dense_features=dense["dense_features"], guide_uv=guide_uv[None],
+        high = package.run("curl_curves", curl=curl, dense_root=dense_root[None, part], dense_low=own[None],
+                           dense_features=dense["dense_features"], dense_near=dense["dense_near"],
                            guide_codes=codes)["dense_high"][0]
         times.append(time.perf_counter())
         # float32 before keep-out, as the browser's compose hands it over

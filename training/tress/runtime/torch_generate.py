@@ -116,8 +116,8 @@ def generate(model: HairModel, z: torch.Tensor, n_guides: int, n_dense: int,
         codes = torch.randn(z.shape[0], n_guides, CURL_CODE, generator=generator, device=z.device)
     if curl is None:
         curl = model.curl_of(z_curl, z)
-    dense_high = model.curl_curves(curl, dense_uv, dense_root, dense_low,
-                                   dense_features, guide_uv, codes)
+    dense_high = model.curl_curves(curl, dense_root, dense_low, dense_features,
+                                   model.nearest(dense, dense_uv, guide_uv), codes)
     return Generated(guide_uv, guide_root, guide_low, dense_uv, dense_root, dense_low, dense_high)
 
 

@@ -287,7 +287,7 @@ export async function recurlGeneration(
   const curlField = performance.now() - start;
   options.onProgress?.('curl_field', 1);
   const dense = await recurlStages(runner, head, gen.dense, {
-    guideUv: gen.guideUv, denseUv: gen.denseUv, denseRoot: gen.denseRoot, curl, guideCodes, curliness: checked.curliness,
+    denseUv: gen.denseUv, denseRoot: gen.denseRoot, curl, guideCodes, curliness: checked.curliness,
     clearFace: gen.dense.clearFace,
   }, options);
   return {
@@ -413,6 +413,12 @@ export interface Blend {
   neighbours: number;
 }
 
+/** densify's outputs for one chunk that its curls take: (1, n, F) features, (1, n, K) nearest guides. */
+export interface Densified {
+  features: Float32Tensor;
+  near: Float32Tensor;
+}
+
 /**
  * What strandStages made, and its timings (ms): strands (the wall time of the chunks, each
  * composed and kept out of the head as it comes), and the busy densify, curl_curves, compose and
@@ -426,8 +432,8 @@ export interface Strands {
   strands: Float32Array; // N * N_POINTS * 3, composed at the curliness, kept out of the head
   /** What another curliness composes from (recompose). */
   bands: CurlBands;
-  /** densify's dense_features, chunk by chunk: what new curls are drawn from (recurlStages). */
-  features: Float32Tensor[];
+  /** densify's outputs the curls take, chunk by chunk: what new curls are drawn from (recurlStages). */
+  densified: Densified[];
   /** Strands a chunk. */
   chunk: number;
   /** Whether the strands are kept out of the face too (and so at another curliness). */
@@ -452,9 +458,9 @@ export async function strandStages(runner: GraphRunner, head: HeadGrid, inputs: 
   const denseLow = low ?? new Float32Array(N * LOW_POINTS * 3);
   const curves = exact ? 'dense_blend' : 'dense_low';
   const blendWeights = exact ? 'dense_blend_weights' : 'dense_low_weights';
-  const features: Float32Tensor[] = [];
+  const densified: Densified[] = [];
   let blend: Blend | null = null;
-  const made = await inChunks(runner, head, inputs, new CurlBands(denseRoot), denseLow, features, options, async (part, busy) => {
+  const made = await inChunks(runner, head, inputs, new CurlBands(denseRoot), denseLow, densified, options, async (part, busy) => {
     const dense = await runner.run('densify', {
       grid, guide_uv: guideUvTensor, guide_features: guideFeatures, guide_low: guideLow, dense_uv: part.uv, dense_root: part.root,
     }, part.lane);
@@ -467,7 +473,7 @@ export async function strandStages(runner: GraphRunner, head: HeadGrid, inputs: 
       blend.weights.set(sized(output(dense, 'densify', blendWeights), 'densify', blendWeights, part.n * blend.neighbours),
         part.start * blend.neighbours);
     }
-    features[part.index] = output(dense, 'densify', 'dense_features');
+    densified[part.index] = { features: output(dense, 'densify', 'dense_features'), near: output(dense, 'densify', 'dense_near') };
     busy.densify += performance.now() - part.began;
     return true;
   });
@@ -482,13 +488,13 @@ export async function strandStages(runner: GraphRunner, head: HeadGrid, inputs: 
 export async function recurlStages(runner: GraphRunner, head: HeadGrid, before: Strands, inputs: CurlInputs,
   options: GenerateOptions = {}): Promise<Strands> {
   // The low band is the one before, so are the guides that blended it.
-  const made = await inChunks(runner, head, inputs, before.bands.recurled(), before.low, before.features,
+  const made = await inChunks(runner, head, inputs, before.bands.recurled(), before.low, before.densified,
     { ...options, chunk: before.chunk }, async () => false);
   return { ...made, blend: before.blend };
 }
 
 /** What curl_curves and compose take besides a chunk's own inputs. */
-type CurlInputs = Pick<StrandInputs, 'guideUv' | 'denseUv' | 'denseRoot' | 'curl' | 'guideCodes' | 'curliness' | 'clearFace'>;
+type CurlInputs = Pick<StrandInputs, 'denseUv' | 'denseRoot' | 'curl' | 'guideCodes' | 'curliness' | 'clearFace'>;
 
 /** One chunk of the strands, as its lane runs it. */
 interface Chunk {
@@ -507,17 +513,15 @@ interface Chunk {
  * the chunk is composed and kept out of the head.
  */
 async function inChunks(
-  runner: GraphRunner, head: HeadGrid, inputs: CurlInputs, bands: CurlBands, denseLow: Float32Array, features: Float32Tensor[],
+  runner: GraphRunner, head: HeadGrid, inputs: CurlInputs, bands: CurlBands, denseLow: Float32Array, densified: Densified[],
   options: GenerateOptions, first: (part: Chunk, busy: Record<string, number>) => Promise<boolean>,
 ): Promise<Omit<Strands, 'blend'>> {
-  const { guideUv, denseUv, denseRoot, curl, guideCodes, curliness, clearFace = false } = inputs;
-  const G = guideUv.length / 2;
+  const { denseUv, denseRoot, curl, guideCodes, curliness, clearFace = false } = inputs;
   const N = denseUv.length / 2;
   const lanes = Math.max(1, runner.lanes ?? 1);
   // At least one chunk a lane, as tress generate gives each worker thread its part.
   const chunk = options.chunk ?? Math.min(CHUNK, Math.ceil(N / lanes));
   if (!Number.isInteger(chunk) || chunk < 1) throw new Error(`chunk must be a positive integer, got ${chunk}`);
-  const guideUvTensor = tensor(guideUv, [1, G, 2]);
   const denseHigh = new Float32Array(N * HIGH_COEFFS * 3);
   const strands = new Float32Array(N * N_POINTS * 3);
   const stage = new KeepOut(head, N_POINTS, clearFace);
@@ -536,8 +540,8 @@ async function inChunks(
     const own = denseLow.subarray(start * LOW_POINTS * 3, end * LOW_POINTS * 3);
     const middle = performance.now();
     const curls = await runner.run('curl_curves', {
-      curl, dense_uv: part.uv, dense_root: part.root, dense_low: tensor(own, [1, n, LOW_POINTS, 3]),
-      dense_features: features[part.index], guide_uv: guideUvTensor, guide_codes: guideCodes,
+      curl, dense_root: part.root, dense_low: tensor(own, [1, n, LOW_POINTS, 3]),
+      dense_features: densified[part.index].features, dense_near: densified[part.index].near, guide_codes: guideCodes,
     }, index);
     timings.curl_curves += performance.now() - middle;
     const high = sized(output(curls, 'curl_curves', 'dense_high'), 'curl_curves', 'dense_high', n * HIGH_COEFFS * 3);
@@ -570,7 +574,7 @@ async function inChunks(
   timings.strands = performance.now() - began;
   options.onProgress?.('compose', 1);
   options.onProgress?.('keep_out', 1);
-  return { low: denseLow, high: denseHigh, strands, bands, features, chunk, clearFace, timings };
+  return { low: denseLow, high: denseHigh, strands, bands, densified, chunk, clearFace, timings };
 }
 
 /**
