@@ -82,10 +82,10 @@ class CurlField(nn.Module):
 class CurlCurves(nn.Module):
     """The curl coefficients, and the offsets they add at the strand's points at curliness 1:
     compose's operator (tress.core.spectral) on them, in float32. The page composes a strand as
-    root + its low band + curliness x band_curl (web/src/hair/curlBands.ts); as one matrix
-    product here this costs a quarter of what the same sums take in JavaScript. The low band,
-    metres where the curls are millimetres, stays a float64 sum on the page: in float32 its
-    operator's cancellations cost up to 2e-6 m."""
+    root + its low band + curliness x band_curl (web/src/hair/curlBands.ts); one matrix product
+    here costs less than the same sums in JavaScript. The low band, metres where the curls are
+    millimetres, stays a float64 sum on the page: its operator's cancellations would cost
+    micrometres in float32."""
 
     def __init__(self, model: HairModel) -> None:
         super().__init__()

@@ -49,7 +49,7 @@ def nearest_guides(query_uv: torch.Tensor, guide_uv: torch.Tensor, k: int
     |a|^2 + |b|^2 - 2ab expansion, which rounds differently with the number of queries), ranked,
     and only the k kept are square-rooted. u and v are differenced apart, du^2 + dv^2 being the
     same float32 sum as a (B, Q, G, 2) difference's: onnxruntime broadcasts a Sub whose last axis
-    is 2 an element at a time, which took half of densify's and curl_curves' time."""
+    is 2 an element at a time, most of the search's cost (web/README.md)."""
     du = query_uv[:, :, None, 0] - guide_uv[:, None, :, 0]  # (B, Q, G)
     dv = query_uv[:, :, None, 1] - guide_uv[:, None, :, 1]
     squared, index = (du * du + dv * dv).topk(min(k, guide_uv.shape[1]), dim=-1, largest=False)

@@ -75,8 +75,8 @@ export class OrtRunner implements GraphRunner {
     if (spec === undefined) throw new Error(`The model package has no graph ${graph}`);
     const session = await this.ort.InferenceSession.create(await this.load(spec.file), {
       executionProviders: this.executionProviders,
-      // Not 'all': its layout pass made sessions 2-5 times slower to create (guide_field's took
-      // a second of start-up on two cores) and the runs no quicker on WASM (web/README.md).
+      // Not 'all': its layout pass makes sessions several times slower to create, and the runs
+      // no quicker on WASM (web/README.md has the figures).
       graphOptimizationLevel: 'extended',
     });
     this.sessions.set(graph, session);
