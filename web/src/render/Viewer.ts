@@ -437,9 +437,10 @@ export class Viewer {
     const fresh = this.fresh;
     const from = fresh ? 0 : this.filled;
     const segments = this.segments();
-    const to = Math.min(from + this.stepFor(segments, fresh, moving || (fresh && this.quick)), 1);
+    // quickly() asks for a new picture too, so a quick frame is always a fresh one.
+    const to = Math.min(from + this.stepFor(segments, fresh, moving || this.quick), 1);
     this.fresh = false;
-    if (fresh) this.quick = false;
+    this.quick = false;
     this.draw(from, to, moving);
     this.filled = to;
     const showing = this.showing;
